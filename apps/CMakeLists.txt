@@ -1,0 +1,1 @@
+# Apps arrive with their issues (pm-map-build, pm-localize).

@@ -1,0 +1,5 @@
+add_subdirectory(common)
+add_subdirectory(field)
+add_subdirectory(match)
+add_subdirectory(match_ceres)
+add_subdirectory(sensors)

@@ -1,0 +1,4 @@
+# Distance and gradient fields (METHOD §1). Depends on Eigen alone.
+pm_add_library(field
+  SOURCES src/edt.cpp src/grid2d.cpp
+  PUBLIC_DEPS pm::common Eigen3::Eigen)

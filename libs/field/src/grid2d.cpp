@@ -1,0 +1,102 @@
+#include "pm/field/grid2d.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "pm/field/edt.hpp"
+
+namespace pm::field {
+
+std::size_t OccupancyGrid2D::count(CellState s) const {
+  return static_cast<std::size_t>(std::count(state.begin(), state.end(), s));
+}
+
+GridField2D::GridField2D(GridGeometry2D geometry, float d_max, std::vector<FieldCell> cells)
+    : geometry_(geometry), d_max_(d_max), cells_(std::move(cells)) {
+  if (cells_.size() != geometry_.cells()) {
+    throw std::invalid_argument("GridField2D: cell count does not match geometry");
+  }
+}
+
+GridField2D GridField2D::build(const OccupancyGrid2D& occ, const FieldParams& params) {
+  const GridGeometry2D& g = occ.geometry;
+  if (occ.state.size() != g.cells()) {
+    throw std::invalid_argument("GridField2D::build: occupancy size does not match geometry");
+  }
+  const float d_max = static_cast<float>(params.d_max_m);
+  std::vector<std::uint8_t> sites(occ.state.size());
+  for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = occ.state[i] == kOccupied;
+  const std::vector<double> sq = squaredDistanceTransform2D(sites, g.width, g.height);
+  std::vector<FieldCell> cells(g.cells());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const double d = sq[i] >= kEdtInfinity ? d_max : std::sqrt(sq[i]) * g.resolution;
+    cells[i] = {static_cast<float>(std::min<double>(d, d_max)), 0.0f, 0.0f, 0.0f};
+  }
+  // METHOD §1: 3x3 Sobel of D, divided by 8*res so the gradient is in metres per metre.
+  // Borders replicate the edge cell.
+  const int w = g.width, h = g.height;
+  const double scale = 1.0 / (8.0 * g.resolution);
+  auto D = [&](int x, int y) {
+    x = std::clamp(x, 0, w - 1);
+    y = std::clamp(y, 0, h - 1);
+    return static_cast<double>(cells[std::size_t(y) * w + x].d);
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double gx = (D(x + 1, y - 1) + 2 * D(x + 1, y) + D(x + 1, y + 1)) -
+                        (D(x - 1, y - 1) + 2 * D(x - 1, y) + D(x - 1, y + 1));
+      const double gy = (D(x - 1, y + 1) + 2 * D(x, y + 1) + D(x + 1, y + 1)) -
+                        (D(x - 1, y - 1) + 2 * D(x, y - 1) + D(x + 1, y - 1));
+      FieldCell& c = cells[std::size_t(y) * w + x];
+      c.gx = static_cast<float>(gx * scale);
+      c.gy = static_cast<float>(gy * scale);
+    }
+  }
+  return GridField2D(g, d_max, std::move(cells));
+}
+
+bool GridField2D::sampleAt(float x, float y, Sample* out) const {
+  const GridGeometry2D& g = geometry_;
+  const float inv = static_cast<float>(1.0 / g.resolution);
+  // Continuous cell coordinates with cell centres at integers.
+  const float fx = (x - static_cast<float>(g.origin_x)) * inv - 0.5f;
+  const float fy = (y - static_cast<float>(g.origin_y)) * inv - 0.5f;
+  // Inside = within the grid's outer boundary; between the border cell centres and the
+  // boundary the border value is held (clamped bilinear).
+  if (!(fx >= -0.5f && fy >= -0.5f && fx < g.width - 0.5f && fy < g.height - 0.5f)) {
+    *out = {d_max_, 0.0f, 0.0f};
+    return false;
+  }
+  const float cx = std::clamp(fx, 0.0f, static_cast<float>(g.width - 1));
+  const float cy = std::clamp(fy, 0.0f, static_cast<float>(g.height - 1));
+  const int x0 = std::min(static_cast<int>(cx), g.width - 2 < 0 ? 0 : g.width - 2);
+  const int y0 = std::min(static_cast<int>(cy), g.height - 2 < 0 ? 0 : g.height - 2);
+  const int x1 = std::min(x0 + 1, g.width - 1);
+  const int y1 = std::min(y0 + 1, g.height - 1);
+  const float ax = cx - x0, ay = cy - y0;
+  const FieldCell& c00 = cells_[std::size_t(y0) * g.width + x0];
+  const FieldCell& c10 = cells_[std::size_t(y0) * g.width + x1];
+  const FieldCell& c01 = cells_[std::size_t(y1) * g.width + x0];
+  const FieldCell& c11 = cells_[std::size_t(y1) * g.width + x1];
+  const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay,
+              w11 = ax * ay;
+  out->d = w00 * c00.d + w10 * c10.d + w01 * c01.d + w11 * c11.d;
+  out->gx = w00 * c00.gx + w10 * c10.gx + w01 * c01.gx + w11 * c11.gx;
+  out->gy = w00 * c00.gy + w10 * c10.gy + w01 * c01.gy + w11 * c11.gy;
+  return true;
+}
+
+void GridField2D::sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample* out,
+                         std::size_t* inside) const {
+  std::size_t count = 0;
+  const Eigen::Index n = world.cols();
+  if (empty()) {
+    for (Eigen::Index i = 0; i < n; ++i) out[i] = {d_max_, 0.0f, 0.0f};
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) count += sampleAt(world(0, i), world(1, i), &out[i]);
+  }
+  if (inside) *inside = count;
+}
+
+}  // namespace pm::field

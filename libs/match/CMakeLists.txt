@@ -1,0 +1,4 @@
+# Perfect Match with RPROP (METHOD §2). Depends on Eigen and the field interface only.
+pm_add_library(match
+  SOURCES src/perfect_match.cpp
+  PUBLIC_DEPS pm::field pm::common Eigen3::Eigen)

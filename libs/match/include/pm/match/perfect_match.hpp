@@ -1,0 +1,100 @@
+#pragma once
+// Perfect Match: one scan against the distance field, cost minimised by RPROP, confidence
+// from the second derivative (METHOD §2). No I/O; in-memory types only.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "pm/common/pose.hpp"
+#include "pm/field/distance_field.hpp"
+
+namespace pm::match {
+
+// RPROP (Riedmiller & Braun 1993) as METHOD §2 states it, per variable x, y, theta.
+struct RpropParams {
+  double eta_plus = 1.2;
+  double eta_minus = 0.5;
+  double step_init_xy_m = 0.02;
+  double step_min_xy_m = 1e-5;
+  double step_max_xy_m = 0.2;
+  double step_init_theta_rad = 0.01;
+  double step_min_theta_rad = 1e-6;
+  double step_max_theta_rad = 0.1;
+  int max_iterations = 100;
+  // Early stop once every step size is below its tolerance.
+  double tolerance_xy_m = 1e-4;
+  double tolerance_theta_rad = 1e-4;
+};
+
+struct MatchParams {
+  double lc_m = 1.0;                   // METHOD §2: Lc
+  double inlier_threshold_m = 0.1;     // a point is an inlier when d < this at the solution
+  double k_xy = 1e-3;                  // METHOD §2: P_match = diag(K / d2E)
+  double k_theta = 1e-3;
+  double hessian_step_xy_m = 0.01;     // central differences of the analytic gradient
+  double hessian_step_theta_rad = 0.002;
+  double variance_max_xy_m2 = 100.0;   // cap for a flat or concave direction
+  double variance_max_theta_rad2 = 10.0;
+  RpropParams rprop;
+};
+
+enum class MatchStatus {
+  kConverged,      // every step fell below its tolerance
+  kMaxIterations,  // iteration budget used (the paper's fixed-iteration mode); still a result
+  kNoValidPoints,  // empty input, or every point NaN/inf
+  kOutsideMap,     // no point falls inside the field at the start pose (or empty field)
+};
+const char* toString(MatchStatus s);
+
+struct MatchResult {
+  Pose2D pose;
+  MatchStatus status = MatchStatus::kNoValidPoints;
+  std::string reason;            // empty when a result was produced
+  double cost = 0.0;             // E at the solution
+  int iterations = 0;
+  std::size_t points_used = 0;   // finite points given to the matcher
+  double inlier_fraction = 0.0;  // of points_used, d < inlier_threshold_m
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // METHOD §2 P_match (diagonal)
+  Eigen::Vector3d hessian_diag = Eigen::Vector3d::Zero();
+
+  bool ok() const {
+    return status == MatchStatus::kConverged || status == MatchStatus::kMaxIterations;
+  }
+};
+
+// E and dE/dX at a pose (METHOD §2); exposed for the oracle tests and for scoring.
+struct CostAndGradient {
+  double cost = 0.0;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  std::size_t inside = 0;   // points that fell inside the field
+  std::size_t inliers = 0;  // points with d < inlier threshold
+};
+
+// Cheap to copy: params plus scratch buffers reused between calls, so that many
+// hypotheses can each own one (METHOD §4).
+class PerfectMatcher {
+ public:
+  explicit PerfectMatcher(MatchParams params = {}) : params_(params) {}
+
+  const MatchParams& params() const { return params_; }
+  void setParams(const MatchParams& p) { params_ = p; }
+
+  MatchResult match(const field::DistanceField& field, const PointCloud& points,
+                    const Pose2D& start);
+
+  // Cost only (and inlier count) at a pose; no optimisation.
+  CostAndGradient evaluate(const field::DistanceField& field, const PointCloud& points,
+                           const Pose2D& pose, bool with_gradient = true);
+
+ private:
+  // Points with any non-finite coordinate are dropped here, once per match.
+  const PointCloud& finitePoints(const PointCloud& points);
+
+  MatchParams params_;
+  PointCloud finite_;
+  Eigen::Matrix3Xf world_;
+  std::vector<field::Sample> samples_;
+};
+
+}  // namespace pm::match

@@ -1,0 +1,4 @@
+# Sensor-to-points stages (METHOD §5). Eigen only; readers convert into these structs.
+pm_add_library(sensors
+  SOURCES src/laser_scan.cpp
+  PUBLIC_DEPS pm::common Eigen3::Eigen)
