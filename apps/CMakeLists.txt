@@ -1,1 +1,5 @@
-# Apps arrive with their issues (pm-map-build, pm-localize).
+foreach(app pm-map-build pm-localize)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}/CMakeLists.txt)
+    add_subdirectory(${app})
+  endif()
+endforeach()

@@ -1,1 +1,6 @@
-
+# Google Benchmark programs: built by default, never run by ctest (CONVENTIONS §6).
+foreach(b core mapbuild)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}/CMakeLists.txt)
+    add_subdirectory(${b})
+  endif()
+endforeach()

@@ -1,5 +1,18 @@
-add_subdirectory(common)
-add_subdirectory(field)
-add_subdirectory(match)
-add_subdirectory(match_ceres)
-add_subdirectory(sensors)
+# Order follows the dependencies: core (Eigen only) first, then I/O and MRPT bridges.
+set(PM_LIBS
+  common      # Pose2D, PointCloud, angle helpers (header-only)
+  field       # distance/gradient fields, METHOD §1
+  match       # Perfect Match with RPROP, METHOD §2
+  match_ceres # Ceres cross-check of the matcher
+  sensors     # sensor-to-points stages, METHOD §5
+  sim         # synthetic worlds and scans for tests, benchmarks and datasets/ (Eigen only)
+  io          # files: CARMEN logs, INI config, TUM, atomic output, progress bar
+  mapfile     # the .pmmap format
+  mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
+  mrpt_io     # MRPT rawlogs -> odometry/scan events
+)
+foreach(lib IN LISTS PM_LIBS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
+    add_subdirectory(${lib})
+  endif()
+endforeach()

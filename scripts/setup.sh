@@ -11,6 +11,7 @@ PACKAGES=(
   libmrpt-dev mrpt-apps mrpt-common
   libopencv-dev liboctomap-dev libusb-1.0-0-dev
   libgtest-dev libbenchmark-dev
+  zlib1g-dev libbz2-dev
 )
 
 missing=()

@@ -1,1 +1,7 @@
-
+# Three tiers (CONVENTIONS §5), one folder per library: synthetic unit tests, oracle
+# tests, dataset regressions. Labels: unit, oracle, dataset.
+foreach(dir core io mapbuild mrpt_io)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,8 +1,8 @@
 #pragma once
 // Cross-check optimiser: the Perfect Match cost of METHOD §2 minimised by Ceres
-// (Levenberg-Marquardt, automatic derivatives through a bicubic interpolation of D).
-// It shares nothing with RPROP but the cost definition, which is what makes it an
-// oracle. Used by tests and by `--optimizer ceres`; never on the default path.
+// (Levenberg-Marquardt, automatic derivatives of the bilinear interpolation of D).
+// It shares with RPROP the cost and the interpolated D, nothing else: not the Sobel
+// gradient fields, not the step logic. That is what makes it an oracle of the optimiser. Used by tests and by `--optimizer ceres`; never on the default path.
 
 #include <vector>
 
@@ -36,6 +36,7 @@ class CeresMatcher {
  private:
   field::GridGeometry2D geometry_;
   std::vector<double> d_;
+  double d_max_ = 2.0;
   CeresMatchParams params_;
 };
 

@@ -1,0 +1,72 @@
+// Oracle: the exact EDT against brute force on random grids (CONVENTIONS §5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "pm/field/edt.hpp"
+#include "pm/field/grid2d.hpp"
+
+namespace {
+
+double bruteForceSquared(const std::vector<std::uint8_t>& sites, int w, int h, int x, int y) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      if (!sites[std::size_t(j) * w + i]) continue;
+      best = std::min(best, double(i - x) * (i - x) + double(j - y) * (j - y));
+    }
+  }
+  return best;
+}
+
+TEST(Edt, MatchesBruteForceOnRandomGrids) {
+  std::mt19937 rng(42);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 1 + static_cast<int>(rng() % 60), h = 1 + static_cast<int>(rng() % 60);
+    const double density = std::uniform_real_distribution<double>(0.001, 0.3)(rng);
+    std::bernoulli_distribution occ(density);
+    std::vector<std::uint8_t> sites(std::size_t(w) * h);
+    for (auto& s : sites) s = occ(rng);
+    sites[rng() % sites.size()] = 1;  // at least one site
+    const std::vector<double> sq = pm::field::squaredDistanceTransform2D(sites, w, h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        ASSERT_EQ(sq[std::size_t(y) * w + x], bruteForceSquared(sites, w, h, x, y))
+            << "trial " << trial << " cell " << x << "," << y;
+      }
+    }
+  }
+}
+
+TEST(Edt, NoSiteGivesInfinity) {
+  std::vector<std::uint8_t> sites(20 * 10, 0);
+  for (double v : pm::field::squaredDistanceTransform2D(sites, 20, 10)) {
+    EXPECT_EQ(v, pm::field::kEdtInfinity);
+  }
+}
+
+TEST(Edt, FieldDistancesAreBruteForceTimesResolutionCapped) {
+  std::mt19937 rng(7);
+  pm::field::GridGeometry2D g{45, 33, 0.05, -1.0, 2.0};
+  pm::field::OccupancyGrid2D occ(g, pm::field::kFree);
+  std::bernoulli_distribution b(0.02);
+  std::vector<std::uint8_t> sites(g.cells());
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    sites[i] = b(rng);
+    if (sites[i]) occ.state[i] = pm::field::kOccupied;
+  }
+  const double d_max = 0.4;
+  const auto field = pm::field::GridField2D::build(occ, {d_max});
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const double expect =
+          std::min(std::sqrt(bruteForceSquared(sites, g.width, g.height, x, y)) * g.resolution,
+                   d_max);
+      EXPECT_NEAR(field.cell(x, y).d, expect, 1e-6 * std::max(1.0, expect));
+    }
+  }
+}
+
+}  // namespace
