@@ -1,5 +1,6 @@
 #include "pm/field/grid2d.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -13,7 +14,12 @@ std::size_t OccupancyGrid2D::count(CellState s) const {
 }
 
 GridField2D::GridField2D(GridGeometry2D geometry, float d_max, std::vector<FieldCell> cells)
-    : geometry_(geometry), d_max_(d_max), cells_(std::move(cells)) {
+    : geometry_(geometry),
+      d_max_(d_max),
+      cells_(std::move(cells)),
+      ox_(static_cast<float>(geometry.origin_x)),
+      oy_(static_cast<float>(geometry.origin_y)),
+      inv_res_(static_cast<float>(1.0 / geometry.resolution)) {
   if (cells_.size() != geometry_.cells()) {
     throw std::invalid_argument("GridField2D: cell count does not match geometry");
   }
@@ -57,33 +63,29 @@ GridField2D GridField2D::build(const OccupancyGrid2D& occ, const FieldParams& pa
 }
 
 bool GridField2D::sampleAt(float x, float y, Sample* out) const {
-  const GridGeometry2D& g = geometry_;
-  const float inv = static_cast<float>(1.0 / g.resolution);
+  const int w = geometry_.width, h = geometry_.height;
   // Continuous cell coordinates with cell centres at integers.
-  const float fx = (x - static_cast<float>(g.origin_x)) * inv - 0.5f;
-  const float fy = (y - static_cast<float>(g.origin_y)) * inv - 0.5f;
-  // Inside = within the grid's outer boundary; between the border cell centres and the
-  // boundary the border value is held (clamped bilinear).
-  if (!(fx >= -0.5f && fy >= -0.5f && fx < g.width - 0.5f && fy < g.height - 0.5f)) {
+  float fx = (x - ox_) * inv_res_ - 0.5f;
+  float fy = (y - oy_) * inv_res_ - 0.5f;
+  // Inside = within the grid's outer boundary (NaN fails too); between the border cell
+  // centres and the boundary the border value is held (clamped bilinear).
+  if (!(fx >= -0.5f && fy >= -0.5f && fx < w - 0.5f && fy < h - 0.5f)) {
     *out = {d_max_, 0.0f, 0.0f};
     return false;
   }
-  const float cx = std::clamp(fx, 0.0f, static_cast<float>(g.width - 1));
-  const float cy = std::clamp(fy, 0.0f, static_cast<float>(g.height - 1));
-  const int x0 = std::min(static_cast<int>(cx), g.width - 2 < 0 ? 0 : g.width - 2);
-  const int y0 = std::min(static_cast<int>(cy), g.height - 2 < 0 ? 0 : g.height - 2);
-  const int x1 = std::min(x0 + 1, g.width - 1);
-  const int y1 = std::min(y0 + 1, g.height - 1);
-  const float ax = cx - x0, ay = cy - y0;
-  const FieldCell& c00 = cells_[std::size_t(y0) * g.width + x0];
-  const FieldCell& c10 = cells_[std::size_t(y0) * g.width + x1];
-  const FieldCell& c01 = cells_[std::size_t(y1) * g.width + x0];
-  const FieldCell& c11 = cells_[std::size_t(y1) * g.width + x1];
-  const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay,
-              w11 = ax * ay;
-  out->d = w00 * c00.d + w10 * c10.d + w01 * c01.d + w11 * c11.d;
-  out->gx = w00 * c00.gx + w10 * c10.gx + w01 * c01.gx + w11 * c11.gx;
-  out->gy = w00 * c00.gy + w10 * c10.gy + w01 * c01.gy + w11 * c11.gy;
+  fx = std::clamp(fx, 0.0f, static_cast<float>(w - 1));
+  fy = std::clamp(fy, 0.0f, static_cast<float>(h - 1));
+  const int x0 = std::min(static_cast<int>(fx), std::max(w - 2, 0));
+  const int y0 = std::min(static_cast<int>(fy), std::max(h - 2, 0));
+  const int dx = w > 1 ? 1 : 0;
+  const std::size_t dy = h > 1 ? static_cast<std::size_t>(w) : 0;
+  const float ax = fx - x0, ay = fy - y0;
+  const FieldCell* c00 = &cells_[static_cast<std::size_t>(y0) * w + x0];
+  using V4 = Eigen::Array4f;
+  const Eigen::Map<const V4, Eigen::Aligned16> v00(&c00->d), v10(&c00[dx].d),
+      v01(&c00[dy].d), v11(&c00[dy + dx].d);
+  const V4 r = (1.0f - ay) * ((1.0f - ax) * v00 + ax * v10) + ay * ((1.0f - ax) * v01 + ax * v11);
+  *out = {r[0], r[1], r[2]};
   return true;
 }
 

@@ -46,23 +46,24 @@ CostAndGradient PerfectMatcher::evaluate(const field::DistanceField& field,
   samples_.resize(static_cast<std::size_t>(n));
   field.sample(world_, samples_.data(), &out.inside);
 
-  const double lc2 = params_.lc_m * params_.lc_m;
+  // Per-point arithmetic in float, sums in double.
+  const float lc2 = static_cast<float>(params_.lc_m * params_.lc_m);
   const float thr = static_cast<float>(params_.inlier_threshold_m);
   double cost = 0.0, gx_sum = 0.0, gy_sum = 0.0, gt_sum = 0.0;
   std::size_t inliers = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const field::Sample& sm = samples_[static_cast<std::size_t>(i)];
-    const double d = sm.d;
-    const double den = lc2 + d * d;
-    cost += d * d / den;  // e_i = d^2 / (Lc^2 + d^2)
-    inliers += sm.d < thr;
+    const float d = sm.d;
+    const float inv_den = 1.0f / (lc2 + d * d);
+    cost += d * d * inv_den;  // e_i = d^2 / (Lc^2 + d^2)
+    inliers += d < thr;
     if (with_gradient) {
-      const double de = 2.0 * lc2 * d / (den * den);  // de_i/dd_i
+      const float de = 2.0f * lc2 * d * inv_den * inv_den;  // de_i/dd_i
       // dd/dtheta = gx (-u sin - v cos) + gy (u cos - v sin) = -gx (y_i - y) + gy (x_i - x)
-      const double rx = world_(0, i) - px, ry = world_(1, i) - py;
+      const float rx = world_(0, i) - px, ry = world_(1, i) - py;
       gx_sum += de * sm.gx;
       gy_sum += de * sm.gy;
-      gt_sum += de * (-sm.gx * ry + sm.gy * rx);
+      gt_sum += de * (sm.gy * rx - sm.gx * ry);
     }
   }
   out.cost = cost;

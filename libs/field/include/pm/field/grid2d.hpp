@@ -49,8 +49,9 @@ struct FieldParams {
   double d_max_m = 2.0;  // cap of D (METHOD §1: >= Lc)
 };
 
-// Interleaved per-cell record: one cache line serves the four bilinear neighbours' data.
-struct FieldCell {
+// Interleaved per-cell record (16 bytes): one SIMD load per neighbour in the bilinear
+// lookup, and the two neighbours of a row share a cache line most of the time.
+struct alignas(16) FieldCell {
   float d;
   float gx;
   float gy;
@@ -83,6 +84,8 @@ class GridField2D final : public DistanceField {
   GridGeometry2D geometry_;
   float d_max_ = 2.0f;
   std::vector<FieldCell> cells_;
+  // Lookup constants in float, precomputed once (the hot loop runs in float).
+  float ox_ = 0.0f, oy_ = 0.0f, inv_res_ = 1.0f;
 };
 
 }  // namespace pm::field
