@@ -5,6 +5,8 @@ set(PM_LIBS
   match       # Perfect Match with RPROP, METHOD §2
   match_ceres # Ceres cross-check of the matcher
   sensors     # sensor-to-points stages, METHOD §5
+  track       # Position Tracking EKF, METHOD §3
+  localize    # streaming localiser: odometry + scans -> poses (drives match + track)
   sim         # synthetic worlds and scans for tests, benchmarks and datasets/ (Eigen only)
   io          # files: CARMEN logs, INI config, TUM, atomic output, progress bar
   mapfile     # the .pmmap format

@@ -1,0 +1,51 @@
+#include "pm/track/ekf.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace pm::track {
+
+OdometryIncrement incrementBetween(const Pose2D& from, const Pose2D& to) {
+  const double dx = to.x - from.x, dy = to.y - from.y;
+  OdometryIncrement inc;
+  inc.dtheta = wrapAngle(to.theta - from.theta);
+  const double dist = std::hypot(dx, dy);
+  // Sign from the direction of travel against the mid-way heading of the odometry frame.
+  const double mid = from.theta + inc.dtheta / 2;
+  inc.d = (dx * std::cos(mid) + dy * std::sin(mid)) >= 0 ? dist : -dist;
+  return inc;
+}
+
+void predict(EkfState& s, const OdometryIncrement& inc, const OdometryModelParams& p) {
+  const double a = s.pose.theta + inc.dtheta / 2;
+  const double c = std::cos(a), sn = std::sin(a);
+  const double d = inc.d;
+  s.pose.x += d * c;
+  s.pose.y += d * sn;
+  s.pose.theta = wrapAngle(s.pose.theta + inc.dtheta);
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(0, 2) = -d * sn;
+  F(1, 2) = d * c;
+  // METHOD §3: Q grows with distance travelled and angle turned.
+  const double ad = std::abs(d);
+  Eigen::Vector3d q(std::pow(d * c * p.sigma_d_per_m, 2), std::pow(d * sn * p.sigma_d_per_m, 2),
+                    std::pow(ad * p.sigma_dtheta_per_m, 2) +
+                        std::pow(inc.dtheta * p.sigma_theta_per_rad, 2));
+  q = q.cwiseMax(Eigen::Vector3d(p.q_floor_xy_m2, p.q_floor_xy_m2, p.q_floor_theta_rad2));
+  s.covariance = F * s.covariance * F.transpose();
+  s.covariance.diagonal() += q;
+}
+
+void predictStatic(EkfState& s, const Eigen::Matrix3d& q) { s.covariance += q; }
+
+void update(EkfState& s, const Pose2D& observed, const Eigen::Matrix3d& R) {
+  Eigen::Vector3d v(observed.x - s.pose.x, observed.y - s.pose.y,
+                    wrapAngle(observed.theta - s.pose.theta));
+  const Eigen::Matrix3d W = s.covariance * (s.covariance + R).inverse();
+  const Eigen::Vector3d dx = W * v;
+  s.pose = Pose2D{s.pose.x + dx.x(), s.pose.y + dx.y(), wrapAngle(s.pose.theta + dx.z())};
+  s.covariance = (Eigen::Matrix3d::Identity() - W) * s.covariance;
+  s.covariance = 0.5 * (s.covariance + s.covariance.transpose());  // keep it symmetric
+}
+
+}  // namespace pm::track
