@@ -1,0 +1,57 @@
+#pragma once
+// MRPT rawlogs turned into the project's plain event stream. This header includes no MRPT
+// header, so the localiser can consume events without depending on MRPT (CONVENTIONS §1);
+// the MRPT-facing conversions are in pm/mrpt_io/mrpt_convert.hpp.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "pm/common/pose.hpp"
+#include "pm/sensors/laser_scan.hpp"
+
+namespace pm::mrpt_io {
+
+// Cumulative odometry pose at time t (seconds since the Unix epoch). Only differences
+// between successive poses carry meaning; the frame is the odometry's own.
+struct OdometryEvent {
+  double t = 0.0;
+  pm::Pose2D pose;
+};
+
+struct LogEvent {
+  enum class Type { kOdometry, kScan };
+  Type type = Type::kOdometry;
+  OdometryEvent odometry;       // set when type == kOdometry
+  pm::sensors::LaserScan scan;  // set when type == kScan
+  std::size_t index = 0;        // 0-based entry (serialized object) in the rawlog
+
+  double time() const { return type == Type::kOdometry ? odometry.t : scan.t; }
+};
+
+struct RawlogReadOptions {
+  // Which 2D laser to keep. Empty: keep all scans if the log has a single laser label;
+  // with several labels and none chosen, readRawlog throws InputError listing them.
+  std::string sensor_label;
+};
+
+struct RawlogContents {
+  std::vector<LogEvent> events;          // log order; backward timestamps are kept as read
+  std::vector<std::string> laser_labels;  // every 2D laser label seen, in first-seen order
+  std::size_t entries = 0;               // entries read completely
+  // Empty when the whole file was read. Otherwise "FILE:entry N (byte B): ..." for a
+  // truncated or corrupt rawlog; events then hold everything before entry N.
+  std::string error;
+  bool has_odometry = false;
+  // True for the action/sensory-frame layout, false for a stream of observations.
+  bool action_sf_layout = false;
+};
+
+// Reads both rawlog layouts, plain or gzip-compressed. Odometry comes from
+// CActionRobotMovement2D increments (accumulated from (0, 0, 0)) or, when the log has no
+// such actions, from CObservationOdometry; scans from CObservation2DRangeScan.
+// Throws pm::io::InputError when the file cannot be opened, when several laser labels
+// exist and none is chosen, or when the chosen label is not in the log.
+RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts = {});
+
+}  // namespace pm::mrpt_io

@@ -1,0 +1,287 @@
+#include "pm/mrpt_io/rawlog.hpp"
+
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/maps/registerAllClasses.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/obs/registerAllClasses.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/serialization/CArchive.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include "pm/io/error.hpp"
+#include "pm/mrpt_io/mrpt_convert.hpp"
+
+namespace pm::mrpt_io {
+namespace {
+
+using mrpt::obs::CActionCollection;
+using mrpt::obs::CActionRobotMovement2D;
+using mrpt::obs::CObservation;
+using mrpt::obs::CObservation2DRangeScan;
+using mrpt::obs::CObservationOdometry;
+using mrpt::obs::CSensoryFrame;
+
+// Rawlogs may hold any MRPT class (point clouds live in mrpt-maps); an unregistered class
+// cannot be skipped because its size is unknown, so register everything readable.
+void registerMrptClasses() {
+  static const bool done = [] {
+    mrpt::obs::registerAllClasses_mrpt_obs();
+    mrpt::maps::registerAllClasses_mrpt_maps();
+    return true;
+  }();
+  (void)done;
+}
+
+// MRPT exceptions stack one "Message:" block per nesting level plus backtraces. Keep the
+// chain of objects being parsed and the innermost message.
+std::string describeMrptError(const std::exception& e) {
+  std::istringstream lines(e.what());
+  std::string line;
+  std::string innermost;
+  std::vector<std::string> chain;
+  const std::string kMessage = "Message:";
+  const std::string kTyped = "typed object '";
+  while (std::getline(lines, line)) {
+    const auto m = line.find(kMessage);
+    if (m == std::string::npos) continue;
+    std::string text = line.substr(m + kMessage.size());
+    text.erase(0, text.find_first_not_of(' '));
+    const auto q = text.find(kTyped);
+    if (q != std::string::npos) {
+      const auto start = q + kTyped.size();
+      const auto end = text.find('\'', start);
+      if (end != std::string::npos) chain.push_back(text.substr(start, end - start));
+    }
+    innermost = text;
+  }
+  if (innermost.empty()) {
+    innermost = e.what();
+    innermost = innermost.substr(0, innermost.find('\n'));
+  }
+  std::string out;
+  for (const auto& c : chain) out += (out.empty() ? "" : " > ") + c;
+  return out.empty() ? innermost : "in " + out + ": " + innermost;
+}
+
+// CFileGZInputStream reports a gzip stream cut short as a plain end of data, which is
+// indistinguishable from a clean end when the cut falls between two objects.
+bool gzipCutShort(const std::string& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return false;
+  std::vector<char> buf(1 << 16);
+  while (gzread(f, buf.data(), static_cast<unsigned>(buf.size())) > 0) {
+  }
+  int err = Z_OK;
+  gzerror(f, &err);
+  gzclose(f);
+  return err != Z_OK;
+}
+
+enum class OdometrySource { kNone, kAction, kObservation };
+
+// An odometry increment read from an action collection; in the action/sensory-frame
+// layout it may take its timestamp from the sensory frame that follows.
+struct PendingAction {
+  mrpt::poses::CPose2D increment;
+  std::optional<double> t;
+  std::size_t index = 0;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& path, RawlogContents& out) : path_(path), out_(out) {}
+
+  void onActions(CActionCollection& acts, std::size_t index) {
+    out_.action_sf_layout = true;
+    flushPending(std::nullopt);
+    auto move = acts.getMovementEstimationByType(CActionRobotMovement2D::emOdometry);
+    if (!move) move = acts.getBestMovementEstimation();
+    if (!move) return;
+    PendingAction p;
+    p.increment = move->poseChange ? move->poseChange->getMeanVal()
+                                   : move->rawOdometryIncrementReading;
+    if (move->timestamp != INVALID_TIMESTAMP) p.t = mrpt::Clock::toDouble(move->timestamp);
+    p.index = index;
+    pending_ = p;
+  }
+
+  void onSensoryFrame(const CSensoryFrame& sf, std::size_t index) {
+    out_.action_sf_layout = true;
+    std::optional<double> t;
+    for (const auto& obs : sf) {
+      if (obs && obs->timestamp != INVALID_TIMESTAMP) {
+        t = mrpt::Clock::toDouble(obs->timestamp);
+        break;
+      }
+    }
+    flushPending(t);
+    for (const auto& obs : sf) {
+      if (obs) onObservation(*obs, index);
+    }
+  }
+
+  void onObservation(const CObservation& obs, std::size_t index) {
+    if (const auto* scan = dynamic_cast<const CObservation2DRangeScan*>(&obs)) {
+      LogEvent ev;
+      ev.type = LogEvent::Type::kScan;
+      ev.scan = toLaserScan(*scan);
+      ev.index = index;
+      if (std::find(out_.laser_labels.begin(), out_.laser_labels.end(), ev.scan.label) ==
+          out_.laser_labels.end()) {
+        out_.laser_labels.push_back(ev.scan.label);
+      }
+      push(std::move(ev), OdometrySource::kNone);
+    } else if (const auto* odo = dynamic_cast<const CObservationOdometry*>(&obs)) {
+      pushOdometry(mrpt::Clock::toDouble(odo->timestamp), odo->odometry, index,
+                   OdometrySource::kObservation);
+    }
+  }
+
+  // An increment whose sensory frame never came is kept only if it carries its own time.
+  void finish() { flushPending(std::nullopt); }
+
+  void fail(std::size_t entry, std::uint64_t byte, const std::string& what) {
+    flushPending(std::nullopt);
+    const std::string place = "entry " + std::to_string(entry) + " (byte " +
+                              std::to_string(byte) + " of the uncompressed stream)";
+    out_.error = pm::io::InputError(path_, place,
+                                    "truncated or corrupt rawlog, " +
+                                        std::to_string(out_.entries) +
+                                        " entries read before it: " + what)
+                     .what();
+  }
+
+  // Applies the odometry-source choice and the laser choice to the events read.
+  void select(const RawlogReadOptions& opts) {
+    // Increments and absolute odometry observations live in different frames; mixing
+    // them would fake jumps, so actions win when both are present.
+    const bool have_actions = std::find(sources_.begin(), sources_.end(),
+                                        OdometrySource::kAction) != sources_.end();
+    const OdometrySource drop =
+        have_actions ? OdometrySource::kObservation : OdometrySource::kAction;
+
+    const auto& labels = out_.laser_labels;
+    if (opts.sensor_label.empty() && labels.size() > 1) {
+      throw pm::io::InputError(path_, "",
+                               "several 2D lasers in the log, choose one of " +
+                                   quotedList(labels) + " (sensor_label / --sensor)");
+    }
+    if (!opts.sensor_label.empty() &&
+        std::find(labels.begin(), labels.end(), opts.sensor_label) == labels.end()) {
+      throw pm::io::InputError(path_, "",
+                               "no 2D laser labelled '" + opts.sensor_label +
+                                   "'; the log has " + quotedList(labels));
+    }
+
+    std::vector<LogEvent> kept;
+    kept.reserve(events_.size());
+    for (std::size_t i = 0; i < events_.size(); ++i) {
+      LogEvent& ev = events_[i];
+      if (ev.type == LogEvent::Type::kOdometry && sources_[i] == drop) continue;
+      if (ev.type == LogEvent::Type::kScan && !opts.sensor_label.empty() &&
+          ev.scan.label != opts.sensor_label) {
+        continue;
+      }
+      out_.has_odometry = out_.has_odometry || ev.type == LogEvent::Type::kOdometry;
+      kept.push_back(std::move(ev));
+    }
+    out_.events = std::move(kept);
+  }
+
+ private:
+  static std::string quotedList(const std::vector<std::string>& labels) {
+    if (labels.empty()) return "none";
+    std::string s;
+    for (const auto& l : labels) s += (s.empty() ? "'" : ", '") + l + "'";
+    return s;
+  }
+
+  void flushPending(std::optional<double> sf_time) {
+    if (!pending_) return;
+    // The motion happened even when it cannot be placed in time: accumulate it anyway.
+    odometry_ = odometry_ + pending_->increment;
+    const std::optional<double> t = pending_->t ? pending_->t : sf_time;
+    if (t) pushOdometry(*t, odometry_, pending_->index, OdometrySource::kAction);
+    pending_.reset();
+  }
+
+  void pushOdometry(double t, const mrpt::poses::CPose2D& pose, std::size_t index,
+                    OdometrySource source) {
+    LogEvent ev;
+    ev.type = LogEvent::Type::kOdometry;
+    ev.odometry.t = t;
+    ev.odometry.pose = pm::Pose2D{pose.x(), pose.y(), pm::wrapAngle(pose.phi())};
+    ev.index = index;
+    push(std::move(ev), source);
+  }
+
+  void push(LogEvent ev, OdometrySource source) {
+    events_.push_back(std::move(ev));
+    sources_.push_back(source);
+  }
+
+  const std::string& path_;
+  RawlogContents& out_;
+  std::vector<LogEvent> events_;
+  std::vector<OdometrySource> sources_;
+  std::optional<PendingAction> pending_;
+  mrpt::poses::CPose2D odometry_;  // cumulative pose from the increments, from (0, 0, 0)
+};
+
+}  // namespace
+
+RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw pm::io::InputError(path, "", "cannot open rawlog: no such file");
+  }
+  registerMrptClasses();
+  mrpt::io::CFileGZInputStream in;
+  if (!in.open(path)) throw pm::io::InputError(path, "", "cannot open rawlog for reading");
+  auto archive = mrpt::serialization::archiveFrom(in);
+
+  RawlogContents out;
+  Reader reader(path, out);
+  for (;;) {
+    const std::uint64_t start = in.getPosition();
+    mrpt::serialization::CSerializable::Ptr obj;
+    try {
+      archive >> obj;
+    } catch (const mrpt::serialization::CExceptionEOF& e) {
+      // CArchive reports truncation inside an object as EOF too; only an EOF before the
+      // first byte of an object is the file's clean end.
+      if (in.getPosition() != start) {
+        reader.fail(out.entries, start, describeMrptError(e));
+      } else if (gzipCutShort(path)) {
+        reader.fail(out.entries, start, "the gzip stream ends early (file cut short)");
+      }
+      break;
+    } catch (const std::exception& e) {
+      reader.fail(out.entries, start, describeMrptError(e));
+      break;
+    }
+    const std::size_t index = out.entries++;
+    if (!obj) continue;
+    if (auto acts = std::dynamic_pointer_cast<CActionCollection>(obj)) {
+      reader.onActions(*acts, index);
+    } else if (auto sf = std::dynamic_pointer_cast<CSensoryFrame>(obj)) {
+      reader.onSensoryFrame(*sf, index);
+    } else if (auto obs = std::dynamic_pointer_cast<CObservation>(obj)) {
+      reader.onObservation(*obs, index);
+    }
+  }
+  reader.finish();
+  reader.select(opts);
+  return out;
+}
+
+}  // namespace pm::mrpt_io
