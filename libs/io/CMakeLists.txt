@@ -1,0 +1,15 @@
+# Files: CARMEN logs, INI config, TUM trajectories, atomic output, progress bar.
+# No MRPT, no OpenCV (CONVENTIONS §1): the core libraries never see a file.
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+pm_add_library(io
+  SOURCES
+    src/error.cpp
+    src/atomic_file.cpp
+    src/progress.cpp
+    src/compressed.cpp
+    src/carmen.cpp
+    src/ini.cpp
+    src/tum.cpp
+  PUBLIC_DEPS pm::common
+  PRIVATE_DEPS ZLIB::ZLIB BZip2::BZip2)

@@ -1,0 +1,180 @@
+#include <bzlib.h>
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <random>
+
+#include "pm/io/compressed.hpp"
+#include "pm/io/error.hpp"
+#include "test_util.hpp"
+
+namespace pm::io {
+namespace {
+
+using test::makeTempDir;
+using test::thrownMessage;
+using test::writeBytes;
+
+// One gzip member made with zlib's own deflate (gzip wrapper: windowBits 15 + 16).
+std::string gzipMember(const std::string& data) {
+  z_stream zs{};
+  EXPECT_EQ(deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY), Z_OK);
+  std::string out(deflateBound(&zs, data.size()) + 64, '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  zs.avail_in = static_cast<uInt>(data.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  EXPECT_EQ(deflate(&zs, Z_FINISH), Z_STREAM_END);
+  out.resize(zs.total_out);
+  deflateEnd(&zs);
+  return out;
+}
+
+std::string bzip2Stream(const std::string& data) {
+  std::string out(data.size() + data.size() / 100 + 1024, '\0');
+  unsigned len = static_cast<unsigned>(out.size());
+  EXPECT_EQ(BZ2_bzBuffToBuffCompress(out.data(), &len, const_cast<char*>(data.data()),
+                                     static_cast<unsigned>(data.size()), 9, 0, 0),
+            BZ_OK);
+  out.resize(len);
+  return out;
+}
+
+// Text that compresses but not to nothing, so truncation lands inside real data.
+std::string sampleText(std::size_t lines, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 80.0);
+  std::string s;
+  for (std::size_t i = 0; i < lines; ++i) {
+    s += "FLASER 3 " + std::to_string(u(rng)) + " " + std::to_string(u(rng)) + "\n";
+  }
+  return s;
+}
+
+TEST(Compressed, PlainFileReadAsIs) {
+  const std::string path = makeTempDir() + "/plain.log";
+  const char raw[] = "ODOM 1 2 3\n\0binary\xff";
+  const std::string text(raw, sizeof raw - 1);
+  writeBytes(path, text);
+  EXPECT_EQ(readWholeFile(path), text);
+}
+
+TEST(Compressed, MissingFileNamesIt) {
+  const std::string path = makeTempDir() + "/nope.log.gz";
+  const std::string msg = thrownMessage<InputError>([&] { readWholeFile(path); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+}
+
+TEST(Compressed, GzipMultiMember) {
+  const std::string a = sampleText(500, 1), b = sampleText(300, 2);
+  const std::string path = makeTempDir() + "/two.log.gz";
+  writeBytes(path, gzipMember(a) + gzipMember(b));
+  EXPECT_EQ(readWholeFile(path), a + b);
+}
+
+TEST(Compressed, GzipDetectedByMagicNotName) {
+  const std::string a = sampleText(10, 3);
+  const std::string path = makeTempDir() + "/no_extension";
+  writeBytes(path, gzipMember(a));
+  EXPECT_EQ(readWholeFile(path), a);
+}
+
+TEST(Compressed, GzipTruncatedNamesOffset) {
+  const std::string member = gzipMember(sampleText(2000, 4));
+  const std::string path = makeTempDir() + "/cut.log.gz";
+  const std::size_t keep = member.size() / 2;
+  writeBytes(path, member.substr(0, keep));
+  try {
+    readWholeFile(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.place(), "byte " + std::to_string(keep));
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Compressed, GzipTrailerMissingIsTruncated) {
+  const std::string member = gzipMember(sampleText(50, 5));
+  const std::string path = makeTempDir() + "/notrailer.gz";
+  writeBytes(path, member.substr(0, member.size() - 4));
+  const std::string msg = thrownMessage<InputError>([&] { readWholeFile(path); });
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+}
+
+TEST(Compressed, GzipCorruptNamesOffset) {
+  std::string member = gzipMember(sampleText(2000, 6));
+  for (std::size_t i = member.size() / 3; i < member.size() / 3 + 16; ++i) member[i] ^= 0x5a;
+  const std::string path = makeTempDir() + "/bad.gz";
+  writeBytes(path, member);
+  try {
+    readWholeFile(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.place().rfind("byte ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("corrupt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Compressed, GzipTrailingGarbageRejected) {
+  const std::string path = makeTempDir() + "/garbage.gz";
+  const std::string member = gzipMember("abc\n");
+  writeBytes(path, member + "junk");
+  try {
+    readWholeFile(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.place(), "byte " + std::to_string(member.size()));
+  }
+}
+
+TEST(Compressed, NamedGzButPlainIsRejected) {
+  const std::string path = makeTempDir() + "/fake.log.gz";
+  writeBytes(path, "ODOM 0 0 0\n");
+  const std::string msg = thrownMessage<InputError>([&] { readWholeFile(path); });
+  EXPECT_NE(msg.find("not gzip"), std::string::npos) << msg;
+}
+
+TEST(Compressed, Bzip2SingleAndMultiStream) {
+  const std::string a = sampleText(700, 7), b = sampleText(20, 8);
+  const std::string dir = makeTempDir();
+  writeBytes(dir + "/one.clf.bz2", bzip2Stream(a));
+  EXPECT_EQ(readWholeFile(dir + "/one.clf.bz2"), a);
+  writeBytes(dir + "/two.clf.bz2", bzip2Stream(a) + bzip2Stream(b));
+  EXPECT_EQ(readWholeFile(dir + "/two.clf.bz2"), a + b);
+}
+
+TEST(Compressed, Bzip2TruncatedNamesOffset) {
+  const std::string stream = bzip2Stream(sampleText(3000, 9));
+  const std::string path = makeTempDir() + "/cut.clf.bz2";
+  const std::size_t keep = stream.size() * 2 / 3;
+  writeBytes(path, stream.substr(0, keep));
+  try {
+    readWholeFile(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.place(), "byte " + std::to_string(keep));
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Compressed, Bzip2CorruptIsInputError) {
+  std::string stream = bzip2Stream(sampleText(3000, 10));
+  for (std::size_t i = stream.size() / 2; i < stream.size() / 2 + 8; ++i) stream[i] ^= 0x33;
+  const std::string path = makeTempDir() + "/bad.bz2";
+  writeBytes(path, stream);
+  const std::string msg = thrownMessage<InputError>([&] { readWholeFile(path); });
+  EXPECT_NE(msg.find(path + ":byte "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
+}
+
+TEST(Compressed, EmptyGzIsTruncated) {
+  const std::string path = makeTempDir() + "/empty.gz";
+  writeBytes(path, "");
+  EXPECT_THROW(readWholeFile(path), InputError);
+}
+
+}  // namespace
+}  // namespace pm::io
