@@ -12,6 +12,7 @@ set(PM_LIBS
   mapfile     # the .pmmap format
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
+  localize_tool # pm-localize: config, log replay, evaluation, the tool function
 )
 foreach(lib IN LISTS PM_LIBS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)

@@ -1,0 +1,3 @@
+#include "pm/localize_tool/tool.hpp"
+
+int main(int argc, char** argv) { return pm::localize_tool::runLocalizeTool(argc, argv); }

@@ -1,0 +1,3 @@
+#include "pm/mapbuild/tool.hpp"
+
+int main(int argc, char** argv) { return pm::mapbuild::runMapBuildTool(argc, argv); }

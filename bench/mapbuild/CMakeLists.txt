@@ -1,0 +1,3 @@
+pm_add_benchmark(mapbuild_bench
+  SOURCES mapbuild_bench.cpp
+  DEPS pm::mapbuild)

@@ -1,0 +1,52 @@
+#pragma once
+// Accuracy against a reference trajectory, matched by timestamp.
+
+#include <string>
+#include <vector>
+
+#include "pm/common/pose.hpp"
+
+namespace pm::localize_tool {
+
+struct ReferencePose {
+  double t = 0.0;
+  Pose2D pose;
+};
+
+struct Reference {
+  std::vector<ReferencePose> poses;  // sorted by t
+  // True for a SLAM-corrected CARMEN log: its times are the raw log's logger times, so
+  // steps are matched by their logger timestamp; a TUM file is matched by t.
+  bool logger_time = false;
+};
+
+// A TUM file, or a SLAM-corrected CARMEN log (.log/.clf, .gz/.bz2: its laser poses).
+Reference loadReference(const std::string& path);
+
+struct ErrorStats {
+  std::size_t n = 0;
+  double mean = 0.0, median = 0.0, rmse = 0.0, p90 = 0.0, max = 0.0;
+};
+ErrorStats errorStats(std::vector<double> values);
+
+struct EstimatedPose {
+  double t = 0.0;
+  double t_logger = 0.0;
+  Pose2D pose;
+};
+
+struct Comparison {
+  std::vector<std::size_t> estimate_index;  // which estimate each row is
+  std::vector<double> position_error_m;
+  std::vector<double> heading_error_deg;  // absolute
+  std::vector<double> distance_m;         // distance travelled along the reference
+  ErrorStats position;
+  ErrorStats heading;
+  std::size_t unmatched = 0;  // reference poses with no estimate within the tolerance
+};
+
+// Each reference pose is paired with the estimate nearest in time (within tolerance_s).
+Comparison compare(const std::vector<EstimatedPose>& estimates, const Reference& reference,
+                   double tolerance_s = 0.05);
+
+}  // namespace pm::localize_tool

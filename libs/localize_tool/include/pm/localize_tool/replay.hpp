@@ -1,0 +1,39 @@
+#pragma once
+// Logs (MRPT rawlogs, CARMEN logs) turned into one time-ordered event stream for the
+// streaming localiser.
+
+#include <string>
+#include <vector>
+
+#include "pm/common/pose.hpp"
+#include "pm/localize_tool/config.hpp"
+#include "pm/sensors/laser_scan.hpp"
+
+namespace pm::localize_tool {
+
+struct ReplayEvent {
+  enum class Type { kOdometry, kScan };
+  Type type = Type::kOdometry;
+  double t = 0.0;         // the timestamp outputs use (CARMEN: ipc_ts of the line)
+  double t_logger = 0.0;  // CARMEN logger_ts (the clock the corrected logs share); else = t
+  Pose2D odometry;        // kOdometry: cumulative odometry pose
+  sensors::LaserScan scan;  // kScan
+  std::string where;      // "line 123" / "entry 45", for messages
+};
+
+struct ReplayLog {
+  std::string file;
+  std::string format;  // "CARMEN" or "MRPT rawlog"
+  std::vector<ReplayEvent> events;  // in time order
+  bool has_odometry = false;
+  std::size_t reordered = 0;  // records put back in time order (< max_time_reorder_s)
+  // Non-empty when the log is truncated or corrupt: events hold what came before.
+  std::string error;
+};
+
+// Chooses the reader by extension: .rawlog (MRPT), .clf/.log (CARMEN), with .gz/.bz2.
+// Throws io::InputError for an unreadable file, an unknown extension, or a timestamp
+// jump backwards larger than max_time_reorder_s (naming the record).
+ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params);
+
+}  // namespace pm::localize_tool

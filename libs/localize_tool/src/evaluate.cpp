@@ -1,0 +1,102 @@
+#include "pm/localize_tool/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pm/io/carmen.hpp"
+#include "pm/io/error.hpp"
+#include "pm/io/tum.hpp"
+
+namespace pm::localize_tool {
+
+Reference loadReference(const std::string& path) {
+  Reference ref;
+  std::string base = path;
+  for (const char* ext : {".gz", ".bz2"}) {
+    const std::string e(ext);
+    if (base.size() > e.size() && base.compare(base.size() - e.size(), e.size(), e) == 0) {
+      base = base.substr(0, base.size() - e.size());
+    }
+  }
+  const auto ends = [&](const std::string& e) {
+    return base.size() >= e.size() && base.compare(base.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends(".log") || ends(".clf")) {
+    const io::CarmenLog log = io::readCarmenLog(path);
+    if (!log.error.empty()) throw io::InputError(path, "", "reference log: " + log.error);
+    for (const io::CarmenLaser& l : log.lasers) ref.poses.push_back({l.logger_ts, l.laser_pose});
+    ref.logger_time = true;
+  } else {
+    for (const io::TumPose& p : io::readTum(path)) ref.poses.push_back({p.t, p.pose});
+  }
+  if (ref.poses.empty()) throw io::InputError(path, "", "reference holds no pose");
+  std::stable_sort(ref.poses.begin(), ref.poses.end(),
+                   [](const ReferencePose& a, const ReferencePose& b) { return a.t < b.t; });
+  return ref;
+}
+
+ErrorStats errorStats(std::vector<double> v) {
+  ErrorStats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  double sum = 0.0, sq = 0.0;
+  for (double x : v) {
+    sum += x;
+    sq += x * x;
+  }
+  s.mean = sum / v.size();
+  s.rmse = std::sqrt(sq / v.size());
+  const auto quantile = [&](double q) {
+    const double pos = q * (v.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(pos);
+    const double f = pos - i;
+    return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+  };
+  s.median = quantile(0.5);
+  s.p90 = quantile(0.9);
+  s.max = v.back();
+  return s;
+}
+
+Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
+                   double tolerance_s) {
+  Comparison c;
+  std::vector<std::size_t> order(est.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto time = [&](std::size_t i) { return ref.logger_time ? est[i].t_logger : est[i].t; };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return time(a) < time(b); });
+  double travelled = 0.0;
+  const ReferencePose* prev = nullptr;
+  for (const ReferencePose& r : ref.poses) {
+    if (prev) travelled += std::hypot(r.pose.x - prev->pose.x, r.pose.y - prev->pose.y);
+    prev = &r;
+    auto it = std::lower_bound(order.begin(), order.end(), r.t,
+                               [&](std::size_t i, double t) { return time(i) < t; });
+    std::size_t best = est.size();
+    double best_dt = tolerance_s;
+    for (auto j : {it, it == order.begin() ? it : it - 1}) {
+      if (j == order.end()) continue;
+      const double dt = std::abs(time(*j) - r.t);
+      if (dt <= best_dt) {
+        best_dt = dt;
+        best = *j;
+      }
+    }
+    if (best == est.size()) {
+      ++c.unmatched;
+      continue;
+    }
+    const Pose2D& p = est[best].pose;
+    c.estimate_index.push_back(best);
+    c.position_error_m.push_back(std::hypot(p.x - r.pose.x, p.y - r.pose.y));
+    c.heading_error_deg.push_back(std::abs(rad2deg(wrapAngle(p.theta - r.pose.theta))));
+    c.distance_m.push_back(travelled);
+  }
+  c.position = errorStats(c.position_error_m);
+  c.heading = errorStats(c.heading_error_deg);
+  return c;
+}
+
+}  // namespace pm::localize_tool

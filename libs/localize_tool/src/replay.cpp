@@ -1,0 +1,130 @@
+#include "pm/localize_tool/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "pm/io/carmen.hpp"
+#include "pm/io/error.hpp"
+#include "pm/mrpt_io/rawlog.hpp"
+
+namespace pm::localize_tool {
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string stripCompression(const std::string& path) {
+  for (const char* ext : {".gz", ".bz2"}) {
+    if (endsWith(path, ext)) return path.substr(0, path.size() - std::string(ext).size());
+  }
+  return path;
+}
+
+// CARMEN: each laser line carries the odometry pose at its own time, which is exactly
+// what the prediction needs, so that pose becomes an odometry event just before the scan.
+// ODOM lines are counted by the reader but not replayed (their poses are in the same
+// frame and would only add an interpolation).
+ReplayLog fromCarmen(const std::string& path, const ReplayParams& params) {
+  io::CarmenReadOptions opts;
+  opts.default_range_max_m = params.carmen_range_max_m;
+  const io::CarmenLog log = io::readCarmenLog(path, opts);
+  ReplayLog out;
+  out.file = path;
+  out.format = "CARMEN";
+  out.error = log.error;
+  for (const io::CarmenLaser& l : log.lasers) {
+    if (l.kind == io::CarmenLaser::Kind::kRawLaser) continue;  // no pose fields
+    ReplayEvent odo;
+    odo.type = ReplayEvent::Type::kOdometry;
+    odo.t = l.ipc_ts;
+    odo.t_logger = l.logger_ts;
+    odo.odometry = l.robot_pose;
+    odo.where = "line " + std::to_string(l.line);
+    ReplayEvent scan = odo;
+    scan.type = ReplayEvent::Type::kScan;
+    sensors::LaserScan& s = scan.scan;
+    s.t = l.ipc_ts;
+    s.t_logger = l.logger_ts;
+    s.label = l.type_name;
+    s.ranges = l.ranges;
+    s.angle_start_rad = l.angle_start_rad;
+    s.angle_step_rad = l.angle_step_rad;
+    s.range_max_m = l.range_max_m;
+    // Laser mounting = laser pose relative to the robot pose of the same line.
+    const Pose2D& r = l.robot_pose;
+    const double dx = l.laser_pose.x - r.x, dy = l.laser_pose.y - r.y;
+    const double c = std::cos(r.theta), sn = std::sin(r.theta);
+    s.sensor_pose = Eigen::Translation3d(c * dx + sn * dy, -sn * dx + c * dy, 0.0) *
+                    Eigen::AngleAxisd(wrapAngle(l.laser_pose.theta - r.theta),
+                                      Eigen::Vector3d::UnitZ());
+    out.events.push_back(std::move(odo));
+    out.events.push_back(std::move(scan));
+  }
+  out.has_odometry = !out.events.empty();
+  return out;
+}
+
+ReplayLog fromRawlog(const std::string& path, const ReplayParams& params) {
+  mrpt_io::RawlogReadOptions opts;
+  opts.sensor_label = params.sensor_label;
+  const mrpt_io::RawlogContents raw = mrpt_io::readRawlog(path, opts);
+  ReplayLog out;
+  out.file = path;
+  out.format = "MRPT rawlog";
+  out.error = raw.error;
+  out.has_odometry = raw.has_odometry;
+  for (const mrpt_io::LogEvent& e : raw.events) {
+    ReplayEvent r;
+    r.where = "entry " + std::to_string(e.index);
+    if (e.type == mrpt_io::LogEvent::Type::kOdometry) {
+      r.type = ReplayEvent::Type::kOdometry;
+      r.t = r.t_logger = e.odometry.t;
+      r.odometry = e.odometry.pose;
+    } else {
+      r.type = ReplayEvent::Type::kScan;
+      r.t = r.t_logger = e.scan.t;
+      r.scan = e.scan;
+    }
+    out.events.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params) {
+  const std::string base = stripCompression(path);
+  ReplayLog log;
+  if (endsWith(base, ".rawlog")) {
+    log = fromRawlog(path, params);
+  } else if (endsWith(base, ".clf") || endsWith(base, ".log")) {
+    log = fromCarmen(path, params);
+  } else {
+    throw io::InputError(path, "", "unknown log type (expected .rawlog, .clf or .log, "
+                                   "optionally .gz or .bz2)");
+  }
+  // Time order: small inversions are reordered, a real jump back is an error.
+  double latest = -INFINITY;
+  for (const ReplayEvent& e : log.events) {
+    if (!std::isfinite(e.t_logger)) {
+      throw io::InputError(path, e.where, "timestamp is not finite");
+    }
+    if (e.t_logger < latest - params.max_time_reorder_s) {
+      std::ostringstream msg;
+      msg.precision(15);
+      msg << "timestamp goes backwards by " << (latest - e.t_logger) << " s (from " << latest
+          << " to " << e.t_logger << "); at most max_time_reorder_s = "
+          << params.max_time_reorder_s << " s is put back in order";
+      throw io::InputError(path, e.where, msg.str());
+    }
+    if (e.t_logger < latest) ++log.reordered;
+    latest = std::max(latest, e.t_logger);
+  }
+  std::stable_sort(log.events.begin(), log.events.end(),
+                   [](const ReplayEvent& a, const ReplayEvent& b) { return a.t_logger < b.t_logger; });
+  return log;
+}
+
+}  // namespace pm::localize_tool

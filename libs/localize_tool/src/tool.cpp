@@ -1,0 +1,280 @@
+#include "pm/localize_tool/tool.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "pm/io/atomic_file.hpp"
+#include "pm/io/error.hpp"
+#include "pm/io/progress.hpp"
+#include "pm/io/tum.hpp"
+#include "pm/localize/tracker.hpp"
+#include "pm/localize_tool/config.hpp"
+#include "pm/localize_tool/evaluate.hpp"
+#include "pm/localize_tool/replay.hpp"
+#include "pm/mapfile/pmmap.hpp"
+
+namespace pm::localize_tool {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: pm-localize --map MAP.pmmap --log LOG --out TRAJ.tum [options]\n"
+    "\n"
+    "Position Tracking (EKF + Perfect Match) over a recorded log.\n"
+    "  --map FILE          map built by pm-map-build (.pmmap)\n"
+    "  --log FILE          MRPT .rawlog, or CARMEN .clf/.log (optionally .gz/.bz2)\n"
+    "  --out FILE          trajectory, TUM format: one line per laser scan processed\n"
+    "                      (CARMEN: t is the scan's ipc timestamp)\n"
+    "  --config FILE       INI file (configs/*.ini); unknown keys are errors\n"
+    "  --init x,y,yaw_deg  start pose in the map frame (default 0,0,0)\n"
+    "  --start-scan N      begin at the N-th laser scan of the log (0-based)\n"
+    "  --sensor LABEL      which laser of a rawlog with several\n"
+    "  --steps FILE        per-step CSV: times, pose, sigmas, cost, points, inliers,\n"
+    "                      iterations, match time, state\n"
+    "  --reference FILE    TUM file or SLAM-corrected CARMEN log: prints the errors\n"
+    "  --quiet             no progress bar\n"
+    "  --help              this text\n";
+
+struct Options {
+  std::string map, log, out, config, steps, reference, sensor;
+  Pose2D init;
+  long start_scan = 0;
+  bool quiet = false;
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<double> parseNumbers(const std::string& s, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(x)) {
+      throw UsageError(what + ": '" + s + "' is not a comma-separated list of numbers");
+    }
+    v.push_back(x);
+  }
+  return v;
+}
+
+Options parse(int argc, const char* const* argv, bool* help) {
+  Options o;
+  *help = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      *help = true;
+    } else if (a == "--map") {
+      o.map = value();
+    } else if (a == "--log") {
+      o.log = value();
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--config") {
+      o.config = value();
+    } else if (a == "--steps") {
+      o.steps = value();
+    } else if (a == "--reference") {
+      o.reference = value();
+    } else if (a == "--sensor") {
+      o.sensor = value();
+    } else if (a == "--quiet") {
+      o.quiet = true;
+    } else if (a == "--init") {
+      const auto v = parseNumbers(value(), "--init");
+      if (v.size() != 3) throw UsageError("--init takes x,y,yaw_deg");
+      o.init = {v[0], v[1], deg2rad(v[2])};
+    } else if (a == "--start-scan") {
+      const auto v = parseNumbers(value(), "--start-scan");
+      if (v.size() != 1 || v[0] < 0 || v[0] != std::floor(v[0])) {
+        throw UsageError("--start-scan takes a scan index >= 0");
+      }
+      o.start_scan = static_cast<long>(v[0]);
+    } else {
+      throw UsageError("unknown option '" + a + "'");
+    }
+  }
+  if (*help) return o;
+  if (o.map.empty()) throw UsageError("--map is required");
+  if (o.log.empty()) throw UsageError("--log is required");
+  if (o.out.empty()) throw UsageError("--out is required");
+  return o;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::round(q * (v.size() - 1)))];
+}
+
+std::string fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+
+int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
+  LocalizeConfig cfg;
+  if (!o.config.empty()) cfg = loadLocalizeConfig(o.config);
+  if (!o.sensor.empty()) cfg.replay.sensor_label = o.sensor;
+
+  const mapfile::MapData map = mapfile::readPmMap(o.map);
+  // The field is capped at d_max; METHOD §1 needs d_max >= Lc for the cost to be right.
+  if (map.field.dMax() + 1e-6 < cfg.localizer.match.lc_m) {
+    throw io::InputError(o.config.empty() ? o.map : o.config, "[match] lc_m",
+                         "Lc = " + fmt("%g", cfg.localizer.match.lc_m) +
+                             " m exceeds the map's d_max = " + fmt("%g", map.field.dMax()) +
+                             " m (" + o.map + "); rebuild the map with --d-max >= Lc");
+  }
+  field::Sample probe;
+  if (!map.field.sampleAt(static_cast<float>(o.init.x), static_cast<float>(o.init.y), &probe)) {
+    const auto& g = map.field.geometry();
+    throw io::InputError(
+        o.map, "", "initial pose (" + fmt("%g", o.init.x) + ", " + fmt("%g", o.init.y) +
+                       ") is outside the map, which covers x in [" + fmt("%g", g.origin_x) +
+                       ", " + fmt("%g", g.origin_x + g.width * g.resolution) + "], y in [" +
+                       fmt("%g", g.origin_y) + ", " +
+                       fmt("%g", g.origin_y + g.height * g.resolution) + "]");
+  }
+
+  const ReplayLog log = loadReplayLog(o.log, cfg.replay);
+  const std::size_t total_scans = static_cast<std::size_t>(
+      std::count_if(log.events.begin(), log.events.end(),
+                    [](const ReplayEvent& e) { return e.type == ReplayEvent::Type::kScan; }));
+
+  localize::Tracker tracker(map.field, cfg.localizer);
+  tracker.reset(o.init);
+  io::AtomicFile traj(o.out);
+  std::unique_ptr<io::AtomicFile> steps;
+  if (!o.steps.empty()) {
+    steps = std::make_unique<io::AtomicFile>(o.steps);
+    steps->stream() << "step,scan,t,t_logger,x,y,theta_deg,sigma_x_m,sigma_y_m,sigma_theta_deg,"
+                       "cost,points,inlier_fraction,iterations,match_us,state,note\n";
+  }
+  traj.stream() << "# pm-localize: t x y z qx qy qz qw (map frame); log " << o.log << "\n";
+
+  io::ProgressBar bar("pm-localize", total_scans, bar_allowed && !o.quiet);
+  std::vector<EstimatedPose> estimates;
+  std::vector<double> step_us;
+  std::size_t scan_index = 0, predict_only = 0;
+  bool odometry_started = false;
+  for (const ReplayEvent& e : log.events) {
+    if (e.type == ReplayEvent::Type::kOdometry) {
+      // Odometry before the start scan only sets the reference for the first increment.
+      tracker.addOdometry(e.t, e.odometry);
+      odometry_started = true;
+      continue;
+    }
+    const std::size_t this_scan = scan_index++;
+    if (static_cast<long>(this_scan) < o.start_scan) {
+      if (odometry_started) tracker.reset(tracker.state());  // no increment across skipped scans
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const PointCloud pts = sensors::laserScanToPoints(e.scan, cfg.laser);
+    const auto t1 = std::chrono::steady_clock::now();
+    localize::StepResult r = tracker.addScan(e.t, pts);
+    const auto t2 = std::chrono::steady_clock::now();
+    r.match_time_us = std::chrono::duration<double, std::micro>(t2 - t1).count();
+    step_us.push_back(std::chrono::duration<double, std::micro>(t2 - t0).count());
+    predict_only += r.step_state != localize::StepState::kTracking;
+    const Pose2D& p = r.state.pose;
+    estimates.push_back({e.t, e.t_logger, p});
+    traj.stream() << io::formatTumLine({e.t, p}) << "\n";
+    if (steps) {
+      const Eigen::Matrix3d& P = r.state.covariance;
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "%zu,%zu,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.4f,%.6g,%zu,%.4f,%d,%.1f,%s,",
+                    estimates.size() - 1, this_scan, e.t, e.t_logger, p.x, p.y,
+                    rad2deg(p.theta), std::sqrt(P(0, 0)), std::sqrt(P(1, 1)),
+                    rad2deg(std::sqrt(P(2, 2))), r.match.cost, r.match.points_used,
+                    r.match.inlier_fraction, r.match.iterations, r.match_time_us,
+                    localize::toString(r.step_state));
+      steps->stream() << line << r.note << "\n";
+    }
+    bar.update(scan_index);
+  }
+  bar.finish();
+  traj.commit();
+  if (steps) steps->commit();
+
+  out << "pm-localize: " << estimates.size() << " steps (" << log.format << " " << o.log
+      << ", " << total_scans << " scans";
+  if (o.start_scan > 0) out << ", from scan " << o.start_scan;
+  out << "), " << predict_only << " prediction-only";
+  if (!log.has_odometry) out << ", no odometry in the log (matcher alone)";
+  if (log.reordered) out << ", " << log.reordered << " records put back in time order";
+  out << "\n";
+  out << "  time per step: median " << fmt("%.1f", percentile(step_us, 0.5)) << " us, p99 "
+      << fmt("%.1f", percentile(step_us, 0.99)) << " us\n";
+  if (!estimates.empty()) {
+    const Pose2D& f = estimates.back().pose;
+    out << "  final pose: " << fmt("%.3f", f.x) << " " << fmt("%.3f", f.y) << " "
+        << fmt("%.2f", rad2deg(f.theta)) << " deg\n";
+  }
+  if (!o.reference.empty()) {
+    const Comparison c = compare(estimates, loadReference(o.reference));
+    out << "  accuracy vs " << o.reference << " (" << c.position.n << " poses matched, "
+        << c.unmatched << " unmatched):\n"
+        << "    position error [m]: mean " << fmt("%.4f", c.position.mean) << ", median "
+        << fmt("%.4f", c.position.median) << ", rmse " << fmt("%.4f", c.position.rmse)
+        << ", p90 " << fmt("%.4f", c.position.p90) << ", max " << fmt("%.4f", c.position.max)
+        << "\n"
+        << "    heading error [deg]: mean " << fmt("%.3f", c.heading.mean) << ", median "
+        << fmt("%.3f", c.heading.median) << ", p90 " << fmt("%.3f", c.heading.p90)
+        << ", max " << fmt("%.3f", c.heading.max) << "\n";
+  }
+  out << "  trajectory: " << o.out << "\n";
+  if (steps) out << "  steps: " << o.steps << "\n";
+  if (!log.error.empty()) {
+    err << "pm-localize: the log broke off: " << log.error << "\n"
+        << "pm-localize: the outputs hold the " << estimates.size()
+        << " steps before it and are complete up to there\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runLocalizeTool(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  bool help = false;
+  Options o;
+  try {
+    o = parse(argc, argv, &help);
+  } catch (const UsageError& e) {
+    err << "pm-localize: " << e.what() << "\n\n" << kUsage;
+    return 2;
+  }
+  if (help) {
+    out << kUsage;
+    return 0;
+  }
+  try {
+    return run(o, out, err, &err == &std::cerr && io::stderrIsTerminal());
+  } catch (const std::exception& e) {
+    err << "pm-localize: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int runLocalizeTool(int argc, const char* const* argv) {
+  return runLocalizeTool(argc, argv, std::cout, std::cerr);
+}
+
+}  // namespace pm::localize_tool

@@ -1,0 +1,16 @@
+# Map sources -> occupancy grid -> field, and the pm-map-build tool as a library
+# function (CONVENTIONS §2). MRPT and OpenCV stay private to this library.
+find_package(MRPT 2.5 REQUIRED COMPONENTS maps obs io serialization)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+pm_add_library(mapbuild
+  SOURCES
+    src/build.cpp
+    src/image_grid.cpp
+    src/msl_field.cpp
+    src/mrpt_source.cpp
+    src/preview.cpp
+    src/scan_grid.cpp
+    src/tool.cpp
+  PUBLIC_DEPS pm::mapfile pm::field pm::io pm::common
+  PRIVATE_DEPS mrpt::maps mrpt::obs mrpt::io mrpt::serialization
+               opencv_core opencv_imgproc opencv_imgcodecs)

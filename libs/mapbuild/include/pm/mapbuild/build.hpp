@@ -1,0 +1,85 @@
+#pragma once
+// Map source (chosen by file extension) -> OccupancyGrid2D -> GridField2D (METHOD §1).
+// The 3D seam: a `.bt` source is recognised and refused for now; it will load into an
+// OccupancyGrid3D (voxels with z >= z_min) and build a 3D field stored in the same
+// .pmmap layout (depth, origin_z, z_min are already in the header). docs/map-build.md.
+
+#include <cstddef>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pm/field/grid2d.hpp"
+#include "pm/mapbuild/scan_grid.hpp"
+#include "pm/mapfile/pmmap.hpp"
+
+namespace pm::mapbuild {
+
+enum class SourceKind {
+  kMrptSimpleMap,  // .simplemap, .simplemap.gz
+  kMrptGridMap,    // .gridmap, .gridmap.gz
+  kRosYaml,        // .yaml, .yml (+ the image it names)
+  kImage,          // .png, .pgm (needs --resolution)
+  kCarmenLog,      // .log, .clf, and other .gz / .bz2
+  kMslField,       // .ini (configs/msl-field-*.ini)
+  kOctoMap,        // .bt, .ot: recognised, not built yet (3D)
+};
+
+// Throws pm::io::InputError for an extension none of the sources takes.
+SourceKind sourceKindOf(const std::string& path);
+const char* sourceKindName(SourceKind kind);
+// The input types, one per line, for --help.
+std::string inputTypesHelp();
+
+struct BuildParams {
+  // Cell size. 0 = the source's own (yaml, gridmap, MSL ini) or 0.05 m (logs,
+  // simplemaps); a plain image requires it. A grid source given a different value is
+  // resampled.
+  double resolution_m = 0.0;
+  bool origin_given = false;  // plain images only: world position of the lower-left corner
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
+  double d_max_m = 2.0;  // METHOD §1: >= Lc
+  double max_memory_mb = 2048.0;
+  double occupied_thresh = 0.65;  // MRPT grids: occupancy probability thresholds
+  double free_thresh = 0.196;
+  ScanGridParams scans;  // CARMEN logs
+};
+
+// The map would not fit the memory limit; the message says how much it needs.
+class MemoryLimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Bytes a build of this many cells needs at its peak (occupancy, field, EDT scratch,
+// encoded file), plus extra_bytes_per_cell for source-specific buffers.
+double estimatedBuildBytes(std::size_t cells, double extra_bytes_per_cell = 0.0);
+// Throws MemoryLimitError when estimatedBuildBytes exceeds params.max_memory_mb.
+void checkMemory(const pm::field::GridGeometry2D& g, const BuildParams& params,
+                 const std::string& source, double extra_bytes_per_cell = 0.0);
+
+struct SourceGrid {
+  pm::field::OccupancyGrid2D occupancy;
+  std::string description;
+  std::vector<std::pair<std::string, std::string>> parameters;
+};
+
+using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
+
+// Reads the source into an occupancy grid. Bad input throws pm::io::InputError (or
+// ConfigError); too big throws MemoryLimitError; bad params std::invalid_argument.
+SourceGrid loadSourceGrid(const std::string& path, const BuildParams& params,
+                          const ProgressFn& progress = {});
+
+// loadSourceGrid, then checks (no occupied cell = InputError), then the field.
+pm::mapfile::MapData buildMap(const std::string& path, const BuildParams& params,
+                              const ProgressFn& progress = {});
+
+// The field and metadata for an occupancy grid already in memory.
+pm::mapfile::MapData buildMapFromGrid(SourceGrid grid, const BuildParams& params,
+                                      const std::string& path_for_errors);
+
+}  // namespace pm::mapbuild

@@ -1,0 +1,108 @@
+#include "mrpt_source.hpp"
+
+#include <filesystem>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/maps/CSimpleMap.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include "pm/io/error.hpp"
+
+namespace pm::mapbuild {
+namespace {
+
+void requireFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw pm::io::InputError(path, "", "no such file");
+  }
+}
+
+// MRPT's exception texts nest one "Message:" per level and end in a stack trace; the
+// innermost message is the cause (e.g. "(EOF?) Cannot read requested number of bytes").
+std::string firstLine(const std::string& s) {
+  std::size_t at = s.rfind("Message:");
+  at = at == std::string::npos ? 0 : at + 8;
+  const std::size_t begin = s.find_first_not_of(' ', at);
+  if (begin == std::string::npos) return s;
+  const std::size_t end = s.find('\n', begin);
+  return s.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
+
+pm::field::OccupancyGrid2D convert(const mrpt::maps::COccupancyGridMap2D& m,
+                                   const ProbabilityThresholds& t, const std::string& path) {
+  pm::field::GridGeometry2D g;
+  g.width = static_cast<int>(m.getSizeX());
+  g.height = static_cast<int>(m.getSizeY());
+  g.resolution = m.getResolution();
+  g.origin_x = m.getXMin();
+  g.origin_y = m.getYMin();
+  if (g.width <= 0 || g.height <= 0 || !(g.resolution > 0)) {
+    throw pm::io::InputError(path, "", "the MRPT grid is empty or has a bad resolution");
+  }
+  pm::field::OccupancyGrid2D out(g, pm::field::kUnknown);
+  for (int iy = 0; iy < g.height; ++iy) {
+    for (int ix = 0; ix < g.width; ++ix) {
+      const double occ = 1.0 - m.getCell(ix, iy);  // MRPT stores the probability of free
+      if (occ > t.occupied) {
+        out.state[g.index(ix, iy)] = pm::field::kOccupied;
+      } else if (occ < t.free) {
+        out.state[g.index(ix, iy)] = pm::field::kFree;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
+                                           const ProbabilityThresholds& t) {
+  requireFile(path);
+  mrpt::maps::COccupancyGridMap2D grid;
+  try {
+    mrpt::io::CFileGZInputStream f;
+    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
+    auto arch = mrpt::serialization::archiveFrom(f);
+    arch >> grid;
+  } catch (const pm::io::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw pm::io::InputError(path, "",
+                             "not a readable MRPT COccupancyGridMap2D (corrupt or truncated): " +
+                                 firstLine(e.what()));
+  }
+  return convert(grid, t, path);
+}
+
+pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double resolution,
+                                             const ProbabilityThresholds& t,
+                                             std::size_t* keyframes) {
+  requireFile(path);
+  mrpt::maps::CSimpleMap sm;
+  try {
+    mrpt::io::CFileGZInputStream f;
+    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
+    auto arch = mrpt::serialization::archiveFrom(f);
+    arch >> sm;
+  } catch (const pm::io::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw pm::io::InputError(path, "",
+                             "not a readable MRPT CSimpleMap (corrupt or truncated): " +
+                                 firstLine(e.what()));
+  }
+  if (sm.empty()) throw pm::io::InputError(path, "", "the simplemap holds no keyframe");
+  if (keyframes) *keyframes = sm.size();
+  const float r = static_cast<float>(resolution);
+  mrpt::maps::COccupancyGridMap2D grid(-r, r, -r, r, r);  // grows as scans are inserted
+  try {
+    grid.loadFromSimpleMap(sm);
+  } catch (const std::exception& e) {
+    throw pm::io::InputError(path, "", "MRPT could not build a grid from the keyframes: " +
+                                           firstLine(e.what()));
+  }
+  return convert(grid, t, path);
+}
+
+}  // namespace pm::mapbuild

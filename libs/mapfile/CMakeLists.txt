@@ -1,0 +1,6 @@
+# The versioned .pmmap file: occupancy + distance/gradient field (docs/pmmap-format.md).
+find_package(ZLIB REQUIRED)
+pm_add_library(mapfile
+  SOURCES src/pmmap.cpp
+  PUBLIC_DEPS pm::field pm::io
+  PRIVATE_DEPS ZLIB::ZLIB)

@@ -1,0 +1,218 @@
+// pm-map-build end to end through runMapBuildTool: good builds, --info, and every bad
+// input of issue 3 giving a clear message and a non-zero exit code.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "pm/mapbuild/tool.hpp"
+#include "pm/mapfile/pmmap.hpp"
+#include "test_util.hpp"
+
+namespace pm::mapbuild {
+namespace {
+
+using test::listDir;
+using test::makeTempDir;
+using test::writeFile;
+using test::writePgm;
+
+struct ToolRun {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+ToolRun run(std::vector<std::string> args) {
+  args.insert(args.begin(), "pm-map-build");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = runMapBuildTool(int(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+bool has(const std::string& text, const std::string& what) {
+  return text.find(what) != std::string::npos;
+}
+
+class MapBuildTool : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = makeTempDir("tool"); }
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+
+  // 30 x 20 px, white with a black square outline: a valid map.
+  std::string writeRoomPgm(const std::string& name) const {
+    std::vector<std::uint8_t> grey(30 * 20, 255);
+    for (int c = 3; c < 27; ++c) grey[3 * 30 + c] = grey[16 * 30 + c] = 0;
+    for (int r = 3; r < 17; ++r) grey[r * 30 + 3] = grey[r * 30 + 26] = 0;
+    writePgm(path(name), 30, 20, grey);
+    return path(name);
+  }
+  std::string writeYaml(const std::string& name, const std::string& text) const {
+    writeFile(path(name), text);
+    return path(name);
+  }
+  // A failed build must leave neither the output nor a temporary beside it.
+  void expectOnlyInputs(const std::vector<std::string>& inputs) const {
+    std::vector<std::string> names = listDir(dir_);
+    std::sort(names.begin(), names.end());
+    std::vector<std::string> want = inputs;
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(names, want);
+  }
+
+  std::string dir_;
+};
+
+TEST_F(MapBuildTool, HelpListsEveryInputType) {
+  const ToolRun r = run({"--help"});
+  EXPECT_EQ(r.code, 0);
+  for (const char* ext : {".simplemap", ".gridmap", ".yaml", ".pgm", ".png", ".log", ".clf",
+                          ".bz2", ".gz", ".ini", "--info", "--max-memory-mb", "--preview"}) {
+    EXPECT_TRUE(has(r.out, ext)) << ext;
+  }
+}
+
+TEST_F(MapBuildTool, BuildsAYamlMapAndInfoDescribesIt) {
+  writeRoomPgm("room.pgm");
+  const std::string yaml = writeYaml(
+      "room.yaml",
+      "image: room.pgm\nresolution: 0.05\norigin: [-0.75, -0.5, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  ToolRun r = run(
+      {yaml, "--out", path("room.pmmap"), "--preview", path("room.png"), "--d-max", "1.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "30 x 20 cells")) << r.out;
+  const pm::mapfile::MapData m = pm::mapfile::readPmMap(path("room.pmmap"));
+  EXPECT_EQ(m.occupancy.count(pm::field::kOccupied), 2u * 24 + 2u * 12);
+  EXPECT_FLOAT_EQ(m.field.dMax(), 1.5f);
+  EXPECT_TRUE(std::filesystem::file_size(path("room.png")) > 1000);
+  r = run({"--info", path("room.pmmap")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "size: 30 x 20 cells")) << r.out;
+  EXPECT_TRUE(has(r.out, "origin: -0.750, -0.500 m")) << r.out;
+  EXPECT_TRUE(has(r.out, "ROS map_server map room.yaml")) << r.out;
+  r = run({yaml, "--out", path("q.pmmap"), "--quiet"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(MapBuildTool, MissingFile) {
+  const ToolRun r = run({path("nothere.yaml"), "--out", path("m.pmmap")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, path("nothere.yaml") + ": no such file")) << r.err;
+  expectOnlyInputs({});
+}
+
+TEST_F(MapBuildTool, UnknownExtension) {
+  writeFile(path("map.jpg"), "xx");
+  const ToolRun r = run({path("map.jpg"), "--out", path("m.pmmap")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "map.jpg: unknown input type")) << r.err;
+}
+
+TEST_F(MapBuildTool, CorruptAndTruncatedInputs) {
+  writeFile(path("bad.png"), "\x89PNG\r\n\x1a\nnot really a png");
+  writeFile(path("bad.gridmap"), std::string(100, '\x07'));
+  writeFile(path("bad.simplemap"), "garbage garbage garbage");
+  writeFile(path("bad.log"), "ODOM 0 0 0 0 0 0 1.0 host 1.0\nFLASER 180 1.0 2.0\n");
+  writeFile(path("bad.log.gz"), std::string("\x1f\x8b\x08\x00", 4) + "cut short");
+  for (const char* name : {"bad.png", "bad.gridmap", "bad.simplemap", "bad.log", "bad.log.gz"}) {
+    const ToolRun r = run({path(name), "--out", path("m.pmmap"), "--resolution", "0.05"});
+    EXPECT_EQ(r.code, 1) << name;
+    EXPECT_TRUE(has(r.err, "pm-map-build: error: " + path(name))) << name << ": " << r.err;
+  }
+  expectOnlyInputs({"bad.png", "bad.gridmap", "bad.simplemap", "bad.log", "bad.log.gz"});
+}
+
+TEST_F(MapBuildTool, YamlWithMissingOrWrongFields) {
+  writeRoomPgm("room.pgm");
+  ToolRun r = run({writeYaml("a.yaml", "image: room.pgm\norigin: [0, 0, 0]\nnegate: 0\n"
+                                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n"),
+               "--out", path("m.pmmap")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "missing key 'resolution'")) << r.err;
+  r = run({writeYaml("b.yaml", "image: room.pgm\nresolution: 0.05\norigin: [0, zero, 0]\n"
+                               "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"),
+           "--out", path("m.pmmap")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "b.yaml:line 3: origin")) << r.err;
+  r = run({writeYaml("c.yaml", "image: gone.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"
+                               "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"),
+           "--out", path("m.pmmap")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "gone.pgm: no such image file")) << r.err;
+}
+
+TEST_F(MapBuildTool, ZeroOrNegativeResolution) {
+  const std::string img = writeRoomPgm("room.pgm");
+  for (const char* res : {"0", "-0.05", "abc"}) {
+    const ToolRun r = run({img, "--out", path("m.pmmap"), "--resolution", res});
+    EXPECT_EQ(r.code, 2) << res;
+    EXPECT_TRUE(has(r.err, "--resolution")) << r.err;
+  }
+  const ToolRun r = run({img, "--out", path("m.pmmap")});  // a plain image needs one
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(has(r.err, "needs --resolution")) << r.err;
+}
+
+TEST_F(MapBuildTool, EmptyMapHasNoOccupiedCell) {
+  writePgm(path("white.pgm"), 10, 10, std::vector<std::uint8_t>(100, 255));
+  const ToolRun r = run({path("white.pgm"), "--out", path("m.pmmap"), "--resolution", "0.1"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "no occupied cell")) << r.err;
+  expectOnlyInputs({"white.pgm"});
+}
+
+TEST_F(MapBuildTool, FieldOverTheMemoryLimitSaysWhatItNeeds) {
+  const ToolRun r = run({PM_SOURCE_DIR "/configs/msl-field-official.ini", "--out", path("m.pmmap"),
+                     "--resolution", "0.002", "--max-memory-mb", "64"});
+  EXPECT_EQ(r.code, 1);
+  // 12000 x 8000 cells at 43 bytes each is about 3936.8 MB.
+  EXPECT_TRUE(has(r.err, "12000 x 8000 cells")) << r.err;
+  EXPECT_TRUE(has(r.err, "need about 3936.8 MB")) << r.err;
+  EXPECT_TRUE(has(r.err, "--max-memory-mb 64")) << r.err;
+  expectOnlyInputs({});
+}
+
+TEST_F(MapBuildTool, FailedBuildKeepsThePreviousOutput) {
+  const std::string img = writeRoomPgm("room.pgm");
+  ASSERT_EQ(run({img, "--out", path("m.pmmap"), "--resolution", "0.05"}).code, 0);
+  const std::string before = test::readFile(path("m.pmmap"));
+  writePgm(path("white.pgm"), 10, 10, std::vector<std::uint8_t>(100, 255));
+  EXPECT_EQ(run({path("white.pgm"), "--out", path("m.pmmap"), "--resolution", "0.1"}).code, 1);
+  EXPECT_EQ(test::readFile(path("m.pmmap")), before);
+  expectOnlyInputs({"room.pgm", "white.pgm", "m.pmmap"});
+}
+
+TEST_F(MapBuildTool, CommandLineMistakes) {
+  const std::string img = writeRoomPgm("room.pgm");
+  EXPECT_EQ(run({img}).code, 2);                                    // no --out
+  EXPECT_EQ(run({"--out", path("m.pmmap")}).code, 2);               // no input
+  EXPECT_EQ(run({img, "--out", path("m.pmmap"), "--bogus"}).code, 2);
+  EXPECT_EQ(run({img, "--out", path("m.pmmap"), "--origin", "1"}).code, 2);
+  const ToolRun r = run({PM_SOURCE_DIR "/configs/msl-field-lab.ini", "--out", path("m.pmmap"),
+                     "--origin", "1,2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(has(r.err, "--origin applies to plain images only")) << r.err;
+}
+
+TEST_F(MapBuildTool, InfoOnACorruptMap) {
+  writeFile(path("x.pmmap"), "PMMAP but not really");
+  const ToolRun r = run({"--info", path("x.pmmap")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, path("x.pmmap") + ":byte 0: wrong magic")) << r.err;
+}
+
+TEST_F(MapBuildTool, OctoMapIsRecognisedButNotBuiltYet) {
+  writeFile(path("m.bt"), "# Octomap OcTree binary file\n");
+  const ToolRun r = run({path("m.bt"), "--out", path("m.pmmap")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "not supported yet")) << r.err;
+}
+
+}  // namespace
+}  // namespace pm::mapbuild
