@@ -10,16 +10,12 @@
 #include <sstream>
 
 #include "pm/io/error.hpp"
+#include "pm/io/path.hpp"
 
 namespace pm::io {
 namespace {
 
 constexpr std::size_t kChunk = 1 << 18;
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 bool hasGzipMagic(const std::string& b, std::size_t at = 0) {
   return b.size() >= at + 3 && static_cast<unsigned char>(b[at]) == 0x1f &&

@@ -5,23 +5,15 @@
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/path.hpp"
 #include "pm/io/tum.hpp"
 
 namespace pm::localize_tool {
 
 Reference loadReference(const std::string& path) {
   Reference ref;
-  std::string base = path;
-  for (const char* ext : {".gz", ".bz2"}) {
-    const std::string e(ext);
-    if (base.size() > e.size() && base.compare(base.size() - e.size(), e.size(), e) == 0) {
-      base = base.substr(0, base.size() - e.size());
-    }
-  }
-  const auto ends = [&](const std::string& e) {
-    return base.size() >= e.size() && base.compare(base.size() - e.size(), e.size(), e) == 0;
-  };
-  if (ends(".log") || ends(".clf")) {
+  const std::string base = io::withoutCompressionSuffix(path);
+  if (io::endsWith(base, ".log") || io::endsWith(base, ".clf")) {
     const io::CarmenLog log = io::readCarmenLog(path);
     if (!log.error.empty()) throw io::InputError(path, "", "reference log: " + log.error);
     for (const io::CarmenLaser& l : log.lasers) ref.poses.push_back({l.logger_ts, l.laser_pose});

@@ -6,21 +6,13 @@
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/path.hpp"
 #include "pm/mrpt_io/rawlog.hpp"
 
 namespace pm::localize_tool {
 namespace {
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string stripCompression(const std::string& path) {
-  for (const char* ext : {".gz", ".bz2"}) {
-    if (endsWith(path, ext)) return path.substr(0, path.size() - std::string(ext).size());
-  }
-  return path;
-}
+using io::endsWith;
 
 // CARMEN: each laser line carries the odometry pose at its own time, which is exactly
 // what the prediction needs, so that pose becomes an odometry event just before the scan.
@@ -95,7 +87,7 @@ ReplayLog fromRawlog(const std::string& path, const ReplayParams& params) {
 }  // namespace
 
 ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params) {
-  const std::string base = stripCompression(path);
+  const std::string base = io::withoutCompressionSuffix(path);
   ReplayLog log;
   if (endsWith(base, ".rawlog")) {
     log = fromRawlog(path, params);

@@ -11,20 +11,18 @@
 #include "pm/io/carmen.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/path.hpp"
 #include "pm/mapbuild/image_grid.hpp"
 #include "pm/mapbuild/msl_field.hpp"
 
 namespace pm::mapbuild {
 namespace {
 
+using io::endsWith;
+
 using pm::io::InputError;
 
 constexpr double kDefaultResolution = 0.05;
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
