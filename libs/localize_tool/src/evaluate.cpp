@@ -27,6 +27,21 @@ Reference loadReference(const std::string& path) {
   return ref;
 }
 
+namespace {
+double quantileOfSorted(const std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+}  // namespace
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return quantileOfSorted(v, q);
+}
+
 ErrorStats errorStats(std::vector<double> v) {
   ErrorStats s;
   s.n = v.size();
@@ -39,14 +54,8 @@ ErrorStats errorStats(std::vector<double> v) {
   }
   s.mean = sum / v.size();
   s.rmse = std::sqrt(sq / v.size());
-  const auto quantile = [&](double q) {
-    const double pos = q * (v.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(pos);
-    const double f = pos - i;
-    return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-  };
-  s.median = quantile(0.5);
-  s.p90 = quantile(0.9);
+  s.median = quantileOfSorted(v, 0.5);
+  s.p90 = quantileOfSorted(v, 0.9);
   s.max = v.back();
   return s;
 }

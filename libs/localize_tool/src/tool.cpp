@@ -115,12 +115,6 @@ Options parse(int argc, const char* const* argv, bool* help) {
   return o;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::round(q * (v.size() - 1)))];
-}
-
 std::string fmt(const char* f, double a) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, a);
@@ -171,17 +165,15 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   std::vector<EstimatedPose> estimates;
   std::vector<double> step_us;
   std::size_t scan_index = 0, predict_only = 0;
-  bool odometry_started = false;
   for (const ReplayEvent& e : log.events) {
     if (e.type == ReplayEvent::Type::kOdometry) {
       // Odometry before the start scan only sets the reference for the first increment.
       tracker.addOdometry(e.t, e.odometry);
-      odometry_started = true;
       continue;
     }
     const std::size_t this_scan = scan_index++;
     if (static_cast<long>(this_scan) < o.start_scan) {
-      if (odometry_started) tracker.reset(tracker.state());  // no increment across skipped scans
+      tracker.reset(tracker.state());  // no odometry increment across skipped scans
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -220,8 +212,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   if (!log.has_odometry) out << ", no odometry in the log (matcher alone)";
   if (log.reordered) out << ", " << log.reordered << " records put back in time order";
   out << "\n";
-  out << "  time per step: median " << fmt("%.1f", percentile(step_us, 0.5)) << " us, p99 "
-      << fmt("%.1f", percentile(step_us, 0.99)) << " us\n";
+  out << "  time per step: median " << fmt("%.1f", quantile(step_us, 0.5)) << " us, p99 "
+      << fmt("%.1f", quantile(step_us, 0.99)) << " us\n";
   if (!estimates.empty()) {
     const Pose2D& f = estimates.back().pose;
     out << "  final pose: " << fmt("%.3f", f.x) << " " << fmt("%.3f", f.y) << " "

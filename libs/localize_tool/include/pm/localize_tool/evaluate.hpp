@@ -28,6 +28,8 @@ struct ErrorStats {
   double mean = 0.0, median = 0.0, rmse = 0.0, p90 = 0.0, max = 0.0;
 };
 ErrorStats errorStats(std::vector<double> values);
+// Linear-interpolated quantile (q in [0, 1]); 0 for no values.
+double quantile(std::vector<double> values, double q);
 
 struct EstimatedPose {
   double t = 0.0;
