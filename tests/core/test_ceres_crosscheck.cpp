@@ -22,7 +22,7 @@ TEST(CeresCrossCheck, RpropAndCeresAgreeWithin5mmAnd02Degrees) {
   sp.range_noise_sigma_m = 0.01;
   int compared = 0;
   for (int t = 0; t < 100; ++t) {
-    const pm::Pose2D truth = pm::sim::randomRoomsPose(world, rng);
+    const pm::Pose2D truth = pm::sim::randomFreePose(world, rng);
     sp.seed = static_cast<std::uint32_t>(t + 1);
     const pm::PointCloud pts = pm::sim::simulateScan(world, truth, sp);
     const pm::Pose2D start{truth.x + off(rng), truth.y + off(rng), truth.theta + offa(rng)};

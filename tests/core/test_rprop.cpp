@@ -31,7 +31,7 @@ double successRate(double max_offset_m, double max_offset_deg, int trials, std::
   std::uniform_real_distribution<double> dir(-pm::kPi, pm::kPi), unit(0.0, 1.0);
   int ok = 0;
   for (int t = 0; t < trials; ++t) {
-    pm::Pose2D truth = pm::sim::randomRoomsPose(r.world, rng);
+    pm::Pose2D truth = pm::sim::randomFreePose(r.world, rng);
     const pm::PointCloud pts = pm::sim::simulateScan(r.world, truth, {});
     // Offset of exactly the given size in a random direction and heading sign, so the
     // rate measures that radius, not an average over smaller ones.
@@ -56,7 +56,7 @@ TEST(Rprop, ConvergesFromOffsetsUpTo30cmAnd15Degrees) {
   int ok = 0;
   const int trials = 200;
   for (int t = 0; t < trials; ++t) {
-    const pm::Pose2D truth = pm::sim::randomRoomsPose(r.world, rng);
+    const pm::Pose2D truth = pm::sim::randomFreePose(r.world, rng);
     const pm::PointCloud pts = pm::sim::simulateScan(r.world, truth, {});
     // Offsets uniformly inside the disc of 0.3 m and +-15 degrees.
     double dx, dy;

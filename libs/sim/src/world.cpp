@@ -39,8 +39,8 @@ World roomsWorld() {
   w.walls.push_back({{8.0, 8.0}, {8.0, 4.5}});
   w.walls.push_back({{8.0, 4.5}, {10.0, 4.5}});
   w.walls.push_back({{9.0, 0.0}, {12.0, 2.2}});  // slanted
-  w.addBox(6.0, 1.5, 6.4, 1.9);                  // pillars
-  w.addBox(2.0, 6.0, 2.3, 6.3);
+  w.addBox(6.0, 1.5, 6.4, 1.9, true);  // pillars
+  w.addBox(2.0, 6.0, 2.3, 6.3, true);
   return w;
 }
 

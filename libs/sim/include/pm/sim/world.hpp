@@ -4,6 +4,7 @@
 // it shares no code with the matcher so it can serve as ground truth.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -17,11 +18,21 @@ struct Segment {
   Eigen::Vector2d b;
 };
 
+struct Box {
+  double x0, y0, x1, y1;
+  bool contains(const Eigen::Vector2d& p) const {
+    return p.x() > x0 && p.x() < x1 && p.y() > y0 && p.y() < y1;
+  }
+};
+
 struct World {
   std::vector<Segment> walls;
+  std::vector<Box> solids;  // boxes with no free space inside (pillars), for pose sampling
   void addPolygon(const std::vector<Eigen::Vector2d>& corners, bool closed = true);
-  void addBox(double x0, double y0, double x1, double y1) {
+  // The four walls of a box; a solid one (a pillar) also counts as occupied inside.
+  void addBox(double x0, double y0, double x1, double y1, bool solid = false) {
     addPolygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}});
+    if (solid) solids.push_back({x0, y0, x1, y1});
   }
   // Distance from a point to the nearest wall.
   double clearance(const Eigen::Vector2d& p) const;
@@ -32,10 +43,10 @@ struct World {
 // A 12 x 8 m room with inner walls, a slanted wall and pillars: several directions,
 // so every pose component is observable.
 World roomsWorld();
-// A random pose in the rooms world at least `clearance_m` from every wall and outside
-// the pillars, drawn with the given generator (tests pass seeded generators).
+// A random pose within the world's bounds, at least `clearance_m` from every wall and
+// outside every solid, drawn with the given generator (tests pass seeded generators).
 template <class Rng>
-Pose2D randomRoomsPose(const World& w, Rng& rng, double clearance_m = 0.4);
+Pose2D randomFreePose(const World& w, Rng& rng, double clearance_m = 0.4);
 // A straight corridor of the given length and width (both ends far out of laser range).
 World corridorWorld(double length_m, double width_m);
 
@@ -61,14 +72,22 @@ std::vector<double> simulateRanges(const World& world, const Pose2D& pose,
                                    const ScanParams& params);
 
 template <class Rng>
-Pose2D randomRoomsPose(const World& w, Rng& rng, double clearance_m) {
+Pose2D randomFreePose(const World& w, Rng& rng, double clearance_m) {
+  Eigen::Vector2d lo, hi;
+  w.bounds(&lo, &hi);
+  lo.array() += 0.5;
+  hi.array() -= 0.5;
+  const auto unit = [&rng] {
+    return static_cast<double>(rng() - Rng::min()) / static_cast<double>(Rng::max() - Rng::min());
+  };
   for (;;) {
-    const double x = 0.5 + 11.0 * (static_cast<double>(rng() - Rng::min()) / (Rng::max() - Rng::min()));
-    const double y = 0.5 + 7.0 * (static_cast<double>(rng() - Rng::min()) / (Rng::max() - Rng::min()));
-    const double a = kPi * (2.0 * (static_cast<double>(rng() - Rng::min()) / (Rng::max() - Rng::min())) - 1.0);
-    const bool in_pillar = (x > 5.9 && x < 6.5 && y > 1.4 && y < 2.0) ||
-                           (x > 1.9 && x < 2.4 && y > 5.9 && y < 6.4);
-    if (!in_pillar && w.clearance({x, y}) >= clearance_m) return {x, y, a};
+    const double x = lo.x() + (hi.x() - lo.x()) * unit();
+    const double y = lo.y() + (hi.y() - lo.y()) * unit();
+    const double a = kPi * (2.0 * unit() - 1.0);
+    const Eigen::Vector2d p(x, y);
+    const bool in_solid = std::any_of(w.solids.begin(), w.solids.end(),
+                                      [&](const Box& b) { return b.contains(p); });
+    if (!in_solid && w.clearance(p) >= clearance_m) return {x, y, a};
   }
 }
 
