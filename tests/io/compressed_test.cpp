@@ -79,11 +79,8 @@ TEST(Compressed, GzipDetectedByMagicNotName) {
   EXPECT_EQ(readWholeFile(path), a);
 }
 
-TEST(Compressed, GzipTruncatedNamesOffset) {
-  const std::string member = gzipMember(sampleText(2000, 4));
-  const std::string path = makeTempDir() + "/cut.log.gz";
-  const std::size_t keep = member.size() / 2;
-  writeBytes(path, member.substr(0, keep));
+// A stream cut at byte `keep` is reported as truncated there, naming the file.
+void expectTruncatedAt(const std::string& path, std::size_t keep) {
   try {
     readWholeFile(path);
     FAIL() << "expected InputError";
@@ -92,6 +89,14 @@ TEST(Compressed, GzipTruncatedNamesOffset) {
     EXPECT_EQ(e.place(), "byte " + std::to_string(keep));
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
   }
+}
+
+TEST(Compressed, GzipTruncatedNamesOffset) {
+  const std::string member = gzipMember(sampleText(2000, 4));
+  const std::string path = makeTempDir() + "/cut.log.gz";
+  const std::size_t keep = member.size() / 2;
+  writeBytes(path, member.substr(0, keep));
+  expectTruncatedAt(path, keep);
 }
 
 TEST(Compressed, GzipTrailerMissingIsTruncated) {
@@ -150,14 +155,7 @@ TEST(Compressed, Bzip2TruncatedNamesOffset) {
   const std::string path = makeTempDir() + "/cut.clf.bz2";
   const std::size_t keep = stream.size() * 2 / 3;
   writeBytes(path, stream.substr(0, keep));
-  try {
-    readWholeFile(path);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), path);
-    EXPECT_EQ(e.place(), "byte " + std::to_string(keep));
-    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
-  }
+  expectTruncatedAt(path, keep);
 }
 
 TEST(Compressed, Bzip2CorruptIsInputError) {
