@@ -6,7 +6,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   ReplayParams& lg = c.replay;
   r.get("log", "sensor_label", lg.sensor_label);
   r.get("log", "carmen_range_max_m", lg.carmen_range_max_m);
-  r.get("log", "max_time_reorder_s", lg.max_time_reorder_s);
+  r.get("log", "max_time_backwards_s", lg.max_time_backwards_s);
 
   r.get("laser", "range_min_m", c.laser.range_min_m);
   r.get("laser", "decimation", c.laser.decimation);

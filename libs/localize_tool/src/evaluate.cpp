@@ -18,6 +18,7 @@ Reference loadReference(const std::string& path) {
     if (!log.error.empty()) throw io::InputError(path, "", "reference log: " + log.error);
     for (const io::CarmenLaser& l : log.lasers) ref.poses.push_back({l.logger_ts, l.laser_pose});
     ref.logger_time = true;
+    ref.laser_poses = true;
   } else {
     for (const io::TumPose& p : io::readTum(path)) ref.poses.push_back({p.t, p.pose});
   }
@@ -89,7 +90,7 @@ Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
       ++c.unmatched;
       continue;
     }
-    const Pose2D& p = est[best].pose;
+    const Pose2D p = ref.laser_poses ? compose(est[best].pose, est[best].mount) : est[best].pose;
     c.estimate_index.push_back(best);
     c.position_error_m.push_back(std::hypot(p.x - r.pose.x, p.y - r.pose.y));
     c.heading_error_deg.push_back(std::abs(rad2deg(wrapAngle(p.theta - r.pose.theta))));

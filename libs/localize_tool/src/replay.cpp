@@ -1,6 +1,5 @@
 #include "pm/localize_tool/replay.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -45,12 +44,9 @@ ReplayLog fromCarmen(const std::string& path, const ReplayParams& params) {
     s.angle_step_rad = l.angle_step_rad;
     s.range_max_m = l.range_max_m;
     // Laser mounting = laser pose relative to the robot pose of the same line.
-    const Pose2D& r = l.robot_pose;
-    const double dx = l.laser_pose.x - r.x, dy = l.laser_pose.y - r.y;
-    const double c = std::cos(r.theta), sn = std::sin(r.theta);
-    s.sensor_pose = Eigen::Translation3d(c * dx + sn * dy, -sn * dx + c * dy, 0.0) *
-                    Eigen::AngleAxisd(wrapAngle(l.laser_pose.theta - r.theta),
-                                      Eigen::Vector3d::UnitZ());
+    const Pose2D mount = between(l.robot_pose, l.laser_pose);
+    s.sensor_pose = Eigen::Translation3d(mount.x, mount.y, 0.0) *
+                    Eigen::AngleAxisd(mount.theta, Eigen::Vector3d::UnitZ());
     out.events.push_back(std::move(odo));
     out.events.push_back(std::move(scan));
   }
@@ -97,25 +93,26 @@ ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params) {
     throw io::InputError(path, "", "unknown log type (expected .rawlog, .clf or .log, "
                                    "optionally .gz or .bz2)");
   }
-  // Time order: small inversions are reordered, a real jump back is an error.
+  // Records are replayed in file order. The CARMEN logs' timestamps jitter (the Intel log
+  // has 631 laser lines stamped up to 0.9 s before the line above them, while their
+  // odometry poses are in file order), so sorting by time would make the odometry run
+  // back and forth. A small step back is counted; a real jump back is an error.
   double latest = -INFINITY;
   for (const ReplayEvent& e : log.events) {
     if (!std::isfinite(e.t_logger)) {
       throw io::InputError(path, e.where, "timestamp is not finite");
     }
-    if (e.t_logger < latest - params.max_time_reorder_s) {
+    if (e.t_logger < latest - params.max_time_backwards_s) {
       std::ostringstream msg;
       msg.precision(15);
       msg << "timestamp goes backwards by " << (latest - e.t_logger) << " s (from " << latest
-          << " to " << e.t_logger << "); at most max_time_reorder_s = "
-          << params.max_time_reorder_s << " s is put back in order";
+          << " to " << e.t_logger << "); at most max_time_backwards_s = "
+          << params.max_time_backwards_s << " s of timestamp jitter is accepted";
       throw io::InputError(path, e.where, msg.str());
     }
-    if (e.t_logger < latest) ++log.reordered;
+    if (e.t_logger < latest) ++log.backwards;
     latest = std::max(latest, e.t_logger);
   }
-  std::stable_sort(log.events.begin(), log.events.end(),
-                   [](const ReplayEvent& a, const ReplayEvent& b) { return a.t_logger < b.t_logger; });
   return log;
 }
 

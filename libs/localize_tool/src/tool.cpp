@@ -185,7 +185,10 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
     step_us.push_back(std::chrono::duration<double, std::micro>(t2 - t0).count());
     predict_only += r.step_state != localize::StepState::kTracking;
     const Pose2D& p = r.state.pose;
-    estimates.push_back({e.t, e.t_logger, p});
+    const Eigen::Isometry3d& m = e.scan.sensor_pose;
+    estimates.push_back({e.t, e.t_logger, p,
+                         {m.translation().x(), m.translation().y(),
+                          std::atan2(m.linear()(1, 0), m.linear()(0, 0))}});
     traj.stream() << io::formatTumLine({e.t, p}) << "\n";
     if (steps) {
       const Eigen::Matrix3d& P = r.state.covariance;
@@ -210,7 +213,7 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   if (o.start_scan > 0) out << ", from scan " << o.start_scan;
   out << "), " << predict_only << " prediction-only";
   if (!log.has_odometry) out << ", no odometry in the log (matcher alone)";
-  if (log.reordered) out << ", " << log.reordered << " records put back in time order";
+  if (log.backwards) out << ", " << log.backwards << " records stamped before the one above them";
   out << "\n";
   out << "  time per step: median " << fmt("%.1f", quantile(step_us, 0.5)) << " us, p99 "
       << fmt("%.1f", quantile(step_us, 0.99)) << " us\n";

@@ -28,6 +28,19 @@ struct Pose2D {
   static Pose2D fromVec(const Eigen::Vector3d& v) { return {v.x(), v.y(), wrapAngle(v.z())}; }
 };
 
+// a (+) b: the pose b, given in a's frame, expressed in a's parent frame.
+inline Pose2D compose(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.theta), s = std::sin(a.theta);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrapAngle(a.theta + b.theta)};
+}
+
+// The pose b in a's frame: the inverse of compose, compose(a, between(a, b)) == b.
+inline Pose2D between(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.theta), s = std::sin(a.theta);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return {c * dx + s * dy, -s * dx + c * dy, wrapAngle(b.theta - a.theta)};
+}
+
 // Points in the vehicle frame, one column (u, v, w) per point; w = 0 for 2D sensors.
 using PointCloud = Eigen::Matrix3Xf;
 

@@ -14,9 +14,10 @@ namespace pm::localize_tool {
 struct ReplayParams {
   std::string sensor_label;          // which laser of a rawlog (empty: the only one)
   double carmen_range_max_m = 81.0;  // FLASER/RLASER "no echo" threshold (no PARAM line)
-  // Records a little out of time order (the Intel log has hundreds, < 1 s) are put in
-  // order; a jump back by more than this is an error naming the line.
-  double max_time_reorder_s = 1.0;
+  // Records stay in file order. A timestamp a little before the one above it (the Intel
+  // log has hundreds, < 1 s) is jitter and accepted; a jump back by more than this is an
+  // error naming the line.
+  double max_time_backwards_s = 1.0;
 };
 
 struct LocalizeConfig {

@@ -18,6 +18,10 @@ struct Reference {
   // True for a SLAM-corrected CARMEN log: its times are the raw log's logger times, so
   // steps are matched by their logger timestamp; a TUM file is matched by t.
   bool logger_time = false;
+  // True when the poses are the laser's rather than the robot's: a corrected CARMEN log
+  // writes the SLAM pose into both its laser and robot fields and its map is drawn from
+  // scans placed there, so the estimate is compared through the scan's mounting.
+  bool laser_poses = false;
 };
 
 // A TUM file, or a SLAM-corrected CARMEN log (.log/.clf, .gz/.bz2: its laser poses).
@@ -34,7 +38,8 @@ double quantile(std::vector<double> values, double q);
 struct EstimatedPose {
   double t = 0.0;
   double t_logger = 0.0;
-  Pose2D pose;
+  Pose2D pose;   // the robot (vehicle) pose
+  Pose2D mount;  // the laser in the vehicle frame for this step (2D part)
 };
 
 struct Comparison {

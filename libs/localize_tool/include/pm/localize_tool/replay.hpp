@@ -1,5 +1,5 @@
 #pragma once
-// Logs (MRPT rawlogs, CARMEN logs) turned into one time-ordered event stream for the
+// Logs (MRPT rawlogs, CARMEN logs) turned into one event stream, in file order, for the
 // streaming localiser.
 
 #include <string>
@@ -24,16 +24,16 @@ struct ReplayEvent {
 struct ReplayLog {
   std::string file;
   std::string format;  // "CARMEN" or "MRPT rawlog"
-  std::vector<ReplayEvent> events;  // in time order
+  std::vector<ReplayEvent> events;  // in file order
   bool has_odometry = false;
-  std::size_t reordered = 0;  // records put back in time order (< max_time_reorder_s)
+  std::size_t backwards = 0;  // records stamped before the one above them (kept in file order)
   // Non-empty when the log is truncated or corrupt: events hold what came before.
   std::string error;
 };
 
 // Chooses the reader by extension: .rawlog (MRPT), .clf/.log (CARMEN), with .gz/.bz2.
 // Throws io::InputError for an unreadable file, an unknown extension, or a timestamp
-// jump backwards larger than max_time_reorder_s (naming the record).
+// jump backwards larger than max_time_backwards_s (naming the record).
 ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params);
 
 }  // namespace pm::localize_tool
