@@ -1,5 +1,7 @@
 #include "pm/localize/tracker.hpp"
 
+#include <cmath>
+
 namespace pm::localize {
 
 const char* toString(StepState s) {
@@ -54,6 +56,16 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
     out.note = "too few points";
   } else if (out.match.inlier_fraction < tp.min_inlier_fraction) {
     out.note = "inlier fraction below min_inlier_fraction";
+  } else if (out.match.inlier_fraction < tp.large_correction_min_inlier_fraction &&
+             tp.max_correction_xy_m > 0 &&
+             std::hypot(out.match.pose.x - state_.pose.x, out.match.pose.y - state_.pose.y) >
+                 tp.max_correction_xy_m) {
+    out.note = "correction above max_correction_xy_m";
+  } else if (out.match.inlier_fraction < tp.large_correction_min_inlier_fraction &&
+             tp.max_correction_theta_rad > 0 &&
+             std::abs(wrapAngle(out.match.pose.theta - state_.pose.theta)) >
+                 tp.max_correction_theta_rad) {
+    out.note = "correction above max_correction_theta_deg";
   } else {
     // METHOD §3 update with P_match of METHOD §2.
     track::update(state_, out.match.pose, out.match.covariance);

@@ -18,6 +18,10 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getDegrees("tracking", "no_odometry_sigma_theta_deg", t.no_odometry_sigma_theta_rad);
   r.get("tracking", "min_points", t.min_points);
   r.get("tracking", "min_inlier_fraction", t.min_inlier_fraction);
+  r.get("tracking", "max_correction_xy_m", t.max_correction_xy_m);
+  r.getDegrees("tracking", "max_correction_theta_deg", t.max_correction_theta_rad);
+  r.get("tracking", "large_correction_min_inlier_fraction",
+        t.large_correction_min_inlier_fraction);
 
   track::OdometryModelParams& o = c.localizer.odometry;
   r.get("odometry", "sigma_d_per_m", o.sigma_d_per_m);

@@ -16,7 +16,9 @@ Reference loadReference(const std::string& path) {
   if (io::endsWith(base, ".log") || io::endsWith(base, ".clf")) {
     const io::CarmenLog log = io::readCarmenLog(path);
     if (!log.error.empty()) throw io::InputError(path, "", "reference log: " + log.error);
-    for (const io::CarmenLaser& l : log.lasers) ref.poses.push_back({l.logger_ts, l.laser_pose});
+    for (const io::CarmenLaser& l : log.lasers) {
+      ref.poses.push_back({l.logger_ts, l.laser_pose, scanFingerprint(l.ranges)});
+    }
     ref.logger_time = true;
     ref.laser_poses = true;
   } else {
@@ -26,6 +28,18 @@ Reference loadReference(const std::string& path) {
   std::stable_sort(ref.poses.begin(), ref.poses.end(),
                    [](const ReferencePose& a, const ReferencePose& b) { return a.t < b.t; });
   return ref;
+}
+
+std::uint64_t scanFingerprint(const std::vector<float>& ranges) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (const float r : ranges) {
+    const auto cm = static_cast<std::uint32_t>(std::isfinite(r) ? std::lround(r * 100.0) : -1);
+    for (int b = 0; b < 4; ++b) {
+      h ^= (cm >> (8 * b)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  }
+  return h == 0 ? 1 : h;
 }
 
 namespace {
@@ -74,16 +88,18 @@ Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
   for (const ReferencePose& r : ref.poses) {
     if (prev) travelled += std::hypot(r.pose.x - prev->pose.x, r.pose.y - prev->pose.y);
     prev = &r;
-    auto it = std::lower_bound(order.begin(), order.end(), r.t,
+    auto it = std::lower_bound(order.begin(), order.end(), r.t - tolerance_s,
                                [&](std::size_t i, double t) { return time(i) < t; });
     std::size_t best = est.size();
     double best_dt = tolerance_s;
-    for (auto j : {it, it == order.begin() ? it : it - 1}) {
-      if (j == order.end()) continue;
-      const double dt = std::abs(time(*j) - r.t);
-      if (dt <= best_dt) {
+    bool same_scan = false;
+    for (; it != order.end() && time(*it) <= r.t + tolerance_s; ++it) {
+      const double dt = std::abs(time(*it) - r.t);
+      const bool same = r.scan_id != 0 && est[*it].scan_id == r.scan_id;
+      if ((same && !same_scan) || (same == same_scan && dt <= best_dt)) {
         best_dt = dt;
-        best = *j;
+        best = *it;
+        same_scan = same;
       }
     }
     if (best == est.size()) {

@@ -188,7 +188,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
     const Eigen::Isometry3d& m = e.scan.sensor_pose;
     estimates.push_back({e.t, e.t_logger, p,
                          {m.translation().x(), m.translation().y(),
-                          std::atan2(m.linear()(1, 0), m.linear()(0, 0))}});
+                          std::atan2(m.linear()(1, 0), m.linear()(0, 0))},
+                         scanFingerprint(e.scan.ranges)});
     traj.stream() << io::formatTumLine({e.t, p}) << "\n";
     if (steps) {
       const Eigen::Matrix3d& P = r.state.covariance;

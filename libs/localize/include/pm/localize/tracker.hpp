@@ -24,6 +24,15 @@ struct TrackingParams {
   // otherwise the step is prediction only.
   int min_points = 10;
   double min_inlier_fraction = 0.2;
+  // A match that moves the pose further than this from the prediction is rejected (0
+  // turns a limit off). Not in METHOD §3: RPROP's basin is about 0.35 m (METHOD §4), so a
+  // larger correction in one step is more likely a wrong minimum (a part of the world the
+  // map lacks, a corridor) than odometry error; the step is then prediction only.
+  double max_correction_xy_m = 0.3;
+  double max_correction_theta_rad = 0.1745;  // 10 degrees
+  // ... unless the match explains at least this fraction of the points, so that a drifted
+  // estimate snaps back where the scan fits the map well.
+  double large_correction_min_inlier_fraction = 0.85;
 };
 
 struct LocalizerParams {

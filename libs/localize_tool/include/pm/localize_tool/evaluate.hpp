@@ -1,6 +1,7 @@
 #pragma once
 // Accuracy against a reference trajectory, matched by timestamp.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@ namespace pm::localize_tool {
 struct ReferencePose {
   double t = 0.0;
   Pose2D pose;
+  std::uint64_t scan_id = 0;  // scanFingerprint of its laser scan (corrected logs); 0: none
 };
 
 struct Reference {
@@ -35,11 +37,18 @@ ErrorStats errorStats(std::vector<double> values);
 // Linear-interpolated quantile (q in [0, 1]); 0 for no values.
 double quantile(std::vector<double> values, double q);
 
+// A corrected CARMEN log prints times with 6 significant digits (0.01 s after t = 1000 s)
+// while the Intel log writes bursts of scans stamped within a few ms of each other, so
+// time alone cannot say which raw scan a keyframe is. Its ranges can: this is a hash of
+// the ranges rounded to centimetres, which both logs print exactly. Never 0.
+std::uint64_t scanFingerprint(const std::vector<float>& ranges);
+
 struct EstimatedPose {
   double t = 0.0;
   double t_logger = 0.0;
   Pose2D pose;   // the robot (vehicle) pose
   Pose2D mount;  // the laser in the vehicle frame for this step (2D part)
+  std::uint64_t scan_id = 0;  // scanFingerprint of the step's scan
 };
 
 struct Comparison {
@@ -52,7 +61,8 @@ struct Comparison {
   std::size_t unmatched = 0;  // reference poses with no estimate within the tolerance
 };
 
-// Each reference pose is paired with the estimate nearest in time (within tolerance_s).
+// Each reference pose is paired with an estimate within tolerance_s: the one of the same
+// scan when both carry a scan_id, else the nearest in time.
 Comparison compare(const std::vector<EstimatedPose>& estimates, const Reference& reference,
                    double tolerance_s = 0.05);
 
