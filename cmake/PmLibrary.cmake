@@ -23,6 +23,7 @@ function(pm_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_compile_options(${name} PRIVATE ${PM_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_compile_definitions(${name} PRIVATE
     PM_SHARED_DATASETS="${PM_SHARED_DATASETS}"
     PM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

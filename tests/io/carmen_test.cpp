@@ -4,7 +4,7 @@
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
-#include "test_util.hpp"
+#include "pm_test_util.hpp"
 
 namespace pm::io {
 namespace {
@@ -253,17 +253,17 @@ TEST(Carmen, CrlfLineEndings) {
 TEST(Carmen, ReadFileErrors) {
   const std::string dir = test::makeTempDir();
   EXPECT_THROW(readCarmenLog(dir + "/missing.clf"), InputError);
-  test::writeBytes(dir + "/empty.clf", "# only comments\nPARAM a b\n");
+  test::writeFile(dir + "/empty.clf", "# only comments\nPARAM a b\n");
   const std::string msg =
       test::thrownMessage<InputError>([&] { readCarmenLog(dir + "/empty.clf"); });
   EXPECT_NE(msg.find("empty.clf"), std::string::npos) << msg;
   EXPECT_NE(msg.find("no ODOM or laser record"), std::string::npos) << msg;
-  test::writeBytes(dir + "/bad_first.clf", "ODOM 1 2\n");
+  test::writeFile(dir + "/bad_first.clf", "ODOM 1 2\n");
   const std::string msg2 =
       test::thrownMessage<InputError>([&] { readCarmenLog(dir + "/bad_first.clf"); });
   EXPECT_NE(msg2.find("bad_first.clf:1"), std::string::npos) << msg2;
 
-  test::writeBytes(dir + "/ok.log", odomLine(0, 1));
+  test::writeFile(dir + "/ok.log", odomLine(0, 1));
   const CarmenLog ok = readCarmenLog(dir + "/ok.log");
   EXPECT_EQ(ok.file, dir + "/ok.log");
   EXPECT_EQ(ok.odometry.size(), 1u);

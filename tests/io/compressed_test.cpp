@@ -6,14 +6,14 @@
 
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
-#include "test_util.hpp"
+#include "pm_test_util.hpp"
 
 namespace pm::io {
 namespace {
 
 using test::makeTempDir;
 using test::thrownMessage;
-using test::writeBytes;
+using test::writeFile;
 
 // One gzip member made with zlib's own deflate (gzip wrapper: windowBits 15 + 16).
 std::string gzipMember(const std::string& data) {
@@ -55,7 +55,7 @@ TEST(Compressed, PlainFileReadAsIs) {
   const std::string path = makeTempDir() + "/plain.log";
   const char raw[] = "ODOM 1 2 3\n\0binary\xff";
   const std::string text(raw, sizeof raw - 1);
-  writeBytes(path, text);
+  writeFile(path, text);
   EXPECT_EQ(readWholeFile(path), text);
 }
 
@@ -68,14 +68,14 @@ TEST(Compressed, MissingFileNamesIt) {
 TEST(Compressed, GzipMultiMember) {
   const std::string a = sampleText(500, 1), b = sampleText(300, 2);
   const std::string path = makeTempDir() + "/two.log.gz";
-  writeBytes(path, gzipMember(a) + gzipMember(b));
+  writeFile(path, gzipMember(a) + gzipMember(b));
   EXPECT_EQ(readWholeFile(path), a + b);
 }
 
 TEST(Compressed, GzipDetectedByMagicNotName) {
   const std::string a = sampleText(10, 3);
   const std::string path = makeTempDir() + "/no_extension";
-  writeBytes(path, gzipMember(a));
+  writeFile(path, gzipMember(a));
   EXPECT_EQ(readWholeFile(path), a);
 }
 
@@ -95,14 +95,14 @@ TEST(Compressed, GzipTruncatedNamesOffset) {
   const std::string member = gzipMember(sampleText(2000, 4));
   const std::string path = makeTempDir() + "/cut.log.gz";
   const std::size_t keep = member.size() / 2;
-  writeBytes(path, member.substr(0, keep));
+  writeFile(path, member.substr(0, keep));
   expectTruncatedAt(path, keep);
 }
 
 TEST(Compressed, GzipTrailerMissingIsTruncated) {
   const std::string member = gzipMember(sampleText(50, 5));
   const std::string path = makeTempDir() + "/notrailer.gz";
-  writeBytes(path, member.substr(0, member.size() - 4));
+  writeFile(path, member.substr(0, member.size() - 4));
   const std::string msg = thrownMessage<InputError>([&] { readWholeFile(path); });
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
 }
@@ -111,7 +111,7 @@ TEST(Compressed, GzipCorruptNamesOffset) {
   std::string member = gzipMember(sampleText(2000, 6));
   for (std::size_t i = member.size() / 3; i < member.size() / 3 + 16; ++i) member[i] ^= 0x5a;
   const std::string path = makeTempDir() + "/bad.gz";
-  writeBytes(path, member);
+  writeFile(path, member);
   try {
     readWholeFile(path);
     FAIL() << "expected InputError";
@@ -125,7 +125,7 @@ TEST(Compressed, GzipCorruptNamesOffset) {
 TEST(Compressed, GzipTrailingGarbageRejected) {
   const std::string path = makeTempDir() + "/garbage.gz";
   const std::string member = gzipMember("abc\n");
-  writeBytes(path, member + "junk");
+  writeFile(path, member + "junk");
   try {
     readWholeFile(path);
     FAIL() << "expected InputError";
@@ -136,7 +136,7 @@ TEST(Compressed, GzipTrailingGarbageRejected) {
 
 TEST(Compressed, NamedGzButPlainIsRejected) {
   const std::string path = makeTempDir() + "/fake.log.gz";
-  writeBytes(path, "ODOM 0 0 0\n");
+  writeFile(path, "ODOM 0 0 0\n");
   const std::string msg = thrownMessage<InputError>([&] { readWholeFile(path); });
   EXPECT_NE(msg.find("not gzip"), std::string::npos) << msg;
 }
@@ -144,9 +144,9 @@ TEST(Compressed, NamedGzButPlainIsRejected) {
 TEST(Compressed, Bzip2SingleAndMultiStream) {
   const std::string a = sampleText(700, 7), b = sampleText(20, 8);
   const std::string dir = makeTempDir();
-  writeBytes(dir + "/one.clf.bz2", bzip2Stream(a));
+  writeFile(dir + "/one.clf.bz2", bzip2Stream(a));
   EXPECT_EQ(readWholeFile(dir + "/one.clf.bz2"), a);
-  writeBytes(dir + "/two.clf.bz2", bzip2Stream(a) + bzip2Stream(b));
+  writeFile(dir + "/two.clf.bz2", bzip2Stream(a) + bzip2Stream(b));
   EXPECT_EQ(readWholeFile(dir + "/two.clf.bz2"), a + b);
 }
 
@@ -154,7 +154,7 @@ TEST(Compressed, Bzip2TruncatedNamesOffset) {
   const std::string stream = bzip2Stream(sampleText(3000, 9));
   const std::string path = makeTempDir() + "/cut.clf.bz2";
   const std::size_t keep = stream.size() * 2 / 3;
-  writeBytes(path, stream.substr(0, keep));
+  writeFile(path, stream.substr(0, keep));
   expectTruncatedAt(path, keep);
 }
 
@@ -162,7 +162,7 @@ TEST(Compressed, Bzip2CorruptIsInputError) {
   std::string stream = bzip2Stream(sampleText(3000, 10));
   for (std::size_t i = stream.size() / 2; i < stream.size() / 2 + 8; ++i) stream[i] ^= 0x33;
   const std::string path = makeTempDir() + "/bad.bz2";
-  writeBytes(path, stream);
+  writeFile(path, stream);
   const std::string msg = thrownMessage<InputError>([&] { readWholeFile(path); });
   EXPECT_NE(msg.find(path + ":byte "), std::string::npos) << msg;
   EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
@@ -170,7 +170,7 @@ TEST(Compressed, Bzip2CorruptIsInputError) {
 
 TEST(Compressed, EmptyGzIsTruncated) {
   const std::string path = makeTempDir() + "/empty.gz";
-  writeBytes(path, "");
+  writeFile(path, "");
   EXPECT_THROW(readWholeFile(path), InputError);
 }
 

@@ -3,14 +3,14 @@
 
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/error.hpp"
-#include "test_util.hpp"
+#include "pm_test_util.hpp"
 
 namespace pm::io {
 namespace {
 
 using test::fileExists;
 using test::makeTempDir;
-using test::readBytes;
+using test::readFile;
 
 std::vector<std::string> listDir(const std::string& dir) {
   std::vector<std::string> names;
@@ -38,23 +38,23 @@ TEST(InputError, MessageNamesFileAndPlace) {
 TEST(AtomicFile, CommitReplacesTargetAndLeavesNoTemp) {
   const std::string dir = makeTempDir();
   const std::string path = dir + "/out.txt";
-  test::writeBytes(path, "old");
+  test::writeFile(path, "old");
   {
     AtomicFile f(path);
     EXPECT_EQ(f.path(), path);
     EXPECT_EQ(f.tempPath().rfind(path + ".tmp-", 0), 0u) << f.tempPath();
     f.stream() << "new contents\n";
-    EXPECT_EQ(readBytes(path), "old");  // untouched until commit
+    EXPECT_EQ(readFile(path), "old");  // untouched until commit
     f.commit();
   }
-  EXPECT_EQ(readBytes(path), "new contents\n");
+  EXPECT_EQ(readFile(path), "new contents\n");
   EXPECT_EQ(listDir(dir), std::vector<std::string>{"out.txt"});
 }
 
 TEST(AtomicFile, WithoutCommitTargetUntouchedAndTempRemoved) {
   const std::string dir = makeTempDir();
   const std::string path = dir + "/out.txt";
-  test::writeBytes(path, "old");
+  test::writeFile(path, "old");
   std::string temp;
   {
     AtomicFile f(path);
@@ -63,7 +63,7 @@ TEST(AtomicFile, WithoutCommitTargetUntouchedAndTempRemoved) {
     EXPECT_TRUE(fileExists(temp));
   }
   EXPECT_FALSE(fileExists(temp));
-  EXPECT_EQ(readBytes(path), "old");
+  EXPECT_EQ(readFile(path), "old");
   EXPECT_EQ(listDir(dir), std::vector<std::string>{"out.txt"});
 }
 
@@ -93,7 +93,7 @@ TEST(AtomicFile, WriteFileAtomicallyKeepsBinaryBytes) {
   bytes.push_back('\0');
   bytes.push_back(static_cast<char>(0xff));
   writeFileAtomically(path, bytes);
-  EXPECT_EQ(readBytes(path), bytes);
+  EXPECT_EQ(readFile(path), bytes);
   EXPECT_THROW(writeFileAtomically(makeTempDir() + "/missing/x", "z"), InputError);
 }
 

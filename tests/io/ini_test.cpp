@@ -4,7 +4,7 @@
 
 #include "pm/io/error.hpp"
 #include "pm/io/ini.hpp"
-#include "test_util.hpp"
+#include "pm_test_util.hpp"
 
 namespace pm::io {
 namespace {
@@ -156,7 +156,7 @@ TEST(Ini, SyntaxErrors) {
 
 TEST(Ini, LoadFromFileAndMissingFile) {
   const std::string dir = test::makeTempDir();
-  test::writeBytes(dir + "/c.ini", "[match]\niterations = 7\n");
+  test::writeFile(dir + "/c.ini", "[match]\niterations = 7\n");
   const IniDocument doc = IniDocument::load(dir + "/c.ini");
   EXPECT_EQ(doc.name(), dir + "/c.ini");
   EXPECT_EQ(load(doc).iterations, 7);

@@ -5,7 +5,7 @@
 
 #include "pm/io/error.hpp"
 #include "pm/io/tum.hpp"
-#include "test_util.hpp"
+#include "pm_test_util.hpp"
 
 namespace pm::io {
 namespace {
@@ -65,7 +65,7 @@ TEST(Tum, BadRowsNameTheLine) {
 
 TEST(Tum, ReadFile) {
   const std::string path = test::makeTempDir() + "/traj.txt";
-  test::writeBytes(path, formatTum({{1.0, {1, 2, 0.5}}, {2.0, {3, 4, -0.5}}}));
+  test::writeFile(path, formatTum({{1.0, {1, 2, 0.5}}, {2.0, {3, 4, -0.5}}}));
   const std::vector<TumPose> p = readTum(path);
   ASSERT_EQ(p.size(), 2u);
   EXPECT_NEAR(p[1].pose.theta, -0.5, 1e-8);

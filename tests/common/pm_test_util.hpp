@@ -1,17 +1,20 @@
 #pragma once
-// Temp folders and file helpers for the io tests.
+// Helpers every test folder shares: temp folders, whole-file reads and writes, and the
+// message of an expected exception.
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
-namespace pm::io::test {
+namespace pm::test {
 
-inline std::string makeTempDir() {
-  std::string tmpl = ::testing::TempDir() + "pm_io_XXXXXX";
+// A fresh folder under gtest's temp dir, named after `tag`.
+inline std::string makeTempDir(const std::string& tag = "tmp") {
+  std::string tmpl = ::testing::TempDir() + "/pm_" + tag + "_XXXXXX";
   std::vector<char> buf(tmpl.begin(), tmpl.end());
   buf.push_back('\0');
   const char* dir = ::mkdtemp(buf.data());
@@ -19,18 +22,26 @@ inline std::string makeTempDir() {
   return dir ? std::string(dir) : std::string(::testing::TempDir());
 }
 
-inline void writeBytes(const std::string& path, const std::string& bytes) {
+inline void writeFile(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   ASSERT_TRUE(out.good()) << path;
 }
 
-inline std::string readBytes(const std::string& path) {
+inline std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 inline bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+inline std::vector<std::string> listDir(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    names.push_back(e.path().filename().string());
+  }
+  return names;
+}
 
 // Expects `fn` to throw E and returns its what() (empty if it did not throw).
 template <typename E, typename Fn>
@@ -44,4 +55,4 @@ std::string thrownMessage(Fn&& fn) {
   return "";
 }
 
-}  // namespace pm::io::test
+}  // namespace pm::test
