@@ -29,6 +29,8 @@ endif()
 # when a dataset they name is missing (CONVENTIONS §5).
 set(PM_SHARED_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets"
     CACHE PATH "Folder with the shared real datasets")
+set(PM_MRPT_DATASETS "/usr/share/mrpt/datasets"
+    CACHE PATH "MRPT's sample datasets (Debian package mrpt-common)")
 
 add_subdirectory(libs)
 add_subdirectory(apps)

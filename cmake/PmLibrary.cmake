@@ -26,6 +26,7 @@ function(pm_add_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_compile_definitions(${name} PRIVATE
     PM_SHARED_DATASETS="${PM_SHARED_DATASETS}"
+    PM_MRPT_DATASETS="${PM_MRPT_DATASETS}"
     PM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
@@ -42,5 +43,6 @@ function(pm_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE
     PM_SHARED_DATASETS="${PM_SHARED_DATASETS}"
+    PM_MRPT_DATASETS="${PM_MRPT_DATASETS}"
     PM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()

@@ -38,11 +38,13 @@ constexpr const char* kUsage =
     "  --steps FILE        per-step CSV: times, pose, sigmas, cost, points, inliers,\n"
     "                      iterations, match time, state\n"
     "  --reference FILE    TUM file or SLAM-corrected CARMEN log: prints the errors\n"
+    "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy]) for\n"
+    "                      scripts\n"
     "  --quiet             no progress bar\n"
     "  --help              this text\n";
 
 struct Options {
-  std::string map, log, out, config, steps, reference, sensor;
+  std::string map, log, out, config, steps, reference, sensor, summary;
   Pose2D init;
   long start_scan = 0;
   bool quiet = false;
@@ -90,6 +92,8 @@ Options parse(int argc, const char* const* argv, bool* help) {
       o.steps = value();
     } else if (a == "--reference") {
       o.reference = value();
+    } else if (a == "--summary") {
+      o.summary = value();
     } else if (a == "--sensor") {
       o.sensor = value();
     } else if (a == "--quiet") {
@@ -209,6 +213,9 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   traj.commit();
   if (steps) steps->commit();
 
+  std::optional<Comparison> cmp;
+  if (!o.reference.empty()) cmp = compare(estimates, loadReference(o.reference));
+
   out << "pm-localize: " << estimates.size() << " steps (" << log.format << " " << o.log
       << ", " << total_scans << " scans";
   if (o.start_scan > 0) out << ", from scan " << o.start_scan;
@@ -223,8 +230,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
     out << "  final pose: " << fmt("%.3f", f.x) << " " << fmt("%.3f", f.y) << " "
         << fmt("%.2f", rad2deg(f.theta)) << " deg\n";
   }
-  if (!o.reference.empty()) {
-    const Comparison c = compare(estimates, loadReference(o.reference));
+  if (cmp) {
+    const Comparison& c = *cmp;
     out << "  accuracy vs " << o.reference << " (" << c.position.n << " poses matched, "
         << c.unmatched << " unmatched):\n"
         << "    position error [m]: mean " << fmt("%.4f", c.position.mean) << ", median "
@@ -235,8 +242,36 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
         << fmt("%.3f", c.heading.median) << ", p90 " << fmt("%.3f", c.heading.p90)
         << ", max " << fmt("%.3f", c.heading.max) << "\n";
   }
+  if (!o.summary.empty()) {
+    std::ostringstream ini;
+    ini.precision(10);
+    ini << "# pm-localize summary\n[run]\nlog = " << o.log << "\nmap = " << o.map
+        << "\nsteps = " << estimates.size() << "\nscans = " << total_scans
+        << "\nprediction_only = " << predict_only
+        << "\nlog_complete = " << (log.error.empty() ? "true" : "false") << "\n";
+    if (!estimates.empty()) {
+      const Pose2D& f = estimates.back().pose;
+      ini << "final_x_m = " << f.x << "\nfinal_y_m = " << f.y
+          << "\nfinal_theta_deg = " << rad2deg(f.theta) << "\n";
+    }
+    ini << "\n[timing]\nstep_median_us = " << quantile(step_us, 0.5)
+        << "\nstep_p99_us = " << quantile(step_us, 0.99) << "\n";
+    if (cmp) {
+      const Comparison& c = *cmp;
+      ini << "\n[accuracy]\nreference = " << o.reference << "\nmatched = " << c.position.n
+          << "\nunmatched = " << c.unmatched << "\nposition_mean_m = " << c.position.mean
+          << "\nposition_median_m = " << c.position.median
+          << "\nposition_rmse_m = " << c.position.rmse << "\nposition_p90_m = " << c.position.p90
+          << "\nposition_max_m = " << c.position.max << "\nheading_mean_deg = " << c.heading.mean
+          << "\nheading_median_deg = " << c.heading.median
+          << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
+          << "\n";
+    }
+    io::writeFileAtomically(o.summary, ini.str());
+  }
   out << "  trajectory: " << o.out << "\n";
   if (steps) out << "  steps: " << o.steps << "\n";
+  if (!o.summary.empty()) out << "  summary: " << o.summary << "\n";
   if (!log.error.empty()) {
     err << "pm-localize: the log broke off: " << log.error << "\n"
         << "pm-localize: the outputs hold the " << estimates.size()

@@ -1,0 +1,334 @@
+// pm-localize end to end through runLocalizeTool on a synthetic run with ground truth:
+// the outputs, the options, and each bad input of issue 4 (clear message, non-zero exit,
+// outputs that are either absent or complete up to where the log broke off).
+#include <gtest/gtest.h>
+#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "pm/io/ini.hpp"
+#include "pm/io/tum.hpp"
+#include "pm/localize_tool/tool.hpp"
+#include "pm_test_util.hpp"
+#include "scenario.hpp"
+
+namespace pm::localize_test {
+namespace {
+
+using test::fileExists;
+using test::listDir;
+using test::makeTempDir;
+using test::readFile;
+using test::writeFile;
+
+struct ToolRun {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+ToolRun run(std::vector<std::string> args) {
+  args.insert(args.begin(), "pm-localize");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = localize_tool::runLocalizeTool(int(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+bool has(const std::string& text, const std::string& what) {
+  return text.find(what) != std::string::npos;
+}
+
+std::vector<std::string> csvRows(const std::string& path) {
+  std::vector<std::string> rows;
+  std::istringstream in(readFile(path));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) rows.push_back(line);
+  return rows;
+}
+
+// Column `col` (0-based) of a CSV row.
+std::string field(const std::string& row, int col) {
+  std::istringstream in(row);
+  std::string f;
+  for (int i = 0; i <= col; ++i) std::getline(in, f, ',');
+  return f;
+}
+
+class LocalizeTool : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = makeTempDir("localize");
+    scenario_ = makeScenario();
+    writeMap(scenario_, path("map.pmmap"));
+    writeFile(path("run.clf"), carmenLog(scenario_));
+    writeFile(path("truth.tum"), truthTum(scenario_));
+  }
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string init() const {
+    const Pose2D& p = scenario_.truth.front();
+    std::ostringstream s;
+    s << p.x << "," << p.y << "," << rad2deg(p.theta);
+    return s.str();
+  }
+  std::vector<std::string> base(const std::string& log) const {
+    return {"--map", path("map.pmmap"), "--log", log, "--out", path("traj.tum"), "--steps",
+            path("steps.csv"), "--init", init(), "--quiet"};
+  }
+  // Largest position error of the written trajectory against the truth, by ipc time.
+  double maxErrorAgainstTruth(std::size_t first_scan = 0) const {
+    const std::vector<io::TumPose> est = io::readTum(path("traj.tum"));
+    EXPECT_EQ(est.size(), scenario_.truth.size() - first_scan);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < est.size(); ++i) {
+      const std::size_t k = i + first_scan;
+      EXPECT_NEAR(est[i].t, scenario_.t_ipc[k], 1e-6) << "TUM t must be the ipc time";
+      worst = std::max(worst, std::hypot(est[i].pose.x - scenario_.truth[k].x,
+                                         est[i].pose.y - scenario_.truth[k].y));
+    }
+    return worst;
+  }
+  void writeConfig(const std::string& name, const std::string& text) const {
+    writeFile(path(name), text);
+  }
+
+  std::string dir_;
+  Scenario scenario_;
+};
+
+TEST_F(LocalizeTool, TracksTheSyntheticRunWithin3cmDespiteOdometryDrift) {
+  const ToolRun r = run(base(path("run.clf")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(maxErrorAgainstTruth(), 0.03);
+  const auto rows = csvRows(path("steps.csv"));
+  ASSERT_EQ(rows.size(), scenario_.truth.size());
+  for (const auto& row : rows) EXPECT_EQ(field(row, 15), "TRACKING") << row;
+  // Both clocks of a CARMEN log are in the steps file.
+  EXPECT_NEAR(std::stod(field(rows[3], 2)), scenario_.t_ipc[3], 1e-6);
+  EXPECT_NEAR(std::stod(field(rows[3], 3)), scenario_.t_logger[3], 1e-6);
+}
+
+TEST_F(LocalizeTool, ReferenceAndSummaryReportTheErrorAgainstTheTruth) {
+  auto args = base(path("run.clf"));
+  for (const char* a : {"--reference", "", "--summary", ""}) args.push_back(a);
+  args[args.size() - 3] = path("truth.tum");
+  args[args.size() - 1] = path("summary.ini");
+  const ToolRun r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "position error [m]")) << r.out;
+  const io::IniDocument doc = io::IniDocument::load(path("summary.ini"));
+  ASSERT_TRUE(doc.hasKey("accuracy", "position_max_m"));
+  const double reported = std::stod(doc.find("accuracy", "position_max_m")->value);
+  EXPECT_NEAR(reported, maxErrorAgainstTruth(), 1e-6);
+  EXPECT_EQ(doc.find("accuracy", "matched")->value, std::to_string(scenario_.truth.size()));
+  EXPECT_EQ(doc.find("run", "log_complete")->value, "true");
+}
+
+TEST_F(LocalizeTool, StartScanSkipsTheScansBeforeIt) {
+  const Pose2D& p = scenario_.truth[20];
+  auto args = base(path("run.clf"));
+  args[9] = std::to_string(p.x) + "," + std::to_string(p.y) + "," +
+            std::to_string(rad2deg(p.theta));
+  args.push_back("--start-scan");
+  args.push_back("20");
+  const ToolRun r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(maxErrorAgainstTruth(20), 0.03);
+  EXPECT_TRUE(has(r.out, "from scan 20")) << r.out;
+}
+
+TEST_F(LocalizeTool, TruncatedLogStopsSayingWhereAndKeepsCompleteOutputs) {
+  const std::string text = carmenLog(scenario_);
+  // Cut inside the 31st FLASER line: 30 complete scans survive (line 1 is a comment).
+  std::size_t pos = 0;
+  for (int i = 0; i < 31; ++i) pos = text.find('\n', pos) + 1;
+  writeFile(path("cut.clf"), text.substr(0, pos + 40));
+  const ToolRun r = run(base(path("cut.clf")));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "cut.clf")) << r.err;
+  EXPECT_TRUE(has(r.err, "cut.clf:32")) << r.err;
+  EXPECT_TRUE(has(r.err, "30 steps")) << r.err;
+  // Whatever was written is whole: every TUM line parses and the CSV has 30 rows.
+  EXPECT_EQ(io::readTum(path("traj.tum")).size(), 30u);
+  EXPECT_EQ(csvRows(path("steps.csv")).size(), 30u);
+}
+
+TEST_F(LocalizeTool, ScansWithNoValidRangeArePredictionOnlyAndSaySo) {
+  std::string text = "# scans 10..14 hold nothing usable\n";
+  const std::vector<std::string> zeros(180, "0");
+  for (std::size_t k = 0; k < scenario_.truth.size(); ++k) {
+    if (k >= 10 && k < 15) {
+      text += flaserLine(scenario_, k, &zeros);
+    } else {
+      text += flaserLine(scenario_, k);
+    }
+  }
+  writeFile(path("blind.clf"), text);
+  const ToolRun r = run(base(path("blind.clf")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = csvRows(path("steps.csv"));
+  ASSERT_EQ(rows.size(), scenario_.truth.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const bool blind = k >= 10 && k < 15;
+    EXPECT_EQ(field(rows[k], 15), blind ? "PREDICT_ONLY" : "TRACKING") << rows[k];
+    if (blind) {
+      EXPECT_EQ(field(rows[k], 11), "0") << "no point may come from an invalid range";
+      EXPECT_FALSE(field(rows[k], 16).empty()) << "the note says why";
+    }
+  }
+  EXPECT_TRUE(has(r.out, "5 prediction-only")) << r.out;
+  EXPECT_LT(maxErrorAgainstTruth(), 0.05);
+}
+
+// A CARMEN log is text written by a logger: "nan" where a range belongs is corruption,
+// not a reading, so the replay stops there with file, line and field named.
+TEST_F(LocalizeTool, NanRangeInACarmenLineStopsTheRunNamingTheField) {
+  std::string text;
+  for (std::size_t k = 0; k < scenario_.truth.size(); ++k) {
+    std::vector<std::string> r;
+    for (std::size_t i = 0; i < scenario_.ranges[k].size(); ++i) {
+      const double v = scenario_.ranges[k][i];
+      std::ostringstream s;
+      s.precision(9);
+      s << (k == 25 && i == 7 ? std::nan("") : std::isfinite(v) ? v : 81.9);
+      r.push_back(s.str());
+    }
+    text += flaserLine(scenario_, k, &r);
+  }
+  writeFile(path("nan.clf"), text);
+  const ToolRun r = run(base(path("nan.clf")));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "nan.clf:26")) << r.err;
+  EXPECT_TRUE(has(r.err, "expected a finite number")) << r.err;
+  EXPECT_EQ(io::readTum(path("traj.tum")).size(), 25u);
+}
+
+TEST_F(LocalizeTool, TimestampJumpingBackIsAnErrorNamingTheLine) {
+  Scenario s = scenario_;
+  for (std::size_t k = 20; k < s.t_logger.size(); ++k) s.t_logger[k] -= 5.0;
+  writeFile(path("back.clf"), carmenLog(s));
+  const ToolRun r = run(base(path("back.clf")));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "back.clf")) << r.err;
+  EXPECT_TRUE(has(r.err, "line 22")) << r.err;
+  EXPECT_TRUE(has(r.err, "backwards")) << r.err;
+  EXPECT_FALSE(fileExists(path("traj.tum"))) << "no output from a rejected log";
+}
+
+TEST_F(LocalizeTool, SmallTimestampJitterIsKeptInFileOrder) {
+  Scenario s = scenario_;
+  s.t_logger[20] -= 0.5;  // stamped before the line above it, as in the Intel log
+  writeFile(path("jitter.clf"), carmenLog(s));
+  const ToolRun r = run(base(path("jitter.clf")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "stamped before the one above them")) << r.out;
+  EXPECT_LT(maxErrorAgainstTruth(), 0.03);
+}
+
+TEST_F(LocalizeTool, InitialPoseOutsideTheMapIsRejected) {
+  auto args = base(path("run.clf"));
+  args[9] = "500,0,0";
+  const ToolRun r = run(args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "outside the map")) << r.err;
+  EXPECT_TRUE(has(r.err, "map.pmmap")) << r.err;
+}
+
+TEST_F(LocalizeTool, ConfigThatDisagreesWithTheMapIsRejected) {
+  writeConfig("wide.ini", "[match]\nlc_m = 3.0\n");  // the map's field stops at 2 m
+  auto args = base(path("run.clf"));
+  args.push_back("--config");
+  args.push_back(path("wide.ini"));
+  const ToolRun r = run(args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "wide.ini")) << r.err;
+  EXPECT_TRUE(has(r.err, "lc_m")) << r.err;
+  EXPECT_TRUE(has(r.err, "d_max")) << r.err;
+}
+
+TEST_F(LocalizeTool, UnknownConfigKeyNamesFileSectionAndKey) {
+  writeConfig("typo.ini", "[tracking]\nmin_point = 10\n");
+  auto args = base(path("run.clf"));
+  args.push_back("--config");
+  args.push_back(path("typo.ini"));
+  const ToolRun r = run(args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "typo.ini:2")) << r.err;
+  EXPECT_TRUE(has(r.err, "[tracking]")) << r.err;
+  EXPECT_TRUE(has(r.err, "min_point")) << r.err;
+}
+
+TEST_F(LocalizeTool, CorruptMapIsRejected) {
+  std::string bytes = readFile(path("map.pmmap"));
+  bytes[bytes.size() / 2] ^= 0x5a;
+  writeFile(path("bad.pmmap"), bytes);
+  auto args = base(path("run.clf"));
+  args[1] = path("bad.pmmap");
+  const ToolRun r = run(args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "bad.pmmap")) << r.err;
+}
+
+TEST_F(LocalizeTool, BadCommandLinesExitWith2AndUsage) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--log", "x.clf", "--out", "t.tum"},
+        std::vector<std::string>{"--map", "m", "--log", "l.clf", "--out", "t", "--init", "1,2"},
+        std::vector<std::string>{"--map", "m", "--log", "l.clf", "--out", "t", "--frobnicate"}}) {
+    const ToolRun r = run(args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_TRUE(has(r.err, "usage:")) << r.err;
+  }
+}
+
+// An observation-only rawlog with scans and no odometry at all: the matcher tracks alone.
+TEST_F(LocalizeTool, RawlogWithoutOdometryIsTrackedByTheMatcherAlone) {
+  {
+    mrpt::io::CFileGZOutputStream f(path("scans.rawlog"));
+    auto ar = mrpt::serialization::archiveFrom(f);
+    for (std::size_t k = 0; k < scenario_.truth.size(); ++k) {
+      sim::ScanParams sp;
+      sp.beams = 181;
+      sp.seed = static_cast<std::uint32_t>(300 + k);
+      const std::vector<double> r = sim::simulateRanges(scenario_.world, scenario_.truth[k], sp);
+      mrpt::obs::CObservation2DRangeScan s;
+      s.sensorLabel = "LASER";
+      s.timestamp = mrpt::Clock::fromDouble(scenario_.t_ipc[k]);
+      s.aperture = static_cast<float>(kPi);
+      s.rightToLeft = true;
+      s.maxRange = 30.0f;
+      s.resizeScan(r.size());
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        s.setScanRange(i, std::isfinite(r[i]) ? static_cast<float>(r[i]) : 30.0f);
+        s.setScanRangeValidity(i, std::isfinite(r[i]));
+      }
+      ar << s;
+    }
+  }
+  const ToolRun r = run(base(path("scans.rawlog")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "no odometry in the log")) << r.out;
+  EXPECT_LT(maxErrorAgainstTruth(), 0.03);
+}
+
+TEST_F(LocalizeTool, OutputsAreNotLeftHalfWrittenWhenTheRunFails) {
+  // A config error surfaces before any output is opened; nothing appears in the folder.
+  writeConfig("typo.ini", "[match]\nlcm = 1\n");
+  auto args = base(path("run.clf"));
+  args.push_back("--config");
+  args.push_back(path("typo.ini"));
+  EXPECT_EQ(run(args).code, 1);
+  for (const std::string& name : listDir(dir_)) {
+    EXPECT_TRUE(name == "map.pmmap" || name == "run.clf" || name == "truth.tum" ||
+                name == "typo.ini")
+        << "unexpected file " << name;
+  }
+}
+
+}  // namespace
+}  // namespace pm::localize_test
