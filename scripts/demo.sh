@@ -33,8 +33,10 @@ echo "== pm-localize: Position Tracking over the demo's rawlog"
   --log "$DATA/localization_demo.rawlog" --config configs/mrpt-demo.ini \
   --init 3.4867,-10.2261,-28.70 \
   --out "$OUT/trajectory.tum" --steps "$OUT/steps.csv" --summary "$OUT/summary.ini" \
+  --report "$OUT/report" \
   "$@"
 
 echo
 echo "MRPT's own test expects the robot to end near (15.89, -10.0, 4.8 deg)."
-echo "Outputs in $OUT/: map.pmmap, map.png (the map), trajectory.tum, steps.csv, summary.ini"
+echo "Outputs in $OUT/: map.pmmap, map.png (the map), trajectory.tum, steps.csv, summary.ini,"
+echo "report/trajectory.png (the trajectory over the map)"

@@ -1,7 +1,8 @@
 # Map sources -> occupancy grid -> field, and the pm-map-build tool as a library
-# function (CONVENTIONS §2). MRPT and OpenCV stay private to this library.
+# function (CONVENTIONS §2). MRPT and OpenCV stay private to this library; the preview is
+# drawn by pm::plot, OpenCV here only reads map images.
 find_package(MRPT 2.5 REQUIRED COMPONENTS maps obs io serialization)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 pm_add_library(mapbuild
   SOURCES
     src/build.cpp
@@ -12,5 +13,5 @@ pm_add_library(mapbuild
     src/scan_grid.cpp
     src/tool.cpp
   PUBLIC_DEPS pm::mapfile pm::field pm::io pm::common
-  PRIVATE_DEPS mrpt::maps mrpt::obs mrpt::io mrpt::serialization
-               opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS pm::plot mrpt::maps mrpt::obs mrpt::io mrpt::serialization
+               opencv_core opencv_imgcodecs)

@@ -130,6 +130,69 @@ TEST_F(LocalizeTool, ReferenceAndSummaryReportTheErrorAgainstTheTruth) {
   EXPECT_EQ(doc.find("run", "log_complete")->value, "true");
 }
 
+TEST_F(LocalizeTool, ReportWritesTheErrorPlotsAndTheTrajectoryPicture) {
+  auto args = base(path("run.clf"));
+  for (const std::string& a : {std::string("--reference"), path("truth.tum"),
+                               std::string("--report"), path("report/sub")}) {
+    args.push_back(a);
+  }
+  const ToolRun r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> names = listDir(path("report/sub"));
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"heading_error.png", "position_error.png",
+                                             "trajectory.png"}));
+  for (const std::string& n : names) {
+    const std::string png = readFile(path("report/sub/" + n));
+    EXPECT_EQ(png.substr(1, 3), "PNG") << n;
+    EXPECT_TRUE(has(r.out, "plot: " + path("report/sub/" + n))) << r.out;
+  }
+}
+
+TEST_F(LocalizeTool, ReportWithoutReferenceDrawsOnlyTheTrajectory) {
+  auto args = base(path("run.clf"));
+  args.push_back("--report");
+  args.push_back(path("rep"));
+  ASSERT_EQ(run(args).code, 0);
+  EXPECT_EQ(listDir(path("rep")), std::vector<std::string>{"trajectory.png"});
+}
+
+// A relations file with the true motions between scans 5 apart: the tool's relative
+// error must equal the one computed here from its own trajectory output.
+TEST_F(LocalizeTool, RelationsFileIsScoredOnTheTumTimes) {
+  std::string rel = "# t1 t2 x y z roll pitch yaw\n";
+  for (std::size_t k = 0; k + 5 < scenario_.truth.size(); k += 5) {
+    const Pose2D d = between(scenario_.truth[k], scenario_.truth[k + 5]);
+    std::ostringstream l;
+    l.precision(12);
+    l << scenario_.t_ipc[k] << " " << scenario_.t_ipc[k + 5] << " " << d.x << " " << d.y
+      << " 0 0 0 " << d.theta << "\n";
+    rel += l.str();
+  }
+  writeFile(path("run.relations"), rel);
+  auto args = base(path("run.clf"));
+  for (const std::string& a : {std::string("--relations"), path("run.relations"),
+                               std::string("--summary"), path("s.ini")}) {
+    args.push_back(a);
+  }
+  const ToolRun r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<io::TumPose> est = io::readTum(path("traj.tum"));
+  ASSERT_EQ(est.size(), scenario_.truth.size());
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k + 5 < scenario_.truth.size(); k += 5, ++n) {
+    const Pose2D e = between(between(scenario_.truth[k], scenario_.truth[k + 5]),
+                             between(est[k].pose, est[k + 5].pose));
+    sum += std::hypot(e.x, e.y);
+  }
+  const io::IniDocument doc = io::IniDocument::load(path("s.ini"));
+  ASSERT_TRUE(doc.hasSection("relations_file")) << readFile(path("s.ini"));
+  EXPECT_EQ(doc.find("relations_file", "matched")->value, std::to_string(n));
+  EXPECT_NEAR(std::stod(doc.find("relations_file", "translation_mean_m")->value), sum / n, 1e-6);
+  EXPECT_TRUE(has(r.out, "relative error vs " + path("run.relations"))) << r.out;
+}
+
 TEST_F(LocalizeTool, StartScanSkipsTheScansBeforeIt) {
   const Pose2D& p = scenario_.truth[20];
   auto args = base(path("run.clf"));

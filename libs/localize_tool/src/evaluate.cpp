@@ -75,33 +75,46 @@ ErrorStats errorStats(std::vector<double> v) {
   return s;
 }
 
+EstimateLookup::EstimateLookup(const std::vector<EstimatedPose>& estimates,
+                               bool use_logger_time, double tolerance_s)
+    : est_(&estimates), logger_(use_logger_time), tol_(tolerance_s), order_(estimates.size()) {
+  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](std::size_t a, std::size_t b) { return time(a) < time(b); });
+}
+
+double EstimateLookup::time(std::size_t i) const {
+  return logger_ ? (*est_)[i].t_logger : (*est_)[i].t;
+}
+
+std::size_t EstimateLookup::find(double t, std::uint64_t scan_id) const {
+  auto it = std::lower_bound(order_.begin(), order_.end(), t - tol_,
+                             [&](std::size_t i, double v) { return time(i) < v; });
+  std::size_t best = est_->size();
+  double best_dt = tol_;
+  bool same_scan = false;
+  for (; it != order_.end() && time(*it) <= t + tol_; ++it) {
+    const double dt = std::abs(time(*it) - t);
+    const bool same = scan_id != 0 && (*est_)[*it].scan_id == scan_id;
+    if ((same && !same_scan) || (same == same_scan && dt <= best_dt)) {
+      best_dt = dt;
+      best = *it;
+      same_scan = same;
+    }
+  }
+  return best;
+}
+
 Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
                    double tolerance_s) {
   Comparison c;
-  std::vector<std::size_t> order(est.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  const auto time = [&](std::size_t i) { return ref.logger_time ? est[i].t_logger : est[i].t; };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return time(a) < time(b); });
+  const EstimateLookup lookup(est, ref.logger_time, tolerance_s);
   double travelled = 0.0;
   const ReferencePose* prev = nullptr;
   for (const ReferencePose& r : ref.poses) {
     if (prev) travelled += std::hypot(r.pose.x - prev->pose.x, r.pose.y - prev->pose.y);
     prev = &r;
-    auto it = std::lower_bound(order.begin(), order.end(), r.t - tolerance_s,
-                               [&](std::size_t i, double t) { return time(i) < t; });
-    std::size_t best = est.size();
-    double best_dt = tolerance_s;
-    bool same_scan = false;
-    for (; it != order.end() && time(*it) <= r.t + tolerance_s; ++it) {
-      const double dt = std::abs(time(*it) - r.t);
-      const bool same = r.scan_id != 0 && est[*it].scan_id == r.scan_id;
-      if ((same && !same_scan) || (same == same_scan && dt <= best_dt)) {
-        best_dt = dt;
-        best = *it;
-        same_scan = same;
-      }
-    }
+    const std::size_t best = lookup.find(r.t, r.scan_id);
     if (best == est.size()) {
       ++c.unmatched;
       continue;

@@ -17,7 +17,9 @@
 #include "pm/localize/tracker.hpp"
 #include "pm/localize_tool/config.hpp"
 #include "pm/localize_tool/evaluate.hpp"
+#include "pm/localize_tool/relations.hpp"
 #include "pm/localize_tool/replay.hpp"
+#include "pm/localize_tool/report.hpp"
 #include "pm/mapfile/pmmap.hpp"
 
 namespace pm::localize_tool {
@@ -38,13 +40,19 @@ constexpr const char* kUsage =
     "  --steps FILE        per-step CSV: times, pose, sigmas, cost, points, inliers,\n"
     "                      iterations, match time, state\n"
     "  --reference FILE    TUM file or SLAM-corrected CARMEN log: prints the errors\n"
-    "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy]) for\n"
-    "                      scripts\n"
+    "                      and the relative error between consecutive reference poses\n"
+    "  --relations FILE    Kuemmerle et al. 2009 relations file (t1 t2 x y z roll pitch\n"
+    "                      yaw, t = the TUM t): relative translation / rotation error\n"
+    "  --report DIR        PNG plots: the trajectories over the map and, with\n"
+    "                      --reference, position and heading error against distance\n"
+    "                      travelled (the paper's Figs. 16-17 / 24-25)\n"
+    "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy],\n"
+    "                      [relations]) for scripts\n"
     "  --quiet             no progress bar\n"
     "  --help              this text\n";
 
 struct Options {
-  std::string map, log, out, config, steps, reference, sensor, summary;
+  std::string map, log, out, config, steps, reference, sensor, summary, relations, report;
   Pose2D init;
   long start_scan = 0;
   bool quiet = false;
@@ -92,6 +100,10 @@ Options parse(int argc, const char* const* argv, bool* help) {
       o.steps = value();
     } else if (a == "--reference") {
       o.reference = value();
+    } else if (a == "--relations") {
+      o.relations = value();
+    } else if (a == "--report") {
+      o.report = value();
     } else if (a == "--summary") {
       o.summary = value();
     } else if (a == "--sensor") {
@@ -116,6 +128,7 @@ Options parse(int argc, const char* const* argv, bool* help) {
   if (o.map.empty()) throw UsageError("--map is required");
   if (o.log.empty()) throw UsageError("--log is required");
   if (o.out.empty()) throw UsageError("--out is required");
+
   return o;
 }
 
@@ -213,8 +226,34 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   traj.commit();
   if (steps) steps->commit();
 
+  std::optional<Reference> ref;
   std::optional<Comparison> cmp;
-  if (!o.reference.empty()) cmp = compare(estimates, loadReference(o.reference));
+  if (!o.reference.empty()) {
+    ref = loadReference(o.reference);
+    cmp = compare(estimates, *ref);
+  }
+  // Relative errors (Kuemmerle et al. 2009): from a relations file, whose t is the TUM t
+  // and whose motions are the laser's for CARMEN logs (the Freiburg files come from the
+  // corrected logs); and always between consecutive reference poses when there is one.
+  struct NamedRelations {
+    std::string name;
+    RelationStats stats;
+  };
+  std::vector<NamedRelations> rel;
+  if (!o.relations.empty()) {
+    rel.push_back({o.relations, evaluateRelations(estimates, readRelations(o.relations), false,
+                                                  log.format == "CARMEN")});
+  }
+  if (ref) {
+    rel.push_back({"consecutive reference poses",
+                   evaluateRelations(estimates, relationsFromReference(*ref), ref->logger_time,
+                                     ref->laser_poses)});
+  }
+  std::vector<std::string> plots;
+  if (!o.report.empty()) {
+    plots = writeTrackingReport(o.report, map, estimates, ref ? *ref : Reference{},
+                                cmp ? *cmp : Comparison{});
+  }
 
   out << "pm-localize: " << estimates.size() << " steps (" << log.format << " " << o.log
       << ", " << total_scans << " scans";
@@ -242,6 +281,13 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
         << fmt("%.3f", c.heading.median) << ", p90 " << fmt("%.3f", c.heading.p90)
         << ", max " << fmt("%.3f", c.heading.max) << "\n";
   }
+  for (const NamedRelations& r : rel) {
+    const RelationStats& st = r.stats;
+    out << "  relative error vs " << r.name << " (" << st.n << " relations, " << st.unmatched
+        << " unmatched): translation " << fmt("%.4f", st.trans_mean_m) << " +- "
+        << fmt("%.4f", st.trans_std_m) << " m, rotation " << fmt("%.3f", st.rot_mean_deg)
+        << " +- " << fmt("%.3f", st.rot_std_deg) << " deg\n";
+  }
   if (!o.summary.empty()) {
     std::ostringstream ini;
     ini.precision(10);
@@ -267,11 +313,23 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
           << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
           << "\n";
     }
+    for (std::size_t i = 0; i < rel.size(); ++i) {
+      const RelationStats& st = rel[i].stats;
+      ini << "\n[" << (i + 1 == rel.size() && ref ? "relations_reference" : "relations_file")
+          << "]\nsource = " << rel[i].name << "\nmatched = " << st.n
+          << "\nunmatched = " << st.unmatched << "\ntranslation_mean_m = " << st.trans_mean_m
+          << "\ntranslation_std_m = " << st.trans_std_m
+          << "\nrotation_mean_deg = " << st.rot_mean_deg
+          << "\nrotation_std_deg = " << st.rot_std_deg
+          << "\ntranslation_sq_mean_m2 = " << st.trans_sq_mean_m2
+          << "\nrotation_sq_mean_deg2 = " << st.rot_sq_mean_deg2 << "\n";
+    }
     io::writeFileAtomically(o.summary, ini.str());
   }
   out << "  trajectory: " << o.out << "\n";
   if (steps) out << "  steps: " << o.steps << "\n";
   if (!o.summary.empty()) out << "  summary: " << o.summary << "\n";
+  for (const std::string& p : plots) out << "  plot: " << p << "\n";
   if (!log.error.empty()) {
     err << "pm-localize: the log broke off: " << log.error << "\n"
         << "pm-localize: the outputs hold the " << estimates.size()

@@ -51,6 +51,24 @@ struct EstimatedPose {
   std::uint64_t scan_id = 0;  // scanFingerprint of the step's scan
 };
 
+// Finds the estimate of a reference instant: among the estimates within tolerance_s of t
+// (on t_logger when use_logger_time, else on t), the one of the same scan when scan_id is
+// not 0 and one has it, else the nearest in time.
+class EstimateLookup {
+ public:
+  EstimateLookup(const std::vector<EstimatedPose>& estimates, bool use_logger_time,
+                 double tolerance_s);
+  // An index into the estimates, or their size when none is within the tolerance.
+  std::size_t find(double t, std::uint64_t scan_id = 0) const;
+
+ private:
+  double time(std::size_t i) const;
+  const std::vector<EstimatedPose>* est_;
+  bool logger_;
+  double tol_;
+  std::vector<std::size_t> order_;  // estimates sorted by the chosen clock
+};
+
 struct Comparison {
   std::vector<std::size_t> estimate_index;  // which estimate each row is
   std::vector<double> position_error_m;

@@ -1,0 +1,107 @@
+#include "pm/localize_tool/report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+#include "pm/io/atomic_file.hpp"
+#include "pm/io/error.hpp"
+#include "pm/plot/chart.hpp"
+#include "pm/plot/map_canvas.hpp"
+
+namespace pm::localize_tool {
+namespace {
+
+constexpr double kCropMarginM = 2.0;
+// A map whose longer side is at most this is shown whole: cropping it gains nothing.
+constexpr double kSmallMapM = 20.0;
+constexpr plot::Color kReferenceColor = plot::kGreen;
+constexpr plot::Color kEstimateColor = plot::kMagenta;
+
+std::string fixed(double v, int decimals) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
+void ensureFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw io::InputError(dir, "", "report folder: exists and is not a folder");
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw io::InputError(dir, "", "cannot create the report folder: " + ec.message());
+}
+
+std::string errorChart(const std::string& what, const std::string& unit, int decimals,
+                       const std::vector<double>& distance, const std::vector<double>& error,
+                       const ErrorStats& stats) {
+  plot::LineChart c;
+  c.title = what + " error: mean " + fixed(stats.mean, decimals) + " " + unit + ", max " +
+            fixed(stats.max, decimals) + " " + unit + " (" + std::to_string(stats.n) + " poses)";
+  c.x_label = "distance travelled along the reference [m]";
+  c.y_label = what + " error [" + unit + "]";
+  c.series.push_back({"", distance, error, plot::kBlue, 2, false});
+  c.x_from_zero = true;
+  if (stats.n > 0) c.reference_lines.push_back({stats.mean, "mean", plot::kOrange});
+  return plot::renderLineChart(c).png();
+}
+
+std::string trajectoryPicture(const mapfile::MapData& map,
+                              const std::vector<EstimatedPose>& estimates,
+                              const Reference& reference) {
+  std::vector<Pose2D> ref, est;
+  for (const ReferencePose& r : reference.poses) ref.push_back(r.pose);
+  // As compare() measured them, so the picture shows the numbers.
+  for (const EstimatedPose& e : estimates) {
+    est.push_back(reference.laser_poses ? compose(e.pose, e.mount) : e.pose);
+  }
+  plot::MapViewParams view;
+  const field::GridGeometry2D& g = map.field.geometry();
+  const double map_side_m = std::max(g.width, g.height) * g.resolution;
+  if (map_side_m > kSmallMapM && !(ref.empty() && est.empty())) {
+    plot::WorldBox box = ref.empty() ? plot::WorldBox::around(est) : plot::WorldBox::around(ref);
+    if (!est.empty()) box = box.united(plot::WorldBox::around(est));
+    view.crop = box.grown(kCropMarginM);
+  }
+  plot::MapCanvas canvas(map, view);
+  // The reference wider, so it still shows where the estimate lies on it.
+  canvas.polyline(ref, kReferenceColor, 5);
+  canvas.polyline(est, kEstimateColor, 2);
+  if (!ref.empty()) canvas.pose(ref.front(), kReferenceColor);
+  if (!est.empty()) canvas.pose(est.front(), kEstimateColor);
+  const std::string what = reference.laser_poses ? " (laser poses)" : "";
+  canvas.setLegend(
+      {{"reference" + what + ", " + std::to_string(ref.size()) + " poses", kReferenceColor},
+       {"estimate" + what + ", " + std::to_string(est.size()) + " poses", kEstimateColor}});
+  return canvas.png();
+}
+
+}  // namespace
+
+std::vector<std::string> writeTrackingReport(const std::string& dir, const mapfile::MapData& map,
+                                             const std::vector<EstimatedPose>& estimates,
+                                             const Reference& reference,
+                                             const Comparison& comparison) {
+  ensureFolder(dir);
+  const std::filesystem::path folder(dir);
+  const std::string position = (folder / "position_error.png").string();
+  const std::string heading = (folder / "heading_error.png").string();
+  const std::string trajectory = (folder / "trajectory.png").string();
+  std::vector<std::string> written;
+  if (!reference.poses.empty()) {
+    // Paper Figs. 16 / 24 and 17 / 25.
+    io::writeFileAtomically(position, errorChart("Position", "m", 3, comparison.distance_m,
+                                                 comparison.position_error_m, comparison.position));
+    io::writeFileAtomically(heading, errorChart("Heading", "deg", 2, comparison.distance_m,
+                                                comparison.heading_error_deg, comparison.heading));
+    written = {position, heading};
+  }
+  io::writeFileAtomically(trajectory, trajectoryPicture(map, estimates, reference));
+  written.push_back(trajectory);
+  return written;
+}
+
+}  // namespace pm::localize_tool
