@@ -1,12 +1,14 @@
 #pragma once
-// Helpers every test folder shares: temp folders, whole-file reads and writes, and the
-// message of an expected exception.
+// Helpers every test folder shares: temp folders, whole-file reads and writes, running a
+// tool in-process, and the message of an expected exception.
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
+#include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,24 @@ inline std::vector<std::string> listDir(const std::string& dir) {
     names.push_back(e.path().filename().string());
   }
   return names;
+}
+
+// A command-line tool run in-process through its library function (CONVENTIONS §2):
+// `tool(argc, argv, out, err)` with argv[0] = name.
+struct ToolRun {
+  int code = 0;
+  std::string out;
+  std::string err;
+};
+using ToolFunction = int (*)(int, const char* const*, std::ostream&, std::ostream&);
+inline ToolRun runTool(ToolFunction tool, const std::string& name,
+                       std::vector<std::string> args) {
+  args.insert(args.begin(), name);
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = tool(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
 }
 
 // Expects `fn` to throw E and returns its what() (empty if it did not throw).

@@ -18,16 +18,6 @@ namespace {
 using test::fileExists;
 using test::makeTempDir;
 
-int runTool(int (*tool)(int, const char* const*, std::ostream&, std::ostream&),
-            std::vector<std::string> args, std::string* err) {
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, e;
-  const int code = tool(int(argv.size()), argv.data(), out, e);
-  *err = out.str() + e.str();
-  return code;
-}
-
 double number(const io::IniDocument& doc, const std::string& section, const std::string& key) {
   const auto* e = doc.find(section, key);
   EXPECT_NE(e, nullptr) << "[" << section << "] " << key;
@@ -42,21 +32,20 @@ io::IniDocument buildAndLocalize(const std::string& map_source, const std::strin
     EXPECT_TRUE(fileExists(f)) << "missing dataset file " << f;
   }
   const std::string dir = makeTempDir("localize_dataset");
-  std::string msg;
-  EXPECT_EQ(runTool(mapbuild::runMapBuildTool,
-                    {"pm-map-build", map_source, "--out", dir + "/map.pmmap", "--quiet"}, &msg),
-            0)
-      << msg;
-  std::vector<std::string> args = {"pm-localize", "--map",  dir + "/map.pmmap", "--log", log,
-                                   "--config",    config,   "--init", init,      "--out",
-                                   dir + "/traj.tum", "--summary", dir + "/summary.ini",
-                                   "--quiet"};
+  const test::ToolRun built = test::runTool(mapbuild::runMapBuildTool, "pm-map-build",
+                                            {map_source, "--out", dir + "/map.pmmap", "--quiet"});
+  EXPECT_EQ(built.code, 0) << built.err;
+  std::vector<std::string> args = {"--map",    dir + "/map.pmmap", "--log",  log,
+                                   "--config", config,             "--init", init,
+                                   "--out",    dir + "/traj.tum",  "--summary",
+                                   dir + "/summary.ini",           "--quiet"};
   if (!reference.empty()) {
     args.push_back("--reference");
     args.push_back(reference);
   }
-  EXPECT_EQ(runTool(localize_tool::runLocalizeTool, args, &msg), 0) << msg;
-  std::cout << msg;
+  const test::ToolRun run = test::runTool(localize_tool::runLocalizeTool, "pm-localize", args);
+  EXPECT_EQ(run.code, 0) << run.err;
+  std::cout << run.out;
   return io::IniDocument::load(dir + "/summary.ini");
 }
 

@@ -25,19 +25,10 @@ using test::makeTempDir;
 using test::readFile;
 using test::writeFile;
 
-struct ToolRun {
-  int code;
-  std::string out;
-  std::string err;
-};
+using test::ToolRun;
 
 ToolRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "pm-localize");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = localize_tool::runLocalizeTool(int(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
+  return test::runTool(localize_tool::runLocalizeTool, "pm-localize", std::move(args));
 }
 
 bool has(const std::string& text, const std::string& what) {

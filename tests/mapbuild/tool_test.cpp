@@ -18,19 +18,10 @@ using test::makeTempDir;
 using test::writeFile;
 using test::writePgm;
 
-struct ToolRun {
-  int code;
-  std::string out;
-  std::string err;
-};
+using pm::test::ToolRun;
 
 ToolRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "pm-map-build");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = runMapBuildTool(int(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
+  return pm::test::runTool(runMapBuildTool, "pm-map-build", std::move(args));
 }
 
 bool has(const std::string& text, const std::string& what) {
