@@ -62,7 +62,9 @@ GridField2D GridField2D::build(const OccupancyGrid2D& occ, const FieldParams& pa
   return GridField2D(g, d_max, std::move(cells));
 }
 
-bool GridField2D::sampleAt(float x, float y, Sample* out) const {
+// The lookup itself, inlined into the batch loop: called out of line it was ~60% of a
+// tracking step (callgrind, docs/performance.md).
+[[gnu::always_inline]] inline bool GridField2D::lookup(float x, float y, Sample* out) const {
   const int w = geometry_.width, h = geometry_.height;
   // Continuous cell coordinates with cell centres at integers.
   float fx = (x - ox_) * inv_res_ - 0.5f;
@@ -89,6 +91,8 @@ bool GridField2D::sampleAt(float x, float y, Sample* out) const {
   return true;
 }
 
+bool GridField2D::sampleAt(float x, float y, Sample* out) const { return lookup(x, y, out); }
+
 void GridField2D::sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample* out,
                          std::size_t* inside) const {
   std::size_t count = 0;
@@ -96,7 +100,7 @@ void GridField2D::sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample
   if (empty()) {
     for (Eigen::Index i = 0; i < n; ++i) out[i] = {d_max_, 0.0f, 0.0f};
   } else {
-    for (Eigen::Index i = 0; i < n; ++i) count += sampleAt(world(0, i), world(1, i), &out[i]);
+    for (Eigen::Index i = 0; i < n; ++i) count += lookup(world(0, i), world(1, i), &out[i]);
   }
   if (inside) *inside = count;
 }

@@ -81,6 +81,7 @@ class GridField2D final : public DistanceField {
   bool empty() const { return geometry_.width <= 0 || geometry_.height <= 0; }
 
  private:
+  bool lookup(float x, float y, Sample* out) const;
   GridGeometry2D geometry_;
   float d_max_ = 2.0f;
   std::vector<FieldCell> cells_;
