@@ -7,6 +7,7 @@ set(PM_LIBS
   sensors     # sensor-to-points stages, METHOD §5
   track       # Position Tracking EKF, METHOD §3
   localize    # streaming localiser: odometry + scans -> poses (drives match + track)
+  global      # Initial Position Computation (METHOD §4) and the tracking/lost state machine
   sim         # synthetic worlds and scans for tests, benchmarks and datasets/ (Eigen only)
   io          # files: CARMEN logs, INI config, TUM, atomic output, progress bar
   mapfile     # the .pmmap format

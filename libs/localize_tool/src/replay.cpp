@@ -54,9 +54,12 @@ ReplayLog fromCarmen(const std::string& path, const ReplayParams& params) {
   return out;
 }
 
-ReplayLog fromRawlog(const std::string& path, const ReplayParams& params) {
+ReplayLog fromRawlog(const std::string& path, const ReplayParams& params,
+                     const ReplayCompassOptions& compass) {
   mrpt_io::RawlogReadOptions opts;
   opts.sensor_label = params.sensor_label;
+  opts.read_compass = compass.read;
+  opts.compass_label = compass.label;
   const mrpt_io::RawlogContents raw = mrpt_io::readRawlog(path, opts);
   ReplayLog out;
   out.file = path;
@@ -70,6 +73,11 @@ ReplayLog fromRawlog(const std::string& path, const ReplayParams& params) {
       r.type = ReplayEvent::Type::kOdometry;
       r.t = r.t_logger = e.odometry.t;
       r.odometry = e.odometry.pose;
+    } else if (e.type == mrpt_io::LogEvent::Type::kCompass) {
+      r.type = ReplayEvent::Type::kCompass;
+      r.t = r.t_logger = e.compass.t;
+      r.compass_heading_rad = e.compass.heading_rad;
+      out.has_compass = true;
     } else {
       r.type = ReplayEvent::Type::kScan;
       r.t = r.t_logger = e.scan.t;
@@ -83,10 +91,15 @@ ReplayLog fromRawlog(const std::string& path, const ReplayParams& params) {
 }  // namespace
 
 ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params) {
+  return loadReplayLog(path, params, ReplayCompassOptions{});
+}
+
+ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
+                        const ReplayCompassOptions& compass) {
   const std::string base = io::withoutCompressionSuffix(path);
   ReplayLog log;
   if (endsWith(base, ".rawlog")) {
-    log = fromRawlog(path, params);
+    log = fromRawlog(path, params, compass);
   } else if (endsWith(base, ".clf") || endsWith(base, ".log")) {
     log = fromCarmen(path, params);
   } else {

@@ -5,6 +5,7 @@
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationOdometry.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/obs/registerAllClasses.h>
@@ -13,6 +14,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -27,6 +29,7 @@ using mrpt::obs::CActionCollection;
 using mrpt::obs::CActionRobotMovement2D;
 using mrpt::obs::CObservation;
 using mrpt::obs::CObservation2DRangeScan;
+using mrpt::obs::CObservationIMU;
 using mrpt::obs::CObservationOdometry;
 using mrpt::obs::CSensoryFrame;
 
@@ -143,6 +146,19 @@ class Reader {
     } else if (const auto* odo = dynamic_cast<const CObservationOdometry*>(&obs)) {
       pushOdometry(mrpt::Clock::toDouble(odo->timestamp), odo->odometry, index,
                    OdometrySource::kObservation);
+    } else if (const auto* imu = dynamic_cast<const CObservationIMU*>(&obs)) {
+      if (!imu->has(mrpt::obs::IMU_YAW) || !std::isfinite(imu->get(mrpt::obs::IMU_YAW))) return;
+      LogEvent ev;
+      ev.type = LogEvent::Type::kCompass;
+      ev.compass.t = mrpt::Clock::toDouble(imu->timestamp);
+      ev.compass.heading_rad = pm::wrapAngle(imu->get(mrpt::obs::IMU_YAW));
+      ev.compass.label = imu->sensorLabel;
+      ev.index = index;
+      if (std::find(out_.compass_labels.begin(), out_.compass_labels.end(), ev.compass.label) ==
+          out_.compass_labels.end()) {
+        out_.compass_labels.push_back(ev.compass.label);
+      }
+      push(std::move(ev), OdometrySource::kNone);
     }
   }
 
@@ -182,11 +198,29 @@ class Reader {
                                    "'; the log has " + quotedList(labels));
     }
 
+    const auto& compasses = out_.compass_labels;
+    if (opts.read_compass && opts.compass_label.empty() && compasses.size() > 1) {
+      throw pm::io::InputError(path_, "",
+                               "several compasses (IMUs with a yaw) in the log, choose one of " +
+                                   quotedList(compasses));
+    }
+    if (opts.read_compass && !opts.compass_label.empty() &&
+        std::find(compasses.begin(), compasses.end(), opts.compass_label) == compasses.end()) {
+      throw pm::io::InputError(path_, "",
+                               "no compass (IMU with a yaw) labelled '" + opts.compass_label +
+                                   "'; the log has " + quotedList(compasses));
+    }
+
     std::vector<LogEvent> kept;
     kept.reserve(events_.size());
     for (std::size_t i = 0; i < events_.size(); ++i) {
       LogEvent& ev = events_[i];
       if (ev.type == LogEvent::Type::kOdometry && sources_[i] == drop) continue;
+      if (ev.type == LogEvent::Type::kCompass &&
+          (!opts.read_compass ||
+           (!opts.compass_label.empty() && ev.compass.label != opts.compass_label))) {
+        continue;
+      }
       if (ev.type == LogEvent::Type::kScan && !opts.sensor_label.empty() &&
           ev.scan.label != opts.sensor_label) {
         continue;

@@ -1,0 +1,107 @@
+#pragma once
+// Initial Position Computation (METHOD §4): global localisation by many hypotheses, each
+// propagated with odometry and refined by Perfect Match, killed by the compass rule,
+// merged, and scored until one is chosen. Streaming like pm::localize::Tracker (one cycle
+// per scan, odometry and compass as they arrive); no I/O, no clock. docs/global-localisation.md.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pm/common/pose.hpp"
+#include "pm/field/distance_field.hpp"
+#include "pm/field/grid2d.hpp"
+#include "pm/global/rules.hpp"
+#include "pm/global/types.hpp"
+#include "pm/match/perfect_match.hpp"
+#include "pm/track/ekf.hpp"
+
+namespace pm::global {
+
+// The grid of METHOD §4.1: one position per grid block (see GlobalParams::grid_spacing_m),
+// from the free cells of the grid; `field` gives the clearance. Row-major, x fastest.
+std::vector<Eigen::Vector2d> gridPositions(const field::OccupancyGrid2D& occupancy,
+                                           const field::DistanceField& field,
+                                           const GlobalParams& params);
+// The same from a list of free positions (any order).
+std::vector<Eigen::Vector2d> gridPositions(const std::vector<Eigen::Vector2d>& free_positions,
+                                           const field::DistanceField& field,
+                                           const GlobalParams& params);
+
+class GlobalLocalizer {
+ public:
+  // `field` must outlive the localiser. The odometry model propagates the hypotheses
+  // (METHOD §3 mean only); match parameters are the tracker's, with the iteration budget
+  // of GlobalParams.
+  GlobalLocalizer(const field::DistanceField& field, GlobalParams params,
+                  match::MatchParams match = {}, track::OdometryModelParams odometry = {});
+
+  // Lays the hypotheses (at the first scan: the compass heading may come later). Throws
+  // std::invalid_argument when the map has no free position for a hypothesis. `seed`
+  // adds one hypothesis there (a LOST restart passes the last good pose). use_compass =
+  // false runs the compass-free mode from the start.
+  void start(const field::OccupancyGrid2D& occupancy, std::optional<Pose2D> seed = {},
+             bool use_compass = true);
+  void start(const std::vector<Eigen::Vector2d>& free_positions, std::optional<Pose2D> seed = {},
+             bool use_compass = true);
+
+  // Cumulative odometry pose; the increment since the last cycle is applied at the next.
+  void addOdometry(double t, const Pose2D& odometry);
+  // Compass heading in the compass frame (compass_offset_rad turns it into the map's).
+  void addCompass(double t, double heading_rad);
+  // One cycle of METHOD §4.2.
+  GlobalCycle addScan(double t, const PointCloud& points);
+
+  bool started() const { return started_; }
+  bool decided() const { return decision_.has_value(); }
+  const std::optional<GlobalDecision>& decision() const { return decision_; }
+  const std::vector<Hypothesis>& hypotheses() const { return live_; }
+  const GlobalParams& params() const { return params_; }
+  std::size_t gridSize() const { return positions_.size(); }
+
+ private:
+  void begin(std::vector<Eigen::Vector2d> positions, std::optional<Pose2D> seed, bool use_compass);
+  void layHypotheses(double t, bool with_compass, const std::string& why, GlobalCycle& out);
+  void restart(double t, const std::string& why, GlobalCycle& out);
+  bool isFree(const Pose2D& p) const;
+  std::optional<double> freshCompass(double t) const;
+  void selectPoints(const PointCloud& points, std::size_t n);
+  // Polish and local check (see GlobalParams); false when held, with the reason in *why.
+  bool polish(Hypothesis& winner, const PointCloud& points, GlobalDecision* d, std::string* why);
+
+  const field::DistanceField* field_;
+  GlobalParams params_;
+  match::PerfectMatcher matcher_;         // hypotheses: max_iterations_per_cycle
+  match::PerfectMatcher polish_matcher_;  // the decision: the tracker's own budget
+  track::OdometryModelParams odometry_params_;
+
+  std::vector<Eigen::Vector2d> positions_;  // the grid of METHOD §4.1
+  std::optional<Pose2D> seed_;
+  // Free-cell mask for the off-free rule (empty without a grid).
+  field::GridGeometry2D free_geometry_;
+  std::vector<bool> free_;
+
+  bool started_ = false;
+  bool want_compass_ = true;   // asked for at start()
+  bool with_compass_ = false;  // this attempt
+  bool laid_ = false;
+  int attempt_ = 0;
+  std::optional<double> start_t_;  // first scan after start()
+  std::optional<double> last_t_;   // the previous cycle
+  double attempt_t_ = 0.0;         // first cycle of this attempt
+
+  std::vector<Hypothesis> live_;
+  std::uint32_t next_id_ = 1;
+  ConvergenceMonitor convergence_;
+  bool converged_ = false;
+  int held_ = 0;
+  std::optional<GlobalDecision> decision_;
+
+  std::optional<Pose2D> odom_latest_, odom_last_cycle_;
+  std::optional<std::pair<double, double>> compass_;  // (t, heading in the map frame)
+
+  PointCloud subset_;
+};
+
+}  // namespace pm::global

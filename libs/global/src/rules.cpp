@@ -1,0 +1,119 @@
+#include "pm/global/rules.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace pm::global {
+
+double lowPassGain(double dt, double tau) {
+  if (dt <= 0) return 0.0;
+  if (tau <= 0) return 1.0;
+  return 1.0 - std::exp(-dt / tau);
+}
+
+bool compassRuleKills(Hypothesis& h, double compass, double dt, double t, const GlobalParams& p) {
+  const double diff = std::abs(wrapAngle(h.pose.theta - compass));
+  const double gain = lowPassGain(dt, p.compass_filter_tau_s);
+  h.compass_diff_filtered += static_cast<float>(gain * (diff - h.compass_diff_filtered));
+  if (h.compass_diff_filtered <= p.alpha_lost_rad) {
+    h.compass_since = std::numeric_limits<double>::quiet_NaN();
+    return false;
+  }
+  if (std::isnan(h.compass_since)) h.compass_since = t;
+  return t - h.compass_since >= p.t_lost_s;
+}
+
+std::vector<MergeRecord> mergeHypotheses(std::vector<Hypothesis>& live, const GlobalParams& p) {
+  // Greedy from the lowest cost; a spatial hash with d_merge cells keeps it linear in the
+  // number of hypotheses (thousands at the start without a compass).
+  std::vector<std::size_t> order(live.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&live](std::size_t a, std::size_t b) { return live[a].cost < live[b].cost; });
+  const double cell = std::max(p.d_merge_m, 1e-6);
+  const double d2max = p.d_merge_m * p.d_merge_m;
+  const auto key = [](std::int64_t cx, std::int64_t cy) { return (cy << 32) ^ (cx & 0xffffffff); };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> kept;
+  std::vector<std::uint32_t> into(live.size(), 0);
+  std::vector<std::size_t> rank(live.size());
+  for (std::size_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
+  for (std::size_t i : order) {
+    const Hypothesis& h = live[i];
+    const std::int64_t cx = static_cast<std::int64_t>(std::floor(h.pose.x / cell));
+    const std::int64_t cy = static_cast<std::int64_t>(std::floor(h.pose.y / cell));
+    // Of the kept hypotheses within reach, it joins the cheapest (the first kept).
+    std::size_t found = live.size();
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        const auto it = kept.find(key(cx + dx, cy + dy));
+        if (it == kept.end()) continue;
+        for (std::size_t j : it->second) {
+          const Hypothesis& k = live[j];
+          const double ex = k.pose.x - h.pose.x, ey = k.pose.y - h.pose.y;
+          if (ex * ex + ey * ey < d2max &&
+              std::abs(wrapAngle(k.pose.theta - h.pose.theta)) < p.alpha_merge_rad &&
+              (found == live.size() || rank[j] < rank[found])) {
+            found = j;
+          }
+        }
+      }
+    }
+    if (found < live.size()) {
+      into[i] = live[found].id;
+    } else {
+      kept[key(cx, cy)].push_back(i);
+    }
+  }
+  std::vector<MergeRecord> merged;
+  std::vector<Hypothesis> survivors;
+  survivors.reserve(live.size());
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    if (into[i]) {
+      Hypothesis h = live[i];
+      h.state = HypothesisState::kMerged;
+      merged.push_back({h, into[i]});
+    } else {
+      survivors.push_back(live[i]);
+    }
+  }
+  live = std::move(survivors);
+  return merged;
+}
+
+void ConvergenceMonitor::reset(double t_start) {
+  t_start_ = t_start;
+  converged_ = false;
+  window_.clear();
+}
+
+bool ConvergenceMonitor::add(double t, std::size_t removals, const GlobalParams& p) {
+  window_.emplace_back(t, removals);
+  while (!window_.empty() && window_.front().first <= t - p.t_conv_s) window_.pop_front();
+  if (!converged_ && t - t_start_ >= p.t_conv_s) {
+    std::size_t sum = 0;
+    for (const auto& w : window_) sum += w.second;
+    converged_ = sum <= static_cast<std::size_t>(std::max(0, p.delta_h));
+  }
+  return converged_;
+}
+
+std::size_t scoreCycle(std::vector<Hypothesis>& live, const GlobalParams& p) {
+  if (live.empty()) return kNone;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < live.size(); ++i) {
+    if (live[i].cost < live[best].cost) best = i;
+  }
+  double others = INFINITY;
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    if (i != best) others = std::min(others, live[i].cost);
+  }
+  Hypothesis& b = live[best];
+  if (b.cost > p.score_ratio * others || b.inlier_fraction < p.score_min_inlier_fraction) {
+    return kNone;
+  }
+  ++b.score;
+  return best;
+}
+
+}  // namespace pm::global
