@@ -25,9 +25,11 @@ double number(const io::IniDocument& doc, const std::string& section, const std:
 }
 
 // Builds the map from `map_source`, localises `log` and returns the summary.
+// `init` "global" runs --global (no start pose) from `extra` options' start scan.
 io::IniDocument buildAndLocalize(const std::string& map_source, const std::string& log,
                                  const std::string& reference, const std::string& config,
-                                 const std::string& init) {
+                                 const std::string& init,
+                                 const std::vector<std::string>& extra = {}) {
   for (const std::string& f : {map_source, log, config}) {
     EXPECT_TRUE(fileExists(f)) << "missing dataset file " << f;
   }
@@ -35,10 +37,16 @@ io::IniDocument buildAndLocalize(const std::string& map_source, const std::strin
   const test::ToolRun built = test::runTool(mapbuild::runMapBuildTool, "pm-map-build",
                                             {map_source, "--out", dir + "/map.pmmap", "--quiet"});
   EXPECT_EQ(built.code, 0) << built.err;
-  std::vector<std::string> args = {"--map",    dir + "/map.pmmap", "--log",  log,
-                                   "--config", config,             "--init", init,
-                                   "--out",    dir + "/traj.tum",  "--summary",
-                                   dir + "/summary.ini",           "--quiet"};
+  std::vector<std::string> args = {"--map", dir + "/map.pmmap", "--log", log, "--config", config,
+                                   "--out", dir + "/traj.tum",    "--summary",
+                                   dir + "/summary.ini",          "--quiet"};
+  if (init == "global") {
+    args.push_back("--global");
+  } else {
+    args.push_back("--init");
+    args.push_back(init);
+  }
+  args.insert(args.end(), extra.begin(), extra.end());
   if (!reference.empty()) {
     args.push_back("--reference");
     args.push_back(reference);
@@ -76,6 +84,20 @@ TEST(LocalizeDataset, Fr079MeetsTheTrackingTargets) {
       kRadish + "freiburg-079-corrected.log.gz", kConfigs + "radish.ini", "0,0,0");
   EXPECT_EQ(number(s, "run", "steps"), 4934.0);
   expectRadishTargets(s, 4791.0);
+}
+
+// The whole tool with --global and no compass, from a scan in the middle of the Intel
+// log: it decides, and every pose it writes from then on meets the tracking targets.
+TEST(LocalizeDataset, IntelGlobalWithoutCompassDecidesAndThenTracks) {
+  const io::IniDocument s = buildAndLocalize(
+      kRadish + "intel-corrected.log.gz", kRadish + "intel.clf.bz2",
+      kRadish + "intel-corrected.log.gz", kConfigs + "radish.ini", "global",
+      {"--start-scan", "3000", "--compass", "none"});
+  ASSERT_EQ(s.find("global", "decided")->value, "true");
+  EXPECT_LE(number(s, "global", "decision_log_s"), 30.0);
+  EXPECT_LE(number(s, "accuracy", "position_mean_m"), 0.05);
+  EXPECT_LE(number(s, "accuracy", "position_max_m"), 0.30);
+  EXPECT_EQ(number(s, "run", "lost"), 0.0);
 }
 
 // MRPT's own test expects its particle filter to end near (15.89, -10.0, 4.8 deg). That

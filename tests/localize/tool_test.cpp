@@ -281,7 +281,7 @@ TEST_F(LocalizeTool, SmallTimestampJitterIsKeptInFileOrder) {
   writeFile(path("jitter.clf"), carmenLog(s));
   const ToolRun r = run(base(path("jitter.clf")));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(has(r.out, "stamped before the one above them")) << r.out;
+  EXPECT_TRUE(has(r.out, "stamped before a record above them")) << r.out;
   EXPECT_LT(maxErrorAgainstTruth(), 0.03);
 }
 
@@ -338,6 +338,72 @@ TEST_F(LocalizeTool, BadCommandLinesExitWith2AndUsage) {
     EXPECT_EQ(r.code, 2);
     EXPECT_TRUE(has(r.err, "usage:")) << r.err;
   }
+}
+
+// --global: no pose until a hypothesis is chosen, then tracking from it (issue 5).
+TEST_F(LocalizeTool, GlobalWritesNoPoseWhileInitialisingThenTracksTheTruth) {
+  auto args = base(path("run.clf"));
+  args.erase(args.begin() + 8, args.begin() + 10);  // no --init
+  for (const std::string& a :
+       {std::string("--global"), std::string("--hypotheses"), path("hyp.csv"),
+        std::string("--summary"), path("s.ini"), std::string("--report"), path("rep")}) {
+    args.push_back(a);
+  }
+  const ToolRun r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::IniDocument doc = io::IniDocument::load(path("s.ini"));
+  ASSERT_EQ(doc.find("global", "decided")->value, "true") << r.out;
+  const std::vector<io::TumPose> est = io::readTum(path("traj.tum"));
+  const auto rows = csvRows(path("steps.csv"));
+  ASSERT_EQ(rows.size(), scenario_.truth.size());
+  const std::size_t first = scenario_.truth.size() - est.size();
+  ASSERT_GT(first, 0u) << "a pose was written before any decision";
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (k < first) {
+      EXPECT_EQ(field(rows[k], 15), "INITIALISING") << rows[k];
+      EXPECT_TRUE(field(rows[k], 4).empty()) << "no pose while initialising: " << rows[k];
+    } else {
+      EXPECT_NE(field(rows[k], 15), "INITIALISING") << rows[k];
+    }
+  }
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const Pose2D& t = scenario_.truth[first + i];
+    EXPECT_NEAR(est[i].t, scenario_.t_ipc[first + i], 1e-6);
+    EXPECT_LT(std::hypot(est[i].pose.x - t.x, est[i].pose.y - t.y), 0.1) << "step " << first + i;
+  }
+  const auto hyp = csvRows(path("hyp.csv"));
+  ASSERT_FALSE(hyp.empty());
+  EXPECT_TRUE(has(readFile(path("hyp.csv")), ",chosen,")) << "the chosen hypothesis is marked";
+  std::vector<std::string> names = listDir(path("rep"));
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"decision_cost.png", "decision_score.png",
+                                             "hypotheses_converged.png", "hypotheses_start.png",
+                                             "trajectory.png"}));
+}
+
+TEST_F(LocalizeTool, ReferenceCompassIsUsedAndACarmenLogHasNoneOfItsOwn) {
+  auto args = base(path("run.clf"));
+  args.erase(args.begin() + 8, args.begin() + 10);
+  args.push_back("--global");
+  auto with_ref = args;
+  with_ref.push_back("--compass");
+  with_ref.push_back("reference:" + path("truth.tum"));
+  const ToolRun r = run(with_ref);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "compass: made from " + path("truth.tum"))) << r.out;
+  EXPECT_TRUE(has(r.out, "decided after")) << r.out;
+
+  auto from_log = args;
+  from_log.push_back("--compass");
+  from_log.push_back("log");
+  const ToolRun l = run(from_log);
+  EXPECT_EQ(l.code, 1);
+  EXPECT_TRUE(has(l.err, "no compass")) << l.err;
+
+  auto bad = args;
+  bad.push_back("--compass");
+  bad.push_back("north");
+  EXPECT_EQ(run(bad).code, 2);
 }
 
 // An observation-only rawlog with scans and no odometry at all: the matcher tracks alone.

@@ -123,7 +123,7 @@ ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
           << params.max_time_backwards_s << " s of timestamp jitter is accepted";
       throw io::InputError(path, e.where, msg.str());
     }
-    if (e.t_logger < latest) ++log.backwards;
+    if (e.t_logger < latest && e.type == ReplayEvent::Type::kScan) ++log.backwards;
     latest = std::max(latest, e.t_logger);
   }
   return log;

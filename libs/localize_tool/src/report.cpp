@@ -79,7 +79,77 @@ std::string trajectoryPicture(const mapfile::MapData& map,
   return canvas.png();
 }
 
+std::string hypothesesPicture(const mapfile::MapData& map,
+                              const std::vector<global::HypothesisSnapshot>& hyps,
+                              std::uint32_t chosen, const std::string& title) {
+  plot::MapCanvas canvas(map);
+  std::size_t alive = 0;
+  for (const global::HypothesisSnapshot& h : hyps) {
+    if (h.state == global::HypothesisState::kKilled ||
+        h.state == global::HypothesisState::kMerged) {
+      continue;
+    }
+    ++alive;
+    canvas.pose(h.pose, h.id == chosen ? plot::kGreen : plot::kMagenta,
+                h.id == chosen ? 9.0 : 4.0, h.id == chosen ? 3 : 1);
+  }
+  canvas.setLegend({{title + ": " + std::to_string(alive) + " hypotheses", plot::kMagenta},
+                    {"chosen", plot::kGreen}});
+  return canvas.png();
+}
+
+std::string survivorChart(const std::vector<global::HypothesisSnapshot>& hyps,
+                          std::uint32_t chosen, bool score) {
+  plot::BarChart c;
+  c.title = score ? "Score of each survivor at the decision (METHOD 4.2.5)"
+                  : "Cost of each survivor at the decision";
+  c.x_label = "hypothesis id (chosen: " + std::to_string(chosen) + ")";
+  c.y_label = score ? "score [points]" : "cost E";
+  plot::BarSeries chosen_bar{"chosen", {}, plot::kGreen}, other{"others", {}, plot::kBlue};
+  for (const global::HypothesisSnapshot& h : hyps) {
+    if (h.state == global::HypothesisState::kKilled ||
+        h.state == global::HypothesisState::kMerged) {
+      continue;
+    }
+    c.categories.push_back(std::to_string(h.id));
+    const double v = score ? h.score : h.cost;
+    chosen_bar.values.push_back(h.id == chosen ? v : 0.0);
+    other.values.push_back(h.id == chosen ? 0.0 : v);
+  }
+  c.series = {chosen_bar, other};
+  return plot::renderBarChart(c).png();
+}
+
 }  // namespace
+
+std::vector<std::string> writeGlobalReport(
+    const std::string& dir, const mapfile::MapData& map,
+    const std::vector<global::HypothesisSnapshot>& at_start,
+    const std::vector<global::HypothesisSnapshot>& at_convergence,
+    const std::vector<global::HypothesisSnapshot>& at_decision, std::uint32_t chosen) {
+  ensureFolder(dir);
+  const std::filesystem::path folder(dir);
+  std::vector<std::string> written;
+  const auto write = [&](const std::string& name, const std::string& png) {
+    const std::string path = (folder / name).string();
+    io::writeFileAtomically(path, png);
+    written.push_back(path);
+  };
+  // Paper Figs. 10 / 18 and 11 / 19.
+  if (!at_start.empty()) {
+    write("hypotheses_start.png", hypothesesPicture(map, at_start, chosen, "at start"));
+  }
+  if (!at_convergence.empty()) {
+    write("hypotheses_converged.png",
+          hypothesesPicture(map, at_convergence, chosen, "at convergence"));
+  }
+  // Figs. 12-13 / 20-21.
+  if (!at_decision.empty()) {
+    write("decision_cost.png", survivorChart(at_decision, chosen, false));
+    write("decision_score.png", survivorChart(at_decision, chosen, true));
+  }
+  return written;
+}
 
 std::vector<std::string> writeTrackingReport(const std::string& dir, const mapfile::MapData& map,
                                              const std::vector<EstimatedPose>& estimates,

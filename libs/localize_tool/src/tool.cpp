@@ -14,7 +14,8 @@
 #include "pm/io/error.hpp"
 #include "pm/io/progress.hpp"
 #include "pm/io/tum.hpp"
-#include "pm/localize/tracker.hpp"
+#include "pm/global/localizer.hpp"
+#include "pm/localize_tool/compass.hpp"
 #include "pm/localize_tool/config.hpp"
 #include "pm/localize_tool/evaluate.hpp"
 #include "pm/localize_tool/relations.hpp"
@@ -28,22 +29,33 @@ namespace {
 constexpr const char* kUsage =
     "usage: pm-localize --map MAP.pmmap --log LOG --out TRAJ.tum [options]\n"
     "\n"
-    "Position Tracking (EKF + Perfect Match) over a recorded log.\n"
+    "Position Tracking (EKF + Perfect Match) over a recorded log, from --init or, with\n"
+    "--global, from no start pose at all (Initial Position Computation); a robot whose\n"
+    "match stays bad goes LOST and localises itself again.\n"
     "  --map FILE          map built by pm-map-build (.pmmap)\n"
     "  --log FILE          MRPT .rawlog, or CARMEN .clf/.log (optionally .gz/.bz2)\n"
     "  --out FILE          trajectory, TUM format: one line per laser scan processed\n"
     "                      (CARMEN: t is the scan's ipc timestamp)\n"
     "  --config FILE       INI file (configs/*.ini); unknown keys are errors\n"
     "  --init x,y,yaw_deg  start pose in the map frame (default 0,0,0)\n"
+    "  --global            no start pose: global localisation by hypotheses (METHOD 4);\n"
+    "                      the TUM file holds no pose while initialising\n"
+    "  --compass SPEC      none | log (a rawlog's IMU yaw; the default when the log has\n"
+    "                      one) | reference:REF (readings made from a reference with the\n"
+    "                      [compass] noise, bias and bursts: a test aid)\n"
+    "  --hypotheses FILE   per cycle and hypothesis: id, pose, cost, score, state\n"
     "  --start-scan N      begin at the N-th laser scan of the log (0-based)\n"
     "  --sensor LABEL      which laser of a rawlog with several\n"
     "  --steps FILE        per-step CSV: times, pose, sigmas, cost, points, inliers,\n"
-    "                      iterations, match time, state\n"
+    "                      iterations, match time, state (INITIALISING, TRACKING,\n"
+    "                      PREDICT_ONLY, LOST)\n"
     "  --reference FILE    TUM file or SLAM-corrected CARMEN log: prints the errors\n"
     "                      and the relative error between consecutive reference poses\n"
     "  --relations FILE    Kuemmerle et al. 2009 relations file (t1 t2 x y z roll pitch\n"
     "                      yaw, t = the TUM t): relative translation / rotation error\n"
-    "  --report DIR        PNG plots: the trajectories over the map and, with\n"
+    "  --report DIR        PNG plots: the trajectories over the map, with --global the\n"
+    "                      hypotheses at start and convergence and the survivors' cost\n"
+    "                      and score at the decision, and with\n"
     "                      --reference, position and heading error against distance\n"
     "                      travelled (the paper's Figs. 16-17 / 24-25)\n"
     "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy],\n"
@@ -53,6 +65,8 @@ constexpr const char* kUsage =
 
 struct Options {
   std::string map, log, out, config, steps, reference, sensor, summary, relations, report;
+  std::string compass, hypotheses;
+  bool global = false;
   Pose2D init;
   long start_scan = 0;
   bool quiet = false;
@@ -100,6 +114,17 @@ Options parse(int argc, const char* const* argv, bool* help) {
       o.steps = value();
     } else if (a == "--reference") {
       o.reference = value();
+    } else if (a == "--global") {
+      o.global = true;
+    } else if (a == "--compass") {
+      o.compass = value();
+      try {
+        parseCompassSpec(o.compass);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--compass: ") + e.what());
+      }
+    } else if (a == "--hypotheses") {
+      o.hypotheses = value();
     } else if (a == "--relations") {
       o.relations = value();
     } else if (a == "--report") {
@@ -138,6 +163,119 @@ std::string fmt(const char* f, double a) {
   return buf;
 }
 
+// The state column: the localiser's state, with a tracking step whose match was not used
+// shown as PREDICT_ONLY.
+std::string stateName(const global::LocalizerStep& st) {
+  if (st.state == global::LocalizerState::kTracking && st.tracking &&
+      st.tracking->step_state != localize::StepState::kTracking) {
+    return "PREDICT_ONLY";
+  }
+  return global::toString(st.state);
+}
+
+std::string csvText(std::string s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return q + "\"";
+}
+
+// What the replay loop gathers for the summary and the report.
+struct RunRecord {
+  std::vector<EstimatedPose> estimates;  // steps with a pose
+  std::vector<double> step_us;
+  std::size_t steps = 0, predict_only = 0, initialising = 0, lost = 0;
+  double first_t = 0.0;
+  // The first decision of global localisation and what led to it.
+  std::optional<global::GlobalDecision> decision;
+  double decision_log_s = 0.0, decision_cpu_s = 0.0;
+  std::vector<global::HypothesisSnapshot> at_start, at_convergence, at_decision;
+  std::vector<std::string> events;  // state changes, in order
+
+  void record(const global::LocalizerStep& st, const std::string& state, double t, double us) {
+    ++steps;
+    step_us.push_back(us);
+    predict_only += state == "PREDICT_ONLY";
+    initialising += state == "INITIALISING";
+    lost += state == "LOST";
+    if (!decision) decision_cpu_s += us * 1e-6;
+    if (st.global && !decision) {
+      const global::GlobalCycle& c = *st.global;
+      if (c.restarted) {
+        pending_start_ = c.hypotheses;
+        pending_convergence_.clear();
+      }
+      if (c.converged && pending_convergence_.empty()) pending_convergence_ = c.hypotheses;
+      if (c.decision) {
+        decision = c.decision;
+        decision_log_s = t - first_t;
+        at_start = pending_start_;
+        at_convergence = pending_convergence_;
+        at_decision = c.hypotheses;
+      }
+    }
+    if (!st.note.empty()) events.push_back(fmt("t = %.2f: ", t) + st.note);
+  }
+
+ private:
+  std::vector<global::HypothesisSnapshot> pending_start_, pending_convergence_;
+};
+
+void writeStepRow(std::ostream& os, std::size_t step, std::size_t scan, const ReplayEvent& e,
+                  const global::LocalizerStep& st, const std::string& state, double match_us) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%zu,%zu,%.6f,%.6f,", step, scan, e.t, e.t_logger);
+  os << buf;
+  if (st.pose_valid) {
+    const Pose2D& p = st.estimate.pose;
+    const Eigen::Matrix3d& P = st.estimate.covariance;
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.4f,%.6f,%.6f,%.4f,", p.x, p.y, rad2deg(p.theta),
+                  std::sqrt(P(0, 0)), std::sqrt(P(1, 1)), rad2deg(std::sqrt(P(2, 2))));
+    os << buf;
+  } else {
+    os << ",,,,,,";  // no pose while initialising (a wrong guess is worse than none)
+  }
+  std::string note = st.note;
+  const auto add = [&note](const std::string& n) {
+    if (!n.empty()) note += (note.empty() ? "" : "; ") + n;
+  };
+  if (st.tracking) {
+    const match::MatchResult& m = st.tracking->match;
+    std::snprintf(buf, sizeof buf, "%.6g,%zu,%.4f,%d,%.1f,", m.cost, m.points_used,
+                  m.inlier_fraction, m.iterations, match_us);
+    os << buf;
+    add(st.tracking->note);
+  } else if (st.global) {
+    const global::GlobalCycle& c = *st.global;
+    std::snprintf(buf, sizeof buf, ",%zu,,,%.1f,", c.points, match_us);
+    os << buf;
+    add("hypotheses " + std::to_string(c.live) + " (killed " + std::to_string(c.killed) +
+        ", merged " + std::to_string(c.merged) + ")" + (c.converged ? ", converged" : "") +
+        (c.with_compass ? "" : ", no compass"));
+    if (note.find(c.note) == std::string::npos) add(c.note);
+  } else {
+    os << ",,,,,";
+  }
+  os << state << "," << csvText(note) << "\n";
+}
+
+void writeHypothesisRows(std::ostream& os, std::size_t step, std::size_t scan,
+                         const global::GlobalCycle& c) {
+  char buf[512];
+  for (const global::HypothesisSnapshot& h : c.hypotheses) {
+    std::string reason;
+    if (h.state == global::HypothesisState::kKilled) reason = global::toString(h.reason);
+    if (h.state == global::HypothesisState::kMerged) {
+      reason = "into " + std::to_string(h.merged_into);
+    }
+    std::snprintf(buf, sizeof buf, "%zu,%zu,%.6f,%d,%s,%d,%u,%.4f,%.4f,%.2f,%.6g,%.4f,%d,%s,",
+                  step, scan, c.t, c.attempt, global::toString(c.phase), c.with_compass ? 1 : 0,
+                  h.id, h.pose.x, h.pose.y, rad2deg(h.pose.theta), h.cost, h.inlier_fraction,
+                  h.score, global::toString(h.state));
+    os << buf << reason << "\n";
+  }
+}
+
 int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
   LocalizeConfig cfg;
   if (!o.config.empty()) cfg = loadLocalizeConfig(o.config);
@@ -152,7 +290,7 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
                              " m (" + o.map + "); rebuild the map with --d-max >= Lc");
   }
   field::Sample probe;
-  if (!map.field.sampleAt(static_cast<float>(o.init.x), static_cast<float>(o.init.y), &probe)) {
+  if (!o.global && !map.field.sampleAt(static_cast<float>(o.init.x), static_cast<float>(o.init.y), &probe)) {
     const auto& g = map.field.geometry();
     throw io::InputError(
         o.map, "", "initial pose (" + fmt("%g", o.init.x) + ", " + fmt("%g", o.init.y) +
@@ -162,69 +300,98 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
                        fmt("%g", g.origin_y + g.height * g.resolution) + "]");
   }
 
-  const ReplayLog log = loadReplayLog(o.log, cfg.replay);
+  // Compass: from the log (rawlog IMU yaw), made from a reference (a test aid), or none.
+  // Without --compass a log's own compass is used when it has one.
+  const CompassSpec compass = parseCompassSpec(o.compass.empty() ? "log" : o.compass);
+  ReplayLog log = loadReplayLog(o.log, cfg.replay,
+                                {compass.kind == CompassSpec::Kind::kLog, cfg.replay.compass_label});
+  if (compass.kind == CompassSpec::Kind::kReference) {
+    insertCompassEvents(log, referenceCompass(log, loadReference(compass.reference), cfg.compass));
+  }
+  if (!o.compass.empty() && compass.kind == CompassSpec::Kind::kLog && !log.has_compass) {
+    throw io::InputError(o.log, "", "--compass log: the log holds no compass reading");
+  }
+  const bool use_compass = log.has_compass && compass.kind != CompassSpec::Kind::kNone;
   const std::size_t total_scans = static_cast<std::size_t>(
       std::count_if(log.events.begin(), log.events.end(),
                     [](const ReplayEvent& e) { return e.type == ReplayEvent::Type::kScan; }));
 
-  localize::Tracker tracker(map.field, cfg.localizer);
-  tracker.reset(o.init);
+  global::Localizer localizer(map.field, map.occupancy, {cfg.localizer, cfg.global, cfg.lost});
   io::AtomicFile traj(o.out);
-  std::unique_ptr<io::AtomicFile> steps;
+  std::unique_ptr<io::AtomicFile> steps, hyps;
   if (!o.steps.empty()) {
     steps = std::make_unique<io::AtomicFile>(o.steps);
     steps->stream() << "step,scan,t,t_logger,x,y,theta_deg,sigma_x_m,sigma_y_m,sigma_theta_deg,"
                        "cost,points,inlier_fraction,iterations,match_us,state,note\n";
   }
+  if (!o.hypotheses.empty()) {
+    hyps = std::make_unique<io::AtomicFile>(o.hypotheses);
+    hyps->stream() << "step,scan,t,attempt,phase,with_compass,id,x,y,theta_deg,cost,"
+                      "inlier_fraction,score,state,reason\n";
+  }
   traj.stream() << "# pm-localize: t x y z qx qy qz qw (map frame); log " << o.log << "\n";
 
   io::ProgressBar bar("pm-localize", total_scans, bar_allowed && !o.quiet);
-  std::vector<EstimatedPose> estimates;
-  std::vector<double> step_us;
-  std::size_t scan_index = 0, predict_only = 0;
+  RunRecord rec;
+  std::size_t scan_index = 0;
+  std::optional<Pose2D> odometry_before_start;
+  bool started = false;
   for (const ReplayEvent& e : log.events) {
+    const bool before_start = static_cast<long>(scan_index) < o.start_scan;
     if (e.type == ReplayEvent::Type::kOdometry) {
-      // Odometry before the start scan only sets the reference for the first increment.
-      tracker.addOdometry(e.t, e.odometry);
+      // Before the start scan odometry only sets the reference for the first increment.
+      if (before_start) {
+        odometry_before_start = e.odometry;
+      } else {
+        localizer.addOdometry(e.t, e.odometry);
+      }
+      continue;
+    }
+    if (e.type == ReplayEvent::Type::kCompass) {
+      if (use_compass && !before_start) localizer.addCompass(e.t, e.compass_heading_rad);
       continue;
     }
     const std::size_t this_scan = scan_index++;
-    if (static_cast<long>(this_scan) < o.start_scan) {
-      tracker.reset(tracker.state());  // no odometry increment across skipped scans
-      continue;
+    if (before_start) continue;
+    if (!started) {
+      started = true;
+      if (odometry_before_start) localizer.addOdometry(e.t, *odometry_before_start);
+      if (o.global) {
+        localizer.startGlobal({}, use_compass);
+      } else {
+        localizer.startTracking(o.init, use_compass);
+      }
+      rec.first_t = e.t;
     }
     const auto t0 = std::chrono::steady_clock::now();
     const PointCloud pts = sensors::laserScanToPoints(e.scan, cfg.laser);
     const auto t1 = std::chrono::steady_clock::now();
-    localize::StepResult r = tracker.addScan(e.t, pts);
+    global::LocalizerStep st = localizer.addScan(e.t, pts);
     const auto t2 = std::chrono::steady_clock::now();
-    r.match_time_us = std::chrono::duration<double, std::micro>(t2 - t1).count();
-    step_us.push_back(std::chrono::duration<double, std::micro>(t2 - t0).count());
-    predict_only += r.step_state != localize::StepState::kTracking;
-    const Pose2D& p = r.state.pose;
-    const Eigen::Isometry3d& m = e.scan.sensor_pose;
-    estimates.push_back({e.t, e.t_logger, p,
-                         {m.translation().x(), m.translation().y(),
-                          std::atan2(m.linear()(1, 0), m.linear()(0, 0))},
-                         scanFingerprint(e.scan.ranges)});
-    traj.stream() << io::formatTumLine({e.t, p}) << "\n";
-    if (steps) {
-      const Eigen::Matrix3d& P = r.state.covariance;
-      char line[512];
-      std::snprintf(line, sizeof line,
-                    "%zu,%zu,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%.4f,%.6g,%zu,%.4f,%d,%.1f,%s,",
-                    estimates.size() - 1, this_scan, e.t, e.t_logger, p.x, p.y,
-                    rad2deg(p.theta), std::sqrt(P(0, 0)), std::sqrt(P(1, 1)),
-                    rad2deg(std::sqrt(P(2, 2))), r.match.cost, r.match.points_used,
-                    r.match.inlier_fraction, r.match.iterations, r.match_time_us,
-                    localize::toString(r.step_state));
-      steps->stream() << line << r.note << "\n";
+    const double match_us = std::chrono::duration<double, std::micro>(t2 - t1).count();
+    const double step_us = std::chrono::duration<double, std::micro>(t2 - t0).count();
+    const std::string state = stateName(st);
+    rec.record(st, state, e.t, step_us);
+    if (st.pose_valid) {
+      const Pose2D& p = st.estimate.pose;
+      const Eigen::Isometry3d& m = e.scan.sensor_pose;
+      rec.estimates.push_back({e.t, e.t_logger, p,
+                               {m.translation().x(), m.translation().y(),
+                                std::atan2(m.linear()(1, 0), m.linear()(0, 0))},
+                               scanFingerprint(e.scan.ranges)});
+      traj.stream() << io::formatTumLine({e.t, p}) << "\n";
     }
+    if (steps) writeStepRow(steps->stream(), rec.steps - 1, this_scan, e, st, state, match_us);
+    if (hyps && st.global) writeHypothesisRows(hyps->stream(), rec.steps - 1, this_scan, *st.global);
     bar.update(scan_index);
   }
   bar.finish();
   traj.commit();
   if (steps) steps->commit();
+  if (hyps) hyps->commit();
+  const std::vector<EstimatedPose>& estimates = rec.estimates;
+  const std::vector<double>& step_us = rec.step_us;
+  const std::size_t predict_only = rec.predict_only;
 
   std::optional<Reference> ref;
   std::optional<Comparison> cmp;
@@ -253,15 +420,47 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   if (!o.report.empty()) {
     plots = writeTrackingReport(o.report, map, estimates, ref ? *ref : Reference{},
                                 cmp ? *cmp : Comparison{});
+    if (rec.decision) {
+      for (const std::string& p :
+           writeGlobalReport(o.report, map, rec.at_start, rec.at_convergence, rec.at_decision,
+                             rec.decision->hypothesis_id)) {
+        plots.push_back(p);
+      }
+    }
   }
 
-  out << "pm-localize: " << estimates.size() << " steps (" << log.format << " " << o.log
+  out << "pm-localize: " << rec.steps << " steps (" << log.format << " " << o.log
       << ", " << total_scans << " scans";
   if (o.start_scan > 0) out << ", from scan " << o.start_scan;
   out << "), " << predict_only << " prediction-only";
+  if (estimates.size() != rec.steps) out << ", " << estimates.size() << " poses written";
   if (!log.has_odometry) out << ", no odometry in the log (matcher alone)";
-  if (log.backwards) out << ", " << log.backwards << " records stamped before the one above them";
+  if (log.backwards) out << ", " << log.backwards << " scans stamped before a record above them (kept in file order)";
   out << "\n";
+  if (o.global || rec.lost > 0) {
+    out << "  compass: " << (use_compass ? (compass.kind == CompassSpec::Kind::kReference
+                                                ? "made from " + compass.reference
+                                                : std::string("the log's"))
+                                         : std::string("none")) << "\n";
+  }
+  if (o.global) {
+    if (rec.decision) {
+      const global::GlobalDecision& d = *rec.decision;
+      out << "  global localisation: decided after " << fmt("%.1f", rec.decision_log_s)
+          << " s of log and " << fmt("%.3f", rec.decision_cpu_s) << " s of CPU, at "
+          << fmt("%.3f", d.pose.x) << " " << fmt("%.3f", d.pose.y) << " "
+          << fmt("%.2f", rad2deg(d.pose.theta)) << " deg (hypothesis " << d.hypothesis_id
+          << " of " << d.survivors << " survivors, score " << d.score << ")\n";
+    } else {
+      out << "  global localisation: no decision in " << rec.steps
+          << " steps (no pose was written)\n";
+    }
+  }
+  if (rec.lost > 0 || localizer.restarts() > 0) {
+    out << "  lost " << rec.lost << " times, global localisation restarted "
+        << localizer.restarts() << " times\n";
+  }
+  for (const std::string& ev : rec.events) out << "    " << ev << "\n";
   out << "  time per step: median " << fmt("%.1f", quantile(step_us, 0.5)) << " us, p99 "
       << fmt("%.1f", quantile(step_us, 0.99)) << " us\n";
   if (!estimates.empty()) {
@@ -292,13 +491,25 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
     std::ostringstream ini;
     ini.precision(10);
     ini << "# pm-localize summary\n[run]\nlog = " << o.log << "\nmap = " << o.map
-        << "\nsteps = " << estimates.size() << "\nscans = " << total_scans
+        << "\nsteps = " << rec.steps << "\nscans = " << total_scans
         << "\nprediction_only = " << predict_only
         << "\nlog_complete = " << (log.error.empty() ? "true" : "false") << "\n";
     if (!estimates.empty()) {
       const Pose2D& f = estimates.back().pose;
       ini << "final_x_m = " << f.x << "\nfinal_y_m = " << f.y
           << "\nfinal_theta_deg = " << rad2deg(f.theta) << "\n";
+    }
+    ini << "initialising = " << rec.initialising << "\nlost = " << rec.lost
+        << "\nrestarts = " << localizer.restarts() << "\nposes = " << estimates.size() << "\n";
+    if (o.global) {
+      ini << "\n[global]\ndecided = " << (rec.decision ? "true" : "false") << "\n";
+      if (rec.decision) {
+        const global::GlobalDecision& d = *rec.decision;
+        ini << "decision_log_s = " << rec.decision_log_s
+            << "\ndecision_cpu_s = " << rec.decision_cpu_s << "\nx_m = " << d.pose.x
+            << "\ny_m = " << d.pose.y << "\ntheta_deg = " << rad2deg(d.pose.theta)
+            << "\nhypothesis = " << d.hypothesis_id << "\nsurvivors = " << d.survivors << "\n";
+      }
     }
     ini << "\n[timing]\nstep_median_us = " << quantile(step_us, 0.5)
         << "\nstep_p99_us = " << quantile(step_us, 0.99) << "\n";

@@ -26,22 +26,7 @@ struct CompassReading {
   std::size_t scan_index = std::numeric_limits<std::size_t>::max();
 };
 
-// A disturbance: from start_s (seconds after the log's first scan) for duration_s, the
-// reading is off by offset_rad more.
-struct CompassBurst {
-  double start_s = 0.0;
-  double duration_s = 0.0;
-  double offset_rad = 0.0;
-};
-
-struct ReferenceCompassParams {
-  double sigma_rad = 0.0872664625997165;  // 5 degrees, white noise per reading
-  double bias_rad = 0.0;                  // constant offset
-  std::vector<CompassBurst> bursts;
-  std::uint32_t seed = 1;  // fixed: the same log gives the same readings
-  // A scan whose nearest reference pose is farther away in time gets no reading.
-  double max_gap_s = 5.0;
-};
+// CompassBurst and ReferenceCompassParams ([compass] section) are in config.hpp.
 
 // One reading per scan of the log: the reference heading of the vehicle at the scan's
 // time, plus bias, N(0, sigma) and any burst active then. A sparse reference (the Intel

@@ -35,7 +35,7 @@ struct ReplayLog {
   std::vector<ReplayEvent> events;  // in file order
   bool has_odometry = false;
   bool has_compass = false;  // at least one kCompass event
-  std::size_t backwards = 0;  // records stamped before the one above them (kept in file order)
+  std::size_t backwards = 0;  // scans stamped before a record above them (kept in file order)
   // Non-empty when the log is truncated or corrupt: events hold what came before.
   std::string error;
 };
