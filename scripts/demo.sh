@@ -28,7 +28,8 @@ echo
 echo "== pm-localize: Position Tracking over the demo's rawlog"
 # The demo does not say where the robot starts (MRPT's own demo spreads particles over
 # 20 x 10 m). This start pose is where an exhaustive search puts the first scan
-# (docs/accuracy.md); global localisation with no start pose is issue 5.
+# (docs/accuracy.md): with --global the demo's 8 s end with two candidates in its long
+# corridor and no decision (try it: replace --init ... by --global).
 "$BUILD_DIR/apps/pm-localize/pm-localize" --map "$OUT/map.pmmap" \
   --log "$DATA/localization_demo.rawlog" --config configs/mrpt-demo.ini \
   --init 3.4867,-10.2261,-28.70 \
