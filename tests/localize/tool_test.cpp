@@ -381,6 +381,23 @@ TEST_F(LocalizeTool, GlobalWritesNoPoseWhileInitialisingThenTracksTheTruth) {
                                              "trajectory.png"}));
 }
 
+TEST_F(LocalizeTool, GlobalOnAMapWithNoFreeCellIsAnErrorNamingTheMap) {
+  mapfile::MapData m;
+  m.occupancy = sim::rasterize(scenario_.world, 0.05, 1.0);
+  for (auto& c : m.occupancy.state) c = field::kOccupied;
+  m.field = field::GridField2D::build(m.occupancy, field::FieldParams{});
+  m.meta.source = "every cell occupied";
+  mapfile::writePmMap(path("full.pmmap"), m);
+  auto args = base(path("run.clf"));
+  args[1] = path("full.pmmap");
+  args.erase(args.begin() + 8, args.begin() + 10);
+  args.push_back("--global");
+  const ToolRun r = run(args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "full.pmmap")) << r.err;
+  EXPECT_TRUE(has(r.err, "free")) << r.err;
+}
+
 TEST_F(LocalizeTool, ReferenceCompassIsUsedAndACarmenLogHasNoneOfItsOwn) {
   auto args = base(path("run.clf"));
   args.erase(args.begin() + 8, args.begin() + 10);

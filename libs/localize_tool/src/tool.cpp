@@ -357,7 +357,11 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
       started = true;
       if (odometry_before_start) localizer.addOdometry(e.t, *odometry_before_start);
       if (o.global) {
-        localizer.startGlobal({}, use_compass);
+        try {
+          localizer.startGlobal({}, use_compass);
+        } catch (const std::invalid_argument& e) {
+          throw io::InputError(o.map, "", e.what());  // e.g. a map with no free cell
+        }
       } else {
         localizer.startTracking(o.init, use_compass);
       }
