@@ -5,25 +5,29 @@
 # the PF). Logs: MRPT's localization_demo, Radish Intel and FR079. docs/performance.md
 # explains the choices and holds the last table.
 #
-#   scripts/compare-mrpt-pf.sh            full run (~10 min on 2 cores), outputs in build/compare/
-#   scripts/compare-mrpt-pf.sh --quick    Intel and the demo, tracking with 500 particles only
-#   scripts/compare-mrpt-pf.sh --out DIR  outputs elsewhere
+#   scripts/compare-mrpt-pf.sh                full run (~10 min on 2 cores), outputs in build/compare/
+#   scripts/compare-mrpt-pf.sh --quick        Intel and the demo, tracking with 500 particles only
+#   scripts/compare-mrpt-pf.sh --global-only  global localisation only (and pm's tracking runs,
+#                                             the reference between keyframes): ~2 min
+#   scripts/compare-mrpt-pf.sh --out DIR      outputs elsewhere
 #
 # Idempotent: converted inputs and maps are made once and reused; every run is redone and
 # its outputs overwritten. Needs ../shared/datasets beside the checkout (PM_SHARED_DATASETS
-# overrides) and MRPT's datasets (mrpt-common).
+# overrides) and MRPT's datasets (mrpt-common). PM_BUILD_DIR (default build) picks the build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 
 QUICK=0
+GLOBAL_ONLY=0
 BUILD_DIR=${PM_BUILD_DIR:-build}
 OUT=""
 while (($#)); do
   case "$1" in
     --quick) QUICK=1 ;;
+    --global-only) GLOBAL_ONLY=1 ;;
     --out) OUT=${2:?--out needs a folder}; shift ;;
-    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,16p "$0"; exit 0 ;;
     *) echo "compare-mrpt-pf: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -80,12 +84,20 @@ TRACK_PF=("200 5" "500 5" "2000 5" "500 1" "2000 1")
 GLOBAL_PARTICLES_PER_M2=200
 GLOBAL_DECIMATION=5
 GLOBAL_SCANS=1500
+# A global localiser is right at a scan when within these of the reference there.
+DECIDE_XY_M=0.3
+DECIDE_THETA_DEG=10
 PM_REPEATS=3
 LOGS=(demo intel fr079)
 if ((QUICK)); then
   TRACK_PF=("500 5")
   LOGS=(demo intel)
 fi
+if ((QUICK && GLOBAL_ONLY)); then
+  echo "compare-mrpt-pf: --quick has no global runs; --global-only and --quick exclude each other" >&2
+  exit 2
+fi
+((!GLOBAL_ONLY)) || TRACK_PF=()
 # MRPT's own unit test expects the demo to end near this pose; the demo has no reference.
 DEMO_FINAL="15.89 -10.0 4.8"
 DEMO_INIT="3.4867,-10.2261,-28.70"
@@ -179,6 +191,111 @@ ini_value() {  # $1 file $2 section $3 key
   awk -v s="[$2]" -v k="$3" '$0 == s {in_s = 1; next} /^\[/ {in_s = 0}
     in_s && $1 == k {print $3; exit}' "$1"
 }
+# --- global runs: the reference at every scan, and when each localiser got it right ---------
+# A global localiser is right at a scan when it is within DECIDE_XY_M / DECIDE_THETA_DEG of
+# the reference there (settings above). The corrected logs hold keyframes only (Intel: 910
+# of 13,631 scans, the first 33 s in), so the reference at scan k is the nearest keyframe (in
+# scans) carried to k by the motion of pm's tracking run from the known start between the
+# keyframe's own scan and k (scan-matched; Intel's raw odometry reads the 20 deg turn before
+# its first keyframe as 26 deg). At a keyframe's scan it is the keyframe itself. A
+# keyframe's scan is the raw scan within 0.05 s of its logger time with the same ranges to
+# the centimetre (the Intel log stamps bursts of scans within ms of each other).
+# $1 raw CARMEN log, $2 corrected log (.gz or not), $3 pm's tracking --steps CSV, $4 output:
+# per laser line k of $1 "k t_s ref_x ref_y ref_theta mount_x mount_y mount_theta gap_s"
+# (log time since the first scan as pm-localize counts it, the laser's reference pose, the
+# laser in the vehicle frame, the log time between scan k and its keyframe).
+scan_reference() {
+  zcat -f "$2" | awk -v raw="$1" -v track="$3" '
+    function wrap(a) { while (a > PI) a -= 2 * PI; while (a < -PI) a += 2 * PI; return a }
+    function key(   i, s) { s = ""; for (i = 3; i < $2 + 3; i++) s = s " " sprintf("%.2f", $i); return s }
+    BEGIN { PI = atan2(0, -1); nr = 0; nk = 0
+      while ((getline line < raw) > 0) {
+        split(line, f, " ")
+        if (f[1] != "FLASER" && f[1] != "RLASER") continue
+        m = f[2]; k = nr++
+        ipc[k] = f[m + 9]; lg[k] = f[m + 11]
+        # the laser in the vehicle frame: between(odometry pose, laser pose)
+        dx = f[m + 3] - f[m + 6]; dy = f[m + 4] - f[m + 7]; c = cos(f[m + 8]); sn = sin(f[m + 8])
+        mx[k] = c * dx + sn * dy; my[k] = -sn * dx + c * dy; mt[k] = wrap(f[m + 5] - f[m + 8])
+        s = ""; for (i = 3; i < m + 3; i++) s = s " " sprintf("%.2f", f[i])
+        bykey[s] = (s in bykey) ? bykey[s] " " k : k
+      }
+      # pm tracking: the laser pose at each scan = robot pose (+) mount
+      while ((getline line < track) > 0) {
+        n = split(line, f, ",")
+        if (f[1] == "step" || f[5] == "") continue
+        k = f[2] + 0; th = f[7] * PI / 180; c = cos(th); sn = sin(th)
+        tx[k] = f[5] + c * mx[k] - sn * my[k]; ty[k] = f[6] + sn * mx[k] + c * my[k]
+        tt[k] = wrap(th + mt[k])
+      }
+    }
+    $1 == "FLASER" || $1 == "RLASER" {
+      m = $2; t = $(m + 11); s = key(); best = -1; bdt = 0.05
+      if (s in bykey) { c = split(bykey[s], cand, " ")
+        for (i = 1; i <= c; i++) { d = lg[cand[i]] - t; if (d < 0) d = -d; if (d <= bdt) { bdt = d; best = cand[i] } } }
+      if (best < 0) for (i = 0; i < nr; i++) { d = lg[i] - t; if (d < 0) d = -d; if (d <= bdt) { bdt = d; best = i } }
+      if (best < 0 || !(best in tx)) next
+      kf[nk] = best + 0; kx[nk] = $(m + 3); ky[nk] = $(m + 4); kt[nk] = $(m + 5); nk++
+    }
+    END {
+      if (nk == 0) { print "scan_reference: no keyframe matched a scan" > "/dev/stderr"; exit 1 }
+      j = 0
+      for (k = 0; k < nr; k++) {
+        while (j + 1 < nk && (kf[j + 1] - k) ^ 2 <= (kf[j] - k) ^ 2) j++
+        if (!(k in tx)) continue  # no tracking pose to carry the keyframe with
+        a = kf[j]
+        dx = tx[k] - tx[a]; dy = ty[k] - ty[a]; c = cos(tt[a]); sn = sin(tt[a])
+        bx = c * dx + sn * dy; by = -sn * dx + c * dy; bt = wrap(tt[k] - tt[a])
+        c = cos(kt[j]); sn = sin(kt[j])
+        gap = lg[k] - lg[a]; if (gap < 0) gap = -gap
+        printf "%d %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.3f\n", k, ipc[k] - ipc[0],
+          kx[j] + c * bx - sn * by, ky[j] + sn * bx + c * by, wrap(kt[j] + bt),
+          mx[k], my[k], mt[k], gap
+      }
+    }' > "$4.tmp"
+  mv "$4.tmp" "$4"
+}
+# The same lines for the demo, which has no reference: pm's tracking run from the known
+# start pose ($1, its --steps CSV; robot poses, mount 0) stands in for it. -> $2
+csv_reference() {
+  awk -F, 'NR == 2 {t0 = $3} NR > 1 && $5 != "" {
+    printf "%d %.6f %s %s %.6f 0 0 0 0\n", $2, $3 - t0, $5, $6, $7 * 3.14159265358979 / 180}' "$1" > "$2.tmp"
+  mv "$2.tmp" "$2"
+}
+# Errors of robot poses "k x y theta_deg" on stdin against a scan reference $1:
+# "k pos_err_m heading_err_deg gap_s t_s".
+pose_errors() {
+  awk -v ref="$1" '
+    function wrap(a) { while (a > PI) a -= 2 * PI; while (a < -PI) a += 2 * PI; return a }
+    BEGIN { PI = atan2(0, -1)
+      while ((getline line < ref) > 0) { split(line, f, " "); k = f[1]
+        t[k] = f[2]; rx[k] = f[3]; ry[k] = f[4]; rt[k] = f[5]; mx[k] = f[6]; my[k] = f[7]; mt[k] = f[8]; g[k] = f[9] } }
+    ($1 in rx) { k = $1; th = $4 * PI / 180; c = cos(th); s = sin(th)
+      x = $2 + c * mx[k] - s * my[k]; y = $3 + s * mx[k] + c * my[k]
+      d = wrap(th + mt[k] - rt[k]); if (d < 0) d = -d
+      printf "%d %.4f %.3f %.3f %.3f\n", k, sqrt((x - rx[k]) ^ 2 + (y - ry[k]) ^ 2), d * 180 / PI, g[k], t[k] }'
+}
+# "right|WRONG pos_err heading_err gap" of errors lines on stdin (the first one only).
+judge_first() {
+  awk -v dxy="$DECIDE_XY_M" -v dth="$DECIDE_THETA_DEG" 'NR == 1 {
+    printf "%s %s %s %s\n", ($2 <= dxy && $3 <= dth) ? "right" : "WRONG", $2, $3, $4; exit}'
+}
+# The first scan from which every later error is within the bounds (errors on stdin):
+# "k t_s" or nothing.
+settled_from() {
+  awk -v dxy="$DECIDE_XY_M" -v dth="$DECIDE_THETA_DEG" '
+    {ok = $2 <= dxy && $3 <= dth; if (!ok) first = ""; else if (first == "") {first = $1; ft = $5}}
+    END {if (first != "") print first, ft}'
+}
+
+# Where the reference of a global row's scan came from: $1 the reference ("" for the demo),
+# $2 the gap column of scan_reference.
+reference_note() {
+  if [ -z "$1" ]; then echo "judged against pm's tracking run from the known start"
+  elif awk -v g="$2" 'BEGIN {exit !(g == 0)}'; then echo "judged against a keyframe"
+  else echo "judged against a keyframe $2 s away carried by pm's tracking run"; fi
+}
+
 # The PF's mean after every step, from its log lines "PDF estimation: (x,y,phideg)", as TUM
 # rows whose t is the step index (its own timestamps are the conversion time).
 pf_tum() {
@@ -215,16 +332,23 @@ pf_ini() {
 }
 
 ROWS=$OUT/rows.tsv
-printf 'log\tmode\tlocaliser\tsteps\tstep_median_ms\tstep_p99_ms\twall_s\tcpu_s\tpeak_MB\tpos_mean_m\tpos_median_m\tpos_max_m\theading_median_deg\tmatched\tnote\n' > "$ROWS.tmp"
+# Global rows also say when the localiser decided (pm) or settled (the PF: within
+# DECIDE_XY_M / DECIDE_THETA_DEG of the reference for good): log time and the sum of its
+# step times up to then, its error there and the verdict; their accuracy columns cover only
+# the poses after that scan. Tracking rows have "-" there.
+printf 'log\tmode\tlocaliser\tsteps\tstep_median_ms\tstep_p99_ms\twall_s\tcpu_s\tpeak_MB\tpos_mean_m\tpos_median_m\tpos_max_m\theading_median_deg\tmatched\tdecision_log_s\tdecision_steps_s\tdecision_pos_m\tdecision_heading_deg\tdecision\tnote\n' > "$ROWS.tmp"
 row() { local IFS=$'\t'; echo "$*" >> "$ROWS.tmp"; }
+failed_row() { row "$1" "$2" "$3" - - - - - - - - - - - - - - - - "failed"; }
 
 # pm-localize; $1 run name, $2 log name, $3 mode, $4 map, $5 log file, $6 config, $7 init
-# ("" for --global), $8 reference ("" for none).
+# ("" for --global), $8 reference ("" for none); global runs: $9 --compass spec, ${10} the
+# row's label, ${11} the scan reference (scan_reference / csv_reference).
 run_pm() {
   local name=$1 logname=$2 mode=$3 map=$4 logf=$5 cfg=$6 init=$7 ref=$8
+  local compass=${9:-} label=${10:-pm-localize} scanref=${11:-}
   local args=(--map "$map" --log "$logf" --config "$cfg" --out "$RUNS/$name.tum"
               --steps "$RUNS/$name.csv" --summary "$RUNS/$name.ini" --quiet)
-  if [ -n "$init" ]; then args+=(--init "$init"); else args+=(--global); fi
+  if [ -n "$init" ]; then args+=(--init "$init"); else args+=(--global --compass "$compass"); fi
   [ -z "$ref" ] || args+=(--reference "$ref")
   log "$name: pm-localize ${args[*]} (x$PM_REPEATS)"
   # pm's runs last seconds, so a burst of other load skews one: run it PM_REPEATS times and
@@ -232,7 +356,7 @@ run_pm() {
   local i
   for ((i = 1; i <= PM_REPEATS; i++)); do
     args[7]=$RUNS/$name.r$i.tum; args[9]=$RUNS/$name.r$i.csv; args[11]=$RUNS/$name.r$i.ini
-    timed "$name.r$i" "$PM_LOCALIZE" "${args[@]}" || { row "$logname" "$mode" pm - - - - - - - - - - - "failed"; return; }
+    timed "$name.r$i" "$PM_LOCALIZE" "${args[@]}" || { failed_row "$logname" "$mode" "$label"; return; }
   done
   local pick
   pick=$(for ((i = 1; i <= PM_REPEATS; i++)); do
@@ -240,10 +364,42 @@ run_pm() {
          done | sort -g | awk '{r[NR] = $2} END {print r[int((NR + 1) / 2)]}')
   local ext
   for ext in tum csv ini time out err; do cp "$RUNS/$name.r$pick.$ext" "$RUNS/$name.$ext"; done
-  local s=$RUNS/$name.ini med p99 acc note=""
+  local s=$RUNS/$name.ini med p99 acc note="" decided=true poses
+  local dec=(- - - - -)
   med=$(awk -v v="$(ini_value "$s" timing step_median_us)" 'BEGIN {printf "%.3f", v / 1000}')
   p99=$(awk -v v="$(ini_value "$s" timing step_p99_us)" 'BEGIN {printf "%.3f", v / 1000}')
-  if [ -n "$ref" ]; then
+  poses=$(ini_value "$s" run poses)
+  if [ -z "$init" ]; then
+    decided=$(ini_value "$s" global decided)
+    if [ "$decided" = true ]; then
+      # The first pose written is the decision's (METHOD §4); judged against the reference
+      # at its scan. Then: does it stay within the bounds?
+      local first verdict perr herr gap settled k0
+      first=$(awk -F, 'NR > 1 && $5 != "" {print $2, $5, $6, $7; exit}' "$RUNS/$name.csv")
+      k0=${first%% *}
+      read -r verdict perr herr gap <<< "$(pose_errors "$scanref" <<< "$first" | judge_first)"
+      settled=$(awk -F, 'NR > 1 && $5 != "" {print $2, $5, $6, $7}' "$RUNS/$name.csv" |
+                pose_errors "$scanref" | settled_from)
+      dec=("$(awk -v v="$(ini_value "$s" global decision_log_s)" 'BEGIN {printf "%.2f", v}')"
+           "$(awk -v v="$(ini_value "$s" global decision_cpu_s)" 'BEGIN {printf "%.3f", v}')"
+           "${perr:--}" "${herr:--}" "${verdict:-unjudged}")
+      note="decided at scan $k0, $(reference_note "$ref" "$gap")"
+      if [ -z "$settled" ]; then note+="; outside the bounds at the end"
+      elif [ "${settled%% *}" != "$k0" ]; then note+="; within the bounds for good from scan ${settled%% *}"; fi
+    else
+      note="no decision in $(ini_value "$s" run steps) steps (no pose written)"
+      dec=(- - - - none)
+    fi
+    if grep -q "running without the compass" "$RUNS/$name.out"; then
+      note+="; no compass reading in its first compass_wait_s: ran without it"
+    fi
+    local lost restarts
+    lost=$(ini_value "$s" run lost); restarts=$(ini_value "$s" run restarts)
+    [ "$lost$restarts" = 00 ] || note+="; LOST $lost steps, $restarts restarts"
+  fi
+  if [ "$decided" != true ] || [ "$poses" = 0 ]; then
+    acc="- - - - -"
+  elif [ -n "$ref" ]; then
     acc="$(ini_value "$s" accuracy position_mean_m) $(ini_value "$s" accuracy position_median_m) $(ini_value "$s" accuracy position_max_m) $(ini_value "$s" accuracy heading_median_deg) $(ini_value "$s" accuracy matched)"
   else
     local fx fy ft
@@ -251,45 +407,69 @@ run_pm() {
     acc=$(awk -v x="$fx" -v y="$fy" -v t="$ft" -v ref="$DEMO_FINAL" 'BEGIN {split(ref, r, " ");
       d = t - r[3]; while (d > 180) d -= 360; while (d < -180) d += 360; if (d < 0) d = -d;
       printf "final:%.4f - - %.3f final-pose", sqrt((x - r[1])^2 + (y - r[2])^2), d}')
-    note="final pose vs MRPT's test pose"
+    note="final pose vs MRPT's test pose${note:+; $note}"
   fi
-  row "$logname" "$mode" "pm-localize" "$(ini_value "$s" run steps)" "$med" "$p99" $(time_fields "$name") $acc "$note"
+  row "$logname" "$mode" "$label" "$(ini_value "$s" run steps)" "$med" "$p99" $(time_fields "$name") $acc "${dec[@]}" "$note"
 }
 
 # pf-localization; $1 run name, $2 log name, $3 mode, $4 ini, $5 raw CARMEN log for
-# pm_score ("" for the demo), $6 reference, $7 label.
+# pm_score ("" for the demo), $6 reference, $7 label, $8 the scan reference of global runs.
 run_pf() {
-  local name=$1 logname=$2 mode=$3 ini=$4 raw=$5 ref=$6 label=$7
+  local name=$1 logname=$2 mode=$3 ini=$4 raw=$5 ref=$6 label=$7 scanref=${8:-}
   log "$name: pf-localization $ini"
-  timed "$name" pf-localization "$ini" || { row "$logname" "$mode" "$label" - - - - - - - - - - - "failed"; return; }
+  timed "$name" pf-localization "$ini" || { failed_row "$logname" "$mode" "$label"; return; }
   pf_tum "$RUNS/$name.out" > "$RUNS/$name.tum"
   local dir med p99 steps acc note=""
+  local dec=(- - - - -)
   dir=$(ls -d "$RUNS_ABS/$name"_000_* | head -1)
   read -r med p99 <<< "$(step_quantiles "$dir/exec_times.txt" 0.001)"
   steps=$(wc -l < "$RUNS/$name.tum")
+  # Global: the step from which the PF's mean stays within the bounds ("settled"), the log
+  # time and the PF's own step times (exec_times.txt, s) up to it; accuracy after it only.
+  local settled="" k=0
+  if [[ $mode == global* ]]; then
+    awk '{print $1, $2, $3, 2 * atan2($7, $8) * 180 / 3.14159265358979}' "$RUNS/$name.tum" |
+      pose_errors "$scanref" > "$RUNS/$name.errors"
+    settled=$(settled_from < "$RUNS/$name.errors")
+    if [ ! -s "$RUNS/$name.errors" ]; then
+      dec=(- - - - unjudged)
+      note="no reference at the scans"
+    elif [ -n "$settled" ]; then
+      local t
+      read -r k t <<< "$settled"
+      dec=("$(awk -v v="$t" 'BEGIN {printf "%.2f", v}')"
+           "$(awk -v k="$k" 'NR <= k + 1 {s += $1} END {printf "%.3f", s}' "$dir/exec_times.txt")"
+           $(awk -v k="$k" '$1 == k {print $2, $3}' "$RUNS/$name.errors") settled)
+      note="settled at scan $k"
+    else
+      dec=(- - - - never)
+      note="not within the bounds for good by the end"
+    fi
+  fi
   if [ -n "$raw" ]; then
-    "$PM_SCORE" --estimate "$RUNS/$name.tum" --log "$raw" --reference "$ref" \
+    local est=$RUNS/$name.tum rawlog=$raw
+    if [ -n "$settled" ] && [ "$k" -gt 0 ]; then
+      # pm_score pairs TUM row i with laser line i: drop the first k of both.
+      est=$RUNS/$name.after.tum; rawlog=$RUNS/$name.after.clf
+      tail -n +"$((k + 1))" "$RUNS/$name.tum" > "$est"
+      awk -v k="$k" '($1 == "FLASER" || $1 == "RLASER") && n++ < k {next} {print}' "$raw" > "$rawlog"
+    fi
+    "$PM_SCORE" --estimate "$est" --log "$rawlog" --reference "$ref" \
       --summary "$RUNS/$name.score.ini" > "$RUNS/$name.score.txt"
     local s=$RUNS/$name.score.ini
     acc="$(ini_value "$s" accuracy position_mean_m) $(ini_value "$s" accuracy position_median_m) $(ini_value "$s" accuracy position_max_m) $(ini_value "$s" accuracy heading_median_deg) $(ini_value "$s" accuracy matched)"
-    if [[ $mode == global* ]]; then
-      if [ "$(ini_value "$s" convergence converged)" = true ]; then
-        local from
-        from=$(ini_value "$s" convergence from_reference_pose)
-        if [ "$from" = 0 ]; then note="within 1 m from the first reference pose on"
-        else note="within 1 m from reference pose $from on ($(ini_value "$s" convergence after_s) s), mean after $(ini_value "$s" convergence position_mean_after_m) m"; fi
-      else
-        note="not converged at the end"
-      fi
+    if [[ $mode == global* ]] && [ -n "$settled" ]; then
+      note+=", $(reference_note "$ref" "$(awk -v k="$k" '$1 == k {print $9}' "$scanref")")"
     fi
   else
     acc=$(tail -1 "$RUNS/$name.tum" | awk -v ref="$DEMO_FINAL" '{split(ref, r, " ");
       t = 2 * atan2($7, $8) * 180 / 3.14159265358979; d = t - r[3];
       while (d > 180) d -= 360; while (d < -180) d += 360; if (d < 0) d = -d;
       printf "final:%.4f - - %.3f final-pose", sqrt(($2 - r[1])^2 + ($3 - r[2])^2), d}')
-    note="final pose vs MRPT's test pose"
+    if [[ $mode == global* ]]; then note="final pose vs MRPT's test pose; $note, $(reference_note "" 0)"
+    else note="final pose vs MRPT's test pose"; fi
   fi
-  row "$logname" "$mode" "$label" "$steps" "$med" "$p99" $(time_fields "$name") $acc "$note"
+  row "$logname" "$mode" "$label" "$steps" "$med" "$p99" $(time_fields "$name") $acc "${dec[@]}" "$note"
 }
 
 PM_HAS_GLOBAL=0
@@ -321,15 +501,23 @@ for name in "${LOGS[@]}"; do
       run_pf "$r" demo tracking "$RUNS/$r.ini" "" "" "PF $n, $(beams_label "$dec")"
     done
     if ((!QUICK)); then
+      # No reference: pm's tracking run from the known start stands in (csv_reference).
+      scanref=$RUNS/demo.scanref
+      if [ -s "$RUNS/demo-track-pm.csv" ]; then csv_reference "$RUNS/demo-track-pm.csv" "$scanref"
+      else : > "$scanref"; fi  # the tracking run failed: global rows unjudged
       if ((PM_HAS_GLOBAL)); then
         run_pm demo-global-pm demo global "$map" "$MRPT_DATA/localization_demo.rawlog" \
-          configs/mrpt-demo.ini "" ""
+          configs/mrpt-demo.ini "" "" none "pm-localize --global, no compass" "$scanref"
+        run_pm demo-global-pm-compass demo global "$map" "$MRPT_DATA/localization_demo.rawlog" \
+          configs/mrpt-demo.ini "" "" "reference:$RUNS_ABS/demo-track-pm.tum" \
+          "pm-localize --global, compass from pm's tracking run (5 deg noise, test aid)" "$scanref"
       fi
       n=$(awk -v a="$free" -v d="$GLOBAL_PARTICLES_PER_M2" 'BEGIN {printf "%d", int(a * d / 1000 + 0.5) * 1000}')
       r=demo-global-pf$n
       pf_ini "$MRPT_DATA/localization_demo.simplemap.gz" "$MRPT_DATA/localization_demo.rawlog" \
         "$RUNS_ABS/$r" "$n" global "$GLOBAL_DECIMATION" "$gx0" "$gx1" "$gy0" "$gy1" > "$RUNS/$r.ini"
-      run_pf "$r" demo global "$RUNS/$r.ini" "" "" "PF $n (KLD), $(beams_label "$GLOBAL_DECIMATION")"
+      run_pf "$r" demo global "$RUNS/$r.ini" "" "" "PF $n (KLD), $(beams_label "$GLOBAL_DECIMATION")" \
+        "$scanref"
     fi
     continue
   fi
@@ -349,37 +537,69 @@ for name in "${LOGS[@]}"; do
     run_pf "$r" "$name" tracking "$RUNS/$r.ini" "$IN_ABS/$name.clf" "$ref" "PF $n, $(beams_label "$dec")"
   done
   if ((!QUICK)); then
+    # The reference at every scan of the prefix: keyframes carried by pm's tracking run.
+    scanref=$RUNS/$name-prefix.scanref
+    if [ -s "$RUNS/$name-track-pm.csv" ]; then
+      scan_reference "$IN_ABS/$name-prefix.clf" "$ref" "$RUNS/$name-track-pm.csv" "$scanref"
+    else
+      : > "$scanref"  # the tracking run failed: global rows unjudged
+    fi
     if ((PM_HAS_GLOBAL)); then
       run_pm "$name-global-pm" "$name" "global ($GLOBAL_SCANS scans)" "$map" \
-        "$IN_ABS/$name-prefix.clf" configs/radish.ini "" "$ref"
+        "$IN_ABS/$name-prefix.clf" configs/radish.ini "" "$ref" none \
+        "pm-localize --global, no compass" "$scanref"
+      run_pm "$name-global-pm-compass" "$name" "global ($GLOBAL_SCANS scans)" "$map" \
+        "$IN_ABS/$name-prefix.clf" configs/radish.ini "" "$ref" "reference:$ref" \
+        "pm-localize --global, compass from the reference (5 deg noise, test aid)" "$scanref"
     fi
     n=$(awk -v a="$free" -v d="$GLOBAL_PARTICLES_PER_M2" 'BEGIN {printf "%d", int(a * d / 1000 + 0.5) * 1000}')
     r=$name-global-pf$n
     pf_ini "$IN_ABS/$name.simplemap.gz" "$IN_ABS/$name-prefix.rawlog" "$RUNS_ABS/$r" "$n" global \
       "$GLOBAL_DECIMATION" "$gx0" "$gx1" "$gy0" "$gy1" > "$RUNS/$r.ini"
     run_pf "$r" "$name" "global ($GLOBAL_SCANS scans)" "$RUNS/$r.ini" "$IN_ABS/$name-prefix.clf" \
-      "$ref" "PF $n (KLD), $(beams_label "$GLOBAL_DECIMATION")"
+      "$ref" "PF $n (KLD), $(beams_label "$GLOBAL_DECIMATION")" "$scanref"
   fi
 done
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
 mv "$ROWS.tmp" "$ROWS"
 
 # --- table -----------------------------------------------------------------------------
-# Markdown; "x pm" = the PF's median step time over pm's on the same log and mode.
-awk -F'\t' '
+# Markdown, tracking and global apart; "x pm" = the PF's median step time over that of the
+# first pm row (global: the one without a compass) of the same log and mode.
+awk -F'\t' -v dxy="$DECIDE_XY_M" -v dth="$DECIDE_THETA_DEG" '
   NR == 1 {next}
-  {key = $1 "|" $2; if ($3 == "pm-localize" && $5 != "-") pm[key] = $5; r[NR] = $0; order[++n] = NR}
+  {key = $1 "|" $2; if ($3 ~ /^pm-localize/ && $5 != "-" && !(key in pm)) pm[key] = $5
+   r[++n] = $0; globals += $2 ~ /^global/}
+  function accuracy(f) {
+    if (f[11] == "-" && f[12] == "-") return f[10]
+    return sprintf("%.4f / %.4f / %.4f", f[10], f[11], f[12])
+  }
   END {
     print "| log | mode | localiser | steps | step median ms | step p99 ms | x pm | process wall s | CPU s | peak MB | position mean / median / max m | heading median deg | ref. poses | note |"
     print "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     for (i = 1; i <= n; i++) {
-      split(r[order[i]], f, "\t"); key = f[1] "|" f[2]
-      ratio = (f[3] != "pm-localize" && (key in pm) && pm[key] > 0 && f[5] != "-") ? sprintf("%.1f", f[5] / pm[key]) : "-"
-      if (f[11] == "-" && f[12] == "-") acc = f[10]
-      else acc = sprintf("%.4f / %.4f / %.4f", f[10], f[11], f[12])
+      split(r[i], f, "\t"); key = f[1] "|" f[2]
+      if (f[2] ~ /^global/) continue
+      ratio = (f[3] !~ /^pm-localize/ && (key in pm) && pm[key] > 0 && f[5] != "-") ? sprintf("%.1f", f[5] / pm[key]) : "-"
       head = (f[13] == "-") ? "-" : sprintf("%.3f", f[13])
       printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
-        f[1], f[2], f[3], f[4], f[5], f[6], ratio, f[7], f[8], f[9], acc, head, f[14], f[15]
+        f[1], f[2], f[3], f[4], f[5], f[6], ratio, f[7], f[8], f[9], accuracy(f), head, f[14], f[20]
+    }
+    if (!globals) exit
+    print ""
+    printf "Global: decided (pm; right = within %s m / %s deg of the reference there) or settled (PF: within them for good) after this much log and this sum of step times, the error there; accuracy after that scan only.\n", dxy, dth
+    print ""
+    print "| log | mode | localiser | steps | decided / settled | after log s | after step time s | error there m / deg | position mean / median / max m after | heading median deg after | ref. poses after | step median ms | step p99 ms | x pm | process wall s | CPU s | peak MB | note |"
+    print "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    for (i = 1; i <= n; i++) {
+      split(r[i], f, "\t"); key = f[1] "|" f[2]
+      if (f[2] !~ /^global/) continue
+      ratio = (f[3] !~ /^pm-localize/ && (key in pm) && pm[key] > 0 && f[5] != "-") ? sprintf("%.1f", f[5] / pm[key]) : "-"
+      head = (f[13] == "-") ? "-" : sprintf("%.3f", f[13])
+      err = (f[17] == "-") ? "-" : sprintf("%.3f / %.2f", f[17], f[18])
+      printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+        f[1], f[2], f[3], f[4], f[19], f[15], f[16], err, accuracy(f), head, f[14], f[5], f[6], ratio,
+        f[7], f[8], f[9], f[20]
     }
   }' "$ROWS" > "$OUT/table.md"
 
