@@ -32,7 +32,6 @@ const std::vector<test::DriveStep>& path() {
   return p;
 }
 
-Pose2D inverseOf(const Pose2D& p) { return between(p, Pose2D{}); }
 
 double positionError(const Pose2D& a, const Pose2D& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 double headingErrorDeg(const Pose2D& a, const Pose2D& b) {
@@ -268,7 +267,7 @@ LocalizerRun runLocalizer(Localizer& loc, std::size_t from, double seconds,
     if (!jumped && t - p[from].t >= kidnap_at) {
       jumped = true;
       const std::size_t j = i + kidnap_to;
-      odom_offset = compose(p[i - 1].odometry, inverseOf(p[j - 1].odometry));
+      odom_offset = compose(p[i - 1].odometry, inverse(p[j - 1].odometry));
       k = j;
     } else {
       k = jumped ? k + 1 : i;

@@ -31,13 +31,6 @@ inline double threadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-inline Pose2D mountOf(const sensors::LaserScan& s) {
-  const Eigen::Isometry3d& m = s.sensor_pose;
-  return {m.translation().x(), m.translation().y(), std::atan2(m.linear()(1, 0), m.linear()(0, 0))};
-}
-
-inline Pose2D inverse(const Pose2D& p) { return between(p, Pose2D{}); }
-
 // One scan of the replayed log, with what the evaluation needs.
 struct ScanRecord {
   std::size_t event = 0;  // index of the scan event in log.events
@@ -113,14 +106,15 @@ inline RadishData loadRadish(const std::string& name, const std::string& raw,
     s.t = e.t;
     s.t_logger = e.t_logger;
     s.odometry = odo;
-    s.mount = mountOf(e.scan);
+    s.mount = sensors::planarMount(e.scan);
     s.points = sensors::laserScanToPoints(e.scan, d.config.laser);
     d.scans.push_back(std::move(s));
   }
   // Keyframe k <-> the raw scan it was made from. The corrected Intel log rounds logger
   // times to 0.01 s while the raw log has bursts of scans 1 ms apart (buffered while the
   // robot turns in place), so time alone is ambiguous: among the raw scans within 6 ms,
-  // the one whose ranges equal the keyframe's.
+  // the one whose ranges equal the keyframe's (localize_tool::scanFingerprint, as
+  // pm-localize's own evaluation pairs them).
   const io::CarmenLog corr = io::readCarmenLog(corrected);
   std::vector<io::CarmenLaser> ref;
   for (const io::CarmenLaser& l : corr.lasers) {
@@ -140,23 +134,16 @@ inline RadishData loadRadish(const std::string& name, const std::string& raw,
   std::vector<std::size_t> ref_k, key_scan;
   for (std::size_t k = 0; k < ref.size(); ++k) {
     auto it = std::lower_bound(scan_t.begin(), scan_t.end(), ref[k].logger_ts - 0.006);
-    double best = INFINITY;
-    std::size_t best_scan = 0;
-    for (; it != scan_t.end() && *it <= ref[k].logger_ts + 0.006; ++it) {
+    const std::uint64_t id = localize_tool::scanFingerprint(ref[k].ranges);
+    std::optional<std::size_t> same;
+    for (; it != scan_t.end() && *it <= ref[k].logger_ts + 0.006 && !same; ++it) {
       const std::size_t si = order[static_cast<std::size_t>(it - scan_t.begin())];
-      const auto& raw_ranges = d.log.events[d.scans[si].event].scan.ranges;
-      if (raw_ranges.size() != ref[k].ranges.size()) continue;
-      double diff = 0.0;
-      for (std::size_t b = 0; b < raw_ranges.size(); ++b) {
-        diff += std::abs(raw_ranges[b] - ref[k].ranges[b]);
-      }
-      if (diff < best) {
-        best = diff;
-        best_scan = si;
+      if (localize_tool::scanFingerprint(d.log.events[d.scans[si].event].scan.ranges) == id) {
+        same = si;
       }
     }
-    // The same scan: ranges equal to the corrected log's printing precision.
-    if (best <= 0.01 * static_cast<double>(ref[k].ranges.size())) {
+    if (same) {
+      const std::size_t best_scan = *same;
       ref_t.push_back(d.scans[best_scan].t_logger);
       ref_k.push_back(k);
       key_scan.push_back(best_scan);

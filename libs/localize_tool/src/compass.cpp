@@ -17,7 +17,6 @@ struct ScanInfo {
   double mount_theta = 0.0;
 };
 
-double yawOf(const Eigen::Isometry3d& m) { return std::atan2(m.linear()(1, 0), m.linear()(0, 0)); }
 
 // Index of the element of the sorted `times` nearest to t (times non-empty).
 std::size_t nearest(const std::vector<double>& times, double t) {
@@ -40,7 +39,7 @@ std::vector<CompassReading> referenceCompass(const ReplayLog& log, const Referen
     if (e.type == ReplayEvent::Type::kOdometry) odo = e.odometry.theta;
     if (e.type != ReplayEvent::Type::kScan) continue;
     scans.push_back({i, e.t, ref.logger_time ? e.t_logger : e.t, odo,
-                     ref.laser_poses ? yawOf(e.scan.sensor_pose) : 0.0});
+                     ref.laser_poses ? sensors::planarMount(e.scan).theta : 0.0});
   }
   std::vector<CompassReading> out;
   if (scans.empty() || ref.poses.empty()) return out;

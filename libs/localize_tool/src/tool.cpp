@@ -359,8 +359,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
       if (o.global) {
         try {
           localizer.startGlobal({}, use_compass);
-        } catch (const std::invalid_argument& e) {
-          throw io::InputError(o.map, "", e.what());  // e.g. a map with no free cell
+        } catch (const std::invalid_argument& bad) {
+          throw io::InputError(o.map, "", bad.what());  // e.g. a map with no free cell
         }
       } else {
         localizer.startTracking(o.init, use_compass);
@@ -378,11 +378,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
     rec.record(st, state, e.t, step_us);
     if (st.pose_valid) {
       const Pose2D& p = st.estimate.pose;
-      const Eigen::Isometry3d& m = e.scan.sensor_pose;
-      rec.estimates.push_back({e.t, e.t_logger, p,
-                               {m.translation().x(), m.translation().y(),
-                                std::atan2(m.linear()(1, 0), m.linear()(0, 0))},
-                               scanFingerprint(e.scan.ranges)});
+      rec.estimates.push_back(
+          {e.t, e.t_logger, p, sensors::planarMount(e.scan), scanFingerprint(e.scan.ranges)});
       traj.stream() << io::formatTumLine({e.t, p}) << "\n";
     }
     if (steps) writeStepRow(steps->stream(), rec.steps - 1, this_scan, e, st, state, match_us);
@@ -407,16 +404,17 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   // and whose motions are the laser's for CARMEN logs (the Freiburg files come from the
   // corrected logs); and always between consecutive reference poses when there is one.
   struct NamedRelations {
+    std::string section;  // in the summary file
     std::string name;
     RelationStats stats;
   };
   std::vector<NamedRelations> rel;
   if (!o.relations.empty()) {
-    rel.push_back({o.relations, evaluateRelations(estimates, readRelations(o.relations), false,
+    rel.push_back({"relations_file", o.relations, evaluateRelations(estimates, readRelations(o.relations), false,
                                                   log.format == "CARMEN")});
   }
   if (ref) {
-    rel.push_back({"consecutive reference poses",
+    rel.push_back({"relations_reference", "consecutive reference poses",
                    evaluateRelations(estimates, relationsFromReference(*ref), ref->logger_time,
                                      ref->laser_poses)});
   }
@@ -528,10 +526,9 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
           << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
           << "\n";
     }
-    for (std::size_t i = 0; i < rel.size(); ++i) {
-      const RelationStats& st = rel[i].stats;
-      ini << "\n[" << (i + 1 == rel.size() && ref ? "relations_reference" : "relations_file")
-          << "]\nsource = " << rel[i].name << "\nmatched = " << st.n
+    for (const NamedRelations& r : rel) {
+      const RelationStats& st = r.stats;
+      ini << "\n[" << r.section << "]\nsource = " << r.name << "\nmatched = " << st.n
           << "\nunmatched = " << st.unmatched << "\ntranslation_mean_m = " << st.trans_mean_m
           << "\ntranslation_std_m = " << st.trans_std_m
           << "\nrotation_mean_deg = " << st.rot_mean_deg

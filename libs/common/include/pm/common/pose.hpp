@@ -41,6 +41,9 @@ inline Pose2D between(const Pose2D& a, const Pose2D& b) {
   return {c * dx + s * dy, -s * dx + c * dy, wrapAngle(b.theta - a.theta)};
 }
 
+// The inverse pose: compose(p, inverse(p)) is the identity.
+inline Pose2D inverse(const Pose2D& p) { return between(p, Pose2D{}); }
+
 // Points in the vehicle frame, one column (u, v, w) per point; w = 0 for 2D sensors.
 using PointCloud = Eigen::Matrix3Xf;
 

@@ -33,6 +33,13 @@ struct LaserToPointsParams {
   int decimation = 1;         // keep every N-th beam (METHOD §5: optional decimation)
 };
 
+// The sensor's pose in the vehicle frame seen from above: (x, y, yaw) of sensor_pose.
+inline Pose2D planarMount(const LaserScan& scan) {
+  const Eigen::Isometry3d& m = scan.sensor_pose;
+  return {m.translation().x(), m.translation().y(),
+          std::atan2(m.linear()(1, 0), m.linear()(0, 0))};
+}
+
 // Valid ranges to points in the vehicle frame through sensor_pose. Invalid, NaN, zero,
 // below range_min and at-or-beyond range_max returns are dropped (METHOD §5).
 PointCloud laserScanToPoints(const LaserScan& scan, const LaserToPointsParams& params);
