@@ -32,11 +32,10 @@ set(PM_SHARED_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets"
 set(PM_MRPT_DATASETS "/usr/share/mrpt/datasets"
     CACHE PATH "MRPT's sample datasets (Debian package mrpt-common)")
 
+# Each library registers its own tests (libs/<lib>/tests); tests/common holds the shared
+# test helpers.
 add_subdirectory(libs)
 add_subdirectory(apps)
-if(PM_BUILD_TESTS)
-  add_subdirectory(tests)
-endif()
 if(PM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,20 +1,25 @@
-# Order follows the dependencies: core (Eigen only) first, then I/O and MRPT bridges.
+# Order follows the dependencies: core (Eigen only) first, then I/O, MRPT bridges and the
+# tools. docs/architecture.md has the picture and the table.
 set(PM_LIBS
   common      # Pose2D, PointCloud, angle helpers (header-only)
   field       # distance/gradient fields, METHOD §1
   match       # Perfect Match with RPROP, METHOD §2
   match_ceres # Ceres cross-check of the matcher
   sensors     # sensor-to-points stages, METHOD §5
-  track       # Position Tracking EKF, METHOD §3
-  localize    # streaming localiser: odometry + scans -> poses (drives match + track)
-  global      # Initial Position Computation (METHOD §4) and the tracking/lost state machine
+  track       # Position Tracking: the EKF and the tracker, METHOD §3
+  global      # Initial Position Computation, METHOD §4
+  localize    # the Localizer state machine INITIALISING -> TRACKING -> LOST
   sim         # synthetic worlds and scans for tests, benchmarks and datasets/ (Eigen only)
   io          # files: CARMEN logs, INI config, TUM, atomic output, progress bar
   mapfile     # the .pmmap format
   plot        # PNG pictures: the map with overlays, line and bar charts (OpenCV)
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
-  localize_tool # pm-localize: config, log replay, evaluation, the tool function
+  replay      # log sources: CARMEN logs and rawlogs -> events, one at a time
+  evaluation  # errors against a reference, relations, the reference compass (a test aid)
+  config      # the localiser's INI file -> every stage's params
+  report      # pm-localize's pictures
+  localize_tool # pm-localize: load inputs, replay loop, evaluate, write outputs
 )
 foreach(lib IN LISTS PM_LIBS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # pm-localize against MRPT's particle filter (pf-localization, Debian's mrpt-apps) on the
 # same machine, in the same run, on the same logs and maps, scored by the same scorer
-# (pm::localize_tool::compare: pm-localize --reference for pm, bench/compare/pm_score for
+# (pm::evaluation::compare: pm-localize --reference for pm, bench/compare/pm_score for
 # the PF). Logs: MRPT's localization_demo, Radish Intel and FR079. docs/performance.md
 # explains the choices and holds the last table.
 #

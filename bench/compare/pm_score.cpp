@@ -1,6 +1,6 @@
 // pm_score: scores a trajectory of another localiser (MRPT's pf-localization, see
 // scripts/compare-mrpt-pf.sh) with exactly the scorer pm-localize uses
-// (pm::localize_tool::compare), so both sides of docs/performance.md are judged alike.
+// (pm::evaluation::compare), so both sides of docs/performance.md are judged alike.
 //
 //   pm_score --estimate EST.tum --log RAW.clf[.bz2] --reference CORRECTED.log[.gz]
 //            [--summary OUT.ini] [--converged-below-m 1.0]
@@ -23,7 +23,7 @@
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/carmen.hpp"
 #include "pm/io/tum.hpp"
-#include "pm/localize_tool/evaluate.hpp"
+#include "pm/evaluation/evaluate.hpp"
 
 namespace {
 
@@ -44,7 +44,7 @@ std::string fmt(const char* f, double a) {
 }
 
 int run(const Options& o) {
-  using pm::localize_tool::EstimatedPose;
+  using pm::evaluation::EstimatedPose;
   const pm::io::CarmenLog raw = pm::io::readCarmenLog(o.log);
   std::vector<const pm::io::CarmenLaser*> lasers;
   for (const pm::io::CarmenLaser& l : raw.lasers) {
@@ -63,10 +63,10 @@ int run(const Options& o) {
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const pm::io::CarmenLaser& l = *lasers[k];
     est.push_back({l.ipc_ts, l.logger_ts, rows[k].pose, pm::between(l.robot_pose, l.laser_pose),
-                   pm::localize_tool::scanFingerprint(l.ranges)});
+                   pm::evaluation::scanFingerprint(l.ranges)});
   }
-  const pm::localize_tool::Reference ref = pm::localize_tool::loadReference(o.reference);
-  const pm::localize_tool::Comparison c = pm::localize_tool::compare(est, ref);
+  const pm::evaluation::Reference ref = pm::evaluation::loadReference(o.reference);
+  const pm::evaluation::Comparison c = pm::evaluation::compare(est, ref);
 
   // Global runs: the first matched reference pose after which the error never again exceeds
   // converged_below_m, and the errors from there on.
@@ -76,7 +76,7 @@ int run(const Options& o) {
   const double t0 = ref.poses.empty() ? 0.0 : ref.poses.front().t;
   double converged_t = 0.0;
   if (converged) converged_t = est[c.estimate_index[first]].t_logger - t0;
-  const pm::localize_tool::ErrorStats after = pm::localize_tool::errorStats(
+  const pm::evaluation::ErrorStats after = pm::evaluation::errorStats(
       std::vector<double>(c.position_error_m.begin() + first, c.position_error_m.end()));
 
   std::cout << "pm_score: " << rows.size() << " estimates (" << lasers.size() << " laser lines in "

@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "pm/localize/tracker.hpp"
+#include "pm/track/tracker.hpp"
 #include "pm/match/perfect_match.hpp"
 #include "pm/match_ceres/ceres_matcher.hpp"
 #include "pm/sim/world.hpp"
@@ -130,7 +130,7 @@ void BM_TrackerStep(benchmark::State& state) {
     }
     odom.push_back(o);
   }
-  pm::localize::Tracker tracker(scene().field, pm::localize::LocalizerParams{});
+  pm::track::Tracker tracker(scene().field, pm::track::TrackerParams{});
   tracker.reset(truth[0]);
   std::size_t k = 0, tracking = 0, steps = 0;
   double t = 0.0;
@@ -143,8 +143,8 @@ void BM_TrackerStep(benchmark::State& state) {
     }
     t += 0.1;
     tracker.addOdometry(t, odom[k]);
-    const pm::localize::StepResult r = tracker.addScan(t, scans[k]);
-    tracking += r.step_state == pm::localize::StepState::kTracking;
+    const pm::track::StepResult r = tracker.addScan(t, scans[k]);
+    tracking += r.step_state == pm::track::StepState::kTracking;
     ++steps;
     benchmark::DoNotOptimize(r);
   }

@@ -2,3 +2,6 @@
 pm_add_library(field
   SOURCES src/edt.cpp src/grid2d.cpp
   PUBLIC_DEPS pm::common Eigen3::Eigen)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,5 +1,8 @@
-# Initial Position Computation (METHOD §4) and the localiser that hands over to Position
-# Tracking and back. No I/O; Eigen and the project's core libraries only.
+# Initial Position Computation (METHOD §4): global localisation by hypotheses and its
+# rules. No I/O; Eigen and the project's core libraries only.
 pm_add_library(global
-  SOURCES src/rules.cpp src/global_localizer.cpp src/localizer.cpp
-  PUBLIC_DEPS pm::localize pm::match pm::track pm::field pm::common)
+  SOURCES src/rules.cpp src/global_localizer.cpp
+  PUBLIC_DEPS pm::match pm::track pm::field pm::common)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -13,3 +13,6 @@ pm_add_library(io
     src/tum.cpp
   PUBLIC_DEPS pm::common
   PRIVATE_DEPS ZLIB::ZLIB BZip2::BZip2)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,5 +1,8 @@
-# Streaming localiser (Position Tracking now, Initial Position Computation next).
-# No I/O; Eigen and the project's core libraries only.
+# The Localizer state machine INITIALISING -> TRACKING -> LOST that combines Initial
+# Position Computation (pm::global) and Position Tracking (pm::track). No I/O.
 pm_add_library(localize
-  SOURCES src/tracker.cpp
-  PUBLIC_DEPS pm::match pm::track pm::field pm::common)
+  SOURCES src/localizer.cpp
+  PUBLIC_DEPS pm::global pm::track pm::field pm::common)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,7 +1,10 @@
-# pm-localize as a library: config loading, log replay, evaluation (absolute errors, the
-# relations metric, the report pictures) and the tool function.
+# The pm-localize tool as a library function (CONVENTIONS §2): command line, then the
+# named steps load inputs -> replay loop -> evaluate -> write outputs, over pm::config,
+# pm::replay, pm::localize, pm::evaluation and pm::report.
 pm_add_library(localize_tool
-  SOURCES src/config.cpp src/replay.cpp src/evaluate.cpp src/tool.cpp src/compass.cpp
-          src/report.cpp src/relations.cpp
-  PUBLIC_DEPS pm::localize pm::global pm::sensors pm::io pm::mapfile  # report.hpp takes a MapData
-  PRIVATE_DEPS pm::mrpt_io pm::plot)
+  SOURCES src/options.cpp src/summary.cpp src/tool.cpp
+  PUBLIC_DEPS pm::evaluation pm::global pm::common
+  PRIVATE_DEPS pm::config pm::replay pm::localize pm::report pm::mapfile pm::sensors pm::io)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -15,3 +15,6 @@ pm_add_library(mapbuild
   PUBLIC_DEPS pm::mapfile pm::field pm::io pm::common
   PRIVATE_DEPS pm::plot mrpt::maps mrpt::obs mrpt::io mrpt::serialization
                opencv_core opencv_imgcodecs)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -9,3 +9,6 @@ pm_add_library(mrpt_io
   PUBLIC_DEPS pm::common pm::sensors
   PRIVATE_DEPS pm::io mrpt::io mrpt::serialization mrpt::poses mrpt::obs mrpt::maps
                ZLIB::ZLIB)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -2,3 +2,6 @@
 pm_add_library(sensors
   SOURCES src/laser_scan.cpp
   PUBLIC_DEPS pm::common Eigen3::Eigen)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

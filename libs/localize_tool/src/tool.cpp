@@ -7,155 +7,27 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
+#include "pm/config/config.hpp"
+#include "pm/evaluation/evaluate.hpp"
+#include "pm/evaluation/reference_compass.hpp"
+#include "pm/evaluation/relations.hpp"
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/progress.hpp"
 #include "pm/io/tum.hpp"
-#include "pm/global/localizer.hpp"
-#include "pm/localize_tool/compass.hpp"
-#include "pm/localize_tool/config.hpp"
-#include "pm/localize_tool/evaluate.hpp"
-#include "pm/localize_tool/relations.hpp"
-#include "pm/localize_tool/replay.hpp"
-#include "pm/localize_tool/report.hpp"
+#include "pm/localize/localizer.hpp"
+#include "pm/localize_tool/options.hpp"
+#include "pm/localize_tool/summary.hpp"
 #include "pm/mapfile/pmmap.hpp"
+#include "pm/replay/replay.hpp"
+#include "pm/report/report.hpp"
 
 namespace pm::localize_tool {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: pm-localize --map MAP.pmmap --log LOG --out TRAJ.tum [options]\n"
-    "\n"
-    "Position Tracking (EKF + Perfect Match) over a recorded log, from --init or, with\n"
-    "--global, from no start pose at all (Initial Position Computation); a robot whose\n"
-    "match stays bad goes LOST and localises itself again.\n"
-    "  --map FILE          map built by pm-map-build (.pmmap)\n"
-    "  --log FILE          MRPT .rawlog, or CARMEN .clf/.log (optionally .gz/.bz2)\n"
-    "  --out FILE          trajectory, TUM format: one line per laser scan processed\n"
-    "                      (CARMEN: t is the scan's ipc timestamp)\n"
-    "  --config FILE       INI file (configs/*.ini); unknown keys are errors\n"
-    "  --init x,y,yaw_deg  start pose in the map frame (default 0,0,0)\n"
-    "  --global            no start pose: global localisation by hypotheses (METHOD 4);\n"
-    "                      the TUM file holds no pose while initialising\n"
-    "  --compass SPEC      none | log (a rawlog's IMU yaw; the default when the log has\n"
-    "                      one) | reference:REF (readings made from a reference with the\n"
-    "                      [compass] noise, bias and bursts: a test aid)\n"
-    "  --hypotheses FILE   per cycle and hypothesis: id, pose, cost, score, state\n"
-    "  --start-scan N      begin at the N-th laser scan of the log (0-based)\n"
-    "  --sensor LABEL      which laser of a rawlog with several\n"
-    "  --steps FILE        per-step CSV: times, pose, sigmas, cost, points, inliers,\n"
-    "                      iterations, match time, state (INITIALISING, TRACKING,\n"
-    "                      PREDICT_ONLY, LOST)\n"
-    "  --reference FILE    TUM file or SLAM-corrected CARMEN log: prints the errors\n"
-    "                      and the relative error between consecutive reference poses\n"
-    "  --relations FILE    Kuemmerle et al. 2009 relations file (t1 t2 x y z roll pitch\n"
-    "                      yaw, t = the TUM t): relative translation / rotation error\n"
-    "  --report DIR        PNG plots: the trajectories over the map, with --global the\n"
-    "                      hypotheses at start and convergence and the survivors' cost\n"
-    "                      and score at the decision, and with\n"
-    "                      --reference, position and heading error against distance\n"
-    "                      travelled (the paper's Figs. 16-17 / 24-25)\n"
-    "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy],\n"
-    "                      [relations]) for scripts\n"
-    "  --quiet             no progress bar\n"
-    "  --help              this text\n";
-
-struct Options {
-  std::string map, log, out, config, steps, reference, sensor, summary, relations, report;
-  std::string compass, hypotheses;
-  bool global = false;
-  Pose2D init;
-  long start_scan = 0;
-  bool quiet = false;
-};
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::vector<double> parseNumbers(const std::string& s, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(x)) {
-      throw UsageError(what + ": '" + s + "' is not a comma-separated list of numbers");
-    }
-    v.push_back(x);
-  }
-  return v;
-}
-
-Options parse(int argc, const char* const* argv, bool* help) {
-  Options o;
-  *help = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      *help = true;
-    } else if (a == "--map") {
-      o.map = value();
-    } else if (a == "--log") {
-      o.log = value();
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--config") {
-      o.config = value();
-    } else if (a == "--steps") {
-      o.steps = value();
-    } else if (a == "--reference") {
-      o.reference = value();
-    } else if (a == "--global") {
-      o.global = true;
-    } else if (a == "--compass") {
-      o.compass = value();
-      try {
-        parseCompassSpec(o.compass);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--compass: ") + e.what());
-      }
-    } else if (a == "--hypotheses") {
-      o.hypotheses = value();
-    } else if (a == "--relations") {
-      o.relations = value();
-    } else if (a == "--report") {
-      o.report = value();
-    } else if (a == "--summary") {
-      o.summary = value();
-    } else if (a == "--sensor") {
-      o.sensor = value();
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (a == "--init") {
-      const auto v = parseNumbers(value(), "--init");
-      if (v.size() != 3) throw UsageError("--init takes x,y,yaw_deg");
-      o.init = {v[0], v[1], deg2rad(v[2])};
-    } else if (a == "--start-scan") {
-      const auto v = parseNumbers(value(), "--start-scan");
-      if (v.size() != 1 || v[0] < 0 || v[0] != std::floor(v[0])) {
-        throw UsageError("--start-scan takes a scan index >= 0");
-      }
-      o.start_scan = static_cast<long>(v[0]);
-    } else {
-      throw UsageError("unknown option '" + a + "'");
-    }
-  }
-  if (*help) return o;
-  if (o.map.empty()) throw UsageError("--map is required");
-  if (o.log.empty()) throw UsageError("--log is required");
-  if (o.out.empty()) throw UsageError("--out is required");
-
-  return o;
-}
+using replay::ReplayEvent;
 
 std::string fmt(const char* f, double a) {
   char buf[64];
@@ -165,12 +37,12 @@ std::string fmt(const char* f, double a) {
 
 // The state column: the localiser's state, with a tracking step whose match was not used
 // shown as PREDICT_ONLY.
-std::string stateName(const global::LocalizerStep& st) {
-  if (st.state == global::LocalizerState::kTracking && st.tracking &&
-      st.tracking->step_state != localize::StepState::kTracking) {
+std::string stateName(const localize::LocalizerStep& st) {
+  if (st.state == localize::LocalizerState::kTracking && st.tracking &&
+      st.tracking->step_state != track::StepState::kTracking) {
     return "PREDICT_ONLY";
   }
-  return global::toString(st.state);
+  return localize::toString(st.state);
 }
 
 std::string csvText(std::string s) {
@@ -182,7 +54,7 @@ std::string csvText(std::string s) {
 
 // What the replay loop gathers for the summary and the report.
 struct RunRecord {
-  std::vector<EstimatedPose> estimates;  // steps with a pose
+  std::vector<evaluation::EstimatedPose> estimates;  // steps with a pose
   std::vector<double> step_us;
   std::size_t steps = 0, predict_only = 0, initialising = 0, lost = 0;
   double first_t = 0.0;
@@ -192,7 +64,7 @@ struct RunRecord {
   std::vector<global::HypothesisSnapshot> at_start, at_convergence, at_decision;
   std::vector<std::string> events;  // state changes, in order
 
-  void record(const global::LocalizerStep& st, const std::string& state, double t, double us) {
+  void record(const localize::LocalizerStep& st, const std::string& state, double t, double us) {
     ++steps;
     step_us.push_back(us);
     predict_only += state == "PREDICT_ONLY";
@@ -221,8 +93,8 @@ struct RunRecord {
   std::vector<global::HypothesisSnapshot> pending_start_, pending_convergence_;
 };
 
-void writeStepRow(std::ostream& os, std::size_t step, std::size_t scan, const ReplayEvent& e,
-                  const global::LocalizerStep& st, const std::string& state, double match_us) {
+void writeStepRow(std::ostream& os, std::size_t step, std::size_t scan, const replay::ReplayEvent& e,
+                  const localize::LocalizerStep& st, const std::string& state, double match_us) {
   char buf[512];
   std::snprintf(buf, sizeof buf, "%zu,%zu,%.6f,%.6f,", step, scan, e.t, e.t_logger);
   os << buf;
@@ -276,16 +148,30 @@ void writeHypothesisRows(std::ostream& os, std::size_t step, std::size_t scan,
   }
 }
 
-int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
-  LocalizeConfig cfg;
-  if (!o.config.empty()) cfg = loadLocalizeConfig(o.config);
-  if (!o.sensor.empty()) cfg.replay.sensor_label = o.sensor;
+// Step 1: the config, the map, the log (with the compass readings it is given) and
+// their checks against each other.
+struct Inputs {
+  config::LocalizeConfig cfg;
+  mapfile::MapData map;
+  replay::ReplayLog log;
+  CompassSpec compass;
+  bool use_compass = false;
+  std::size_t total_scans = 0;
+};
 
-  const mapfile::MapData map = mapfile::readPmMap(o.map);
+Inputs loadInputs(const Options& o) {
+  Inputs in;
+  config::LocalizeConfig& cfg = in.cfg;
+  if (!o.config.empty()) cfg = config::loadLocalizeConfig(o.config);
+  if (!o.sensor.empty()) cfg.replay.sensor_label = o.sensor;
+  const match::MatchParams& match = cfg.localizer.tracking.match;
+
+  in.map = mapfile::readPmMap(o.map);
+  const mapfile::MapData& map = in.map;
   // The field is capped at d_max; METHOD §1 needs d_max >= Lc for the cost to be right.
-  if (map.field.dMax() + 1e-6 < cfg.localizer.match.lc_m) {
+  if (map.field.dMax() + 1e-6 < match.lc_m) {
     throw io::InputError(o.config.empty() ? o.map : o.config, "[match] lc_m",
-                         "Lc = " + fmt("%g", cfg.localizer.match.lc_m) +
+                         "Lc = " + fmt("%g", match.lc_m) +
                              " m exceeds the map's d_max = " + fmt("%g", map.field.dMax()) +
                              " m (" + o.map + "); rebuild the map with --d-max >= Lc");
   }
@@ -302,41 +188,60 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
 
   // Compass: from the log (rawlog IMU yaw), made from a reference (a test aid), or none.
   // Without --compass a log's own compass is used when it has one.
-  const CompassSpec compass = parseCompassSpec(o.compass.empty() ? "log" : o.compass);
-  ReplayLog log = loadReplayLog(o.log, cfg.replay,
-                                {compass.kind == CompassSpec::Kind::kLog, cfg.replay.compass_label});
-  if (compass.kind == CompassSpec::Kind::kReference) {
-    insertCompassEvents(log, referenceCompass(log, loadReference(compass.reference), cfg.compass));
+  in.compass = parseCompassSpec(o.compass.empty() ? "log" : o.compass);
+  in.log = replay::loadReplayLog(
+      o.log, cfg.replay, {in.compass.kind == CompassSpec::Kind::kLog, cfg.replay.compass_label});
+  if (in.compass.kind == CompassSpec::Kind::kReference) {
+    evaluation::insertCompassEvents(
+        in.log, evaluation::referenceCompass(in.log, evaluation::loadReference(in.compass.reference),
+                                             cfg.compass));
   }
-  if (!o.compass.empty() && compass.kind == CompassSpec::Kind::kLog && !log.has_compass) {
+  if (!o.compass.empty() && in.compass.kind == CompassSpec::Kind::kLog && !in.log.has_compass) {
     throw io::InputError(o.log, "", "--compass log: the log holds no compass reading");
   }
-  const bool use_compass = log.has_compass && compass.kind != CompassSpec::Kind::kNone;
-  const std::size_t total_scans = static_cast<std::size_t>(
-      std::count_if(log.events.begin(), log.events.end(),
+  in.use_compass = in.log.has_compass && in.compass.kind != CompassSpec::Kind::kNone;
+  in.total_scans = static_cast<std::size_t>(
+      std::count_if(in.log.events.begin(), in.log.events.end(),
                     [](const ReplayEvent& e) { return e.type == ReplayEvent::Type::kScan; }));
+  return in;
+}
 
-  global::Localizer localizer(map.field, map.occupancy, {cfg.localizer, cfg.global, cfg.lost});
-  io::AtomicFile traj(o.out);
-  std::unique_ptr<io::AtomicFile> steps, hyps;
-  if (!o.steps.empty()) {
-    steps = std::make_unique<io::AtomicFile>(o.steps);
-    steps->stream() << "step,scan,t,t_logger,x,y,theta_deg,sigma_x_m,sigma_y_m,sigma_theta_deg,"
-                       "cost,points,inlier_fraction,iterations,match_us,state,note\n";
-  }
-  if (!o.hypotheses.empty()) {
-    hyps = std::make_unique<io::AtomicFile>(o.hypotheses);
-    hyps->stream() << "step,scan,t,attempt,phase,with_compass,id,x,y,theta_deg,cost,"
-                      "inlier_fraction,score,state,reason\n";
-  }
-  traj.stream() << "# pm-localize: t x y z qx qy qz qw (map frame); log " << o.log << "\n";
+// The per-step files, each written atomically: committed once the replay is over.
+struct StepFiles {
+  io::AtomicFile trajectory;
+  std::unique_ptr<io::AtomicFile> steps, hypotheses;
 
-  io::ProgressBar bar("pm-localize", total_scans, bar_allowed && !o.quiet);
+  explicit StepFiles(const Options& o) : trajectory(o.out) {
+    if (!o.steps.empty()) {
+      steps = std::make_unique<io::AtomicFile>(o.steps);
+      steps->stream() << "step,scan,t,t_logger,x,y,theta_deg,sigma_x_m,sigma_y_m,sigma_theta_deg,"
+                         "cost,points,inlier_fraction,iterations,match_us,state,note\n";
+    }
+    if (!o.hypotheses.empty()) {
+      hypotheses = std::make_unique<io::AtomicFile>(o.hypotheses);
+      hypotheses->stream() << "step,scan,t,attempt,phase,with_compass,id,x,y,theta_deg,cost,"
+                              "inlier_fraction,score,state,reason\n";
+    }
+    trajectory.stream() << "# pm-localize: t x y z qx qy qz qw (map frame); log " << o.log << "\n";
+  }
+  void commit() {
+    trajectory.commit();
+    if (steps) steps->commit();
+    if (hypotheses) hypotheses->commit();
+  }
+};
+
+// Step 2: every event of the log through the localiser, one at a time, from --start-scan.
+RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localizer,
+                     StepFiles& files, bool bar_allowed) {
+  io::ProgressBar bar("pm-localize", in.total_scans, bar_allowed && !o.quiet);
   RunRecord rec;
   std::size_t scan_index = 0;
   std::optional<Pose2D> odometry_before_start;
   bool started = false;
-  for (const ReplayEvent& e : log.events) {
+  replay::ReplayLogSource source(in.log);
+  while (std::optional<ReplayEvent> next = source.next()) {
+    const ReplayEvent& e = *next;
     const bool before_start = static_cast<long>(scan_index) < o.start_scan;
     if (e.type == ReplayEvent::Type::kOdometry) {
       // Before the start scan odometry only sets the reference for the first increment.
@@ -348,7 +253,7 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
       continue;
     }
     if (e.type == ReplayEvent::Type::kCompass) {
-      if (use_compass && !before_start) localizer.addCompass(e.t, e.compass_heading_rad);
+      if (in.use_compass && !before_start) localizer.addCompass(e.t, e.compass_heading_rad);
       continue;
     }
     const std::size_t this_scan = scan_index++;
@@ -358,19 +263,19 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
       if (odometry_before_start) localizer.addOdometry(e.t, *odometry_before_start);
       if (o.global) {
         try {
-          localizer.startGlobal({}, use_compass);
+          localizer.startGlobal({}, in.use_compass);
         } catch (const std::invalid_argument& bad) {
           throw io::InputError(o.map, "", bad.what());  // e.g. a map with no free cell
         }
       } else {
-        localizer.startTracking(o.init, use_compass);
+        localizer.startTracking(o.init, in.use_compass);
       }
       rec.first_t = e.t;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const PointCloud pts = sensors::laserScanToPoints(e.scan, cfg.laser);
+    const PointCloud pts = sensors::laserScanToPoints(e.scan, in.cfg.laser);
     const auto t1 = std::chrono::steady_clock::now();
-    global::LocalizerStep st = localizer.addScan(e.t, pts);
+    localize::LocalizerStep st = localizer.addScan(e.t, pts);
     const auto t2 = std::chrono::steady_clock::now();
     const double match_us = std::chrono::duration<double, std::micro>(t2 - t1).count();
     const double step_us = std::chrono::duration<double, std::micro>(t2 - t0).count();
@@ -378,191 +283,140 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
     rec.record(st, state, e.t, step_us);
     if (st.pose_valid) {
       const Pose2D& p = st.estimate.pose;
-      rec.estimates.push_back(
-          {e.t, e.t_logger, p, sensors::planarMount(e.scan), scanFingerprint(e.scan.ranges)});
-      traj.stream() << io::formatTumLine({e.t, p}) << "\n";
+      rec.estimates.push_back({e.t, e.t_logger, p, sensors::planarMount(e.scan),
+                               evaluation::scanFingerprint(e.scan.ranges)});
+      files.trajectory.stream() << io::formatTumLine({e.t, p}) << "\n";
     }
-    if (steps) writeStepRow(steps->stream(), rec.steps - 1, this_scan, e, st, state, match_us);
-    if (hyps && st.global) writeHypothesisRows(hyps->stream(), rec.steps - 1, this_scan, *st.global);
+    if (files.steps) writeStepRow(files.steps->stream(), rec.steps - 1, this_scan, e, st, state, match_us);
+    if (files.hypotheses && st.global) {
+      writeHypothesisRows(files.hypotheses->stream(), rec.steps - 1, this_scan, *st.global);
+    }
     bar.update(scan_index);
   }
   bar.finish();
-  traj.commit();
-  if (steps) steps->commit();
-  if (hyps) hyps->commit();
-  const std::vector<EstimatedPose>& estimates = rec.estimates;
-  const std::vector<double>& step_us = rec.step_us;
-  const std::size_t predict_only = rec.predict_only;
+  return rec;
+}
 
-  std::optional<Reference> ref;
-  std::optional<Comparison> cmp;
+// Step 3: errors against the reference and the relative errors.
+struct Evaluation {
+  std::optional<evaluation::Reference> reference;
+  std::optional<evaluation::Comparison> comparison;
+  std::vector<RunSummary::Relations> relations;
+};
+
+Evaluation evaluate(const Options& o, const Inputs& in, const RunRecord& rec) {
+  Evaluation ev;
   if (!o.reference.empty()) {
-    ref = loadReference(o.reference);
-    cmp = compare(estimates, *ref);
+    ev.reference = evaluation::loadReference(o.reference);
+    ev.comparison = evaluation::compare(rec.estimates, *ev.reference);
   }
   // Relative errors (Kuemmerle et al. 2009): from a relations file, whose t is the TUM t
   // and whose motions are the laser's for CARMEN logs (the Freiburg files come from the
   // corrected logs); and always between consecutive reference poses when there is one.
-  struct NamedRelations {
-    std::string section;  // in the summary file
-    std::string name;
-    RelationStats stats;
-  };
-  std::vector<NamedRelations> rel;
   if (!o.relations.empty()) {
-    rel.push_back({"relations_file", o.relations, evaluateRelations(estimates, readRelations(o.relations), false,
-                                                  log.format == "CARMEN")});
+    ev.relations.push_back(
+        {"relations_file", o.relations,
+         evaluation::evaluateRelations(rec.estimates, evaluation::readRelations(o.relations),
+                                       false, in.log.format == "CARMEN")});
   }
-  if (ref) {
-    rel.push_back({"relations_reference", "consecutive reference poses",
-                   evaluateRelations(estimates, relationsFromReference(*ref), ref->logger_time,
-                                     ref->laser_poses)});
+  if (ev.reference) {
+    const evaluation::Reference& ref = *ev.reference;
+    ev.relations.push_back(
+        {"relations_reference", "consecutive reference poses",
+         evaluation::evaluateRelations(rec.estimates, evaluation::relationsFromReference(ref),
+                                       ref.logger_time, ref.laser_poses)});
   }
-  std::vector<std::string> plots;
+  return ev;
+}
+
+RunSummary summarize(const Options& o, const Inputs& in, const RunRecord& rec,
+                     const localize::Localizer& localizer, Evaluation ev) {
+  RunSummary s;
+  s.log = o.log;
+  s.map = o.map;
+  s.log_format = in.log.format;
+  s.steps = rec.steps;
+  s.scans = in.total_scans;
+  s.prediction_only = rec.predict_only;
+  s.initialising = rec.initialising;
+  s.lost = rec.lost;
+  s.poses = rec.estimates.size();
+  s.restarts = localizer.restarts();
+  s.start_scan = o.start_scan;
+  s.has_odometry = in.log.has_odometry;
+  s.backwards = in.log.backwards;
+  s.log_error = in.log.error;
+  if (!rec.estimates.empty()) s.final_pose = rec.estimates.back().pose;
+  s.show_compass = o.global || rec.lost > 0;
+  s.compass = in.use_compass ? (in.compass.kind == CompassSpec::Kind::kReference
+                                    ? "made from " + in.compass.reference
+                                    : std::string("the log's"))
+                             : std::string("none");
+  s.global = o.global;
+  s.decision = rec.decision;
+  s.decision_log_s = rec.decision_log_s;
+  s.decision_cpu_s = rec.decision_cpu_s;
+  s.events = rec.events;
+  s.step_median_us = evaluation::quantile(rec.step_us, 0.5);
+  s.step_p99_us = evaluation::quantile(rec.step_us, 0.99);
+  s.reference = o.reference;
+  s.accuracy = std::move(ev.comparison);
+  s.relations = std::move(ev.relations);
+  s.trajectory_file = o.out;
+  s.steps_file = o.steps;
+  s.summary_file = o.summary;
+  return s;
+}
+
+// Step 4: the report pictures, the summary file and the terminal text.
+int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const Evaluation& ev,
+                 RunSummary& summary, std::ostream& out, std::ostream& err) {
   if (!o.report.empty()) {
-    plots = writeTrackingReport(o.report, map, estimates, ref ? *ref : Reference{},
-                                cmp ? *cmp : Comparison{});
+    const report::MapLayers map{in.map.occupancy, in.map.field};
+    summary.plots = report::writeTrackingReport(
+        o.report, map, rec.estimates, ev.reference ? *ev.reference : evaluation::Reference{},
+        summary.accuracy ? *summary.accuracy : evaluation::Comparison{});
     if (rec.decision) {
       for (const std::string& p :
-           writeGlobalReport(o.report, map, rec.at_start, rec.at_convergence, rec.at_decision,
-                             rec.decision->hypothesis_id)) {
-        plots.push_back(p);
+           report::writeGlobalReport(o.report, map, rec.at_start, rec.at_convergence,
+                                     rec.at_decision, rec.decision->hypothesis_id)) {
+        summary.plots.push_back(p);
       }
     }
   }
-
-  out << "pm-localize: " << rec.steps << " steps (" << log.format << " " << o.log
-      << ", " << total_scans << " scans";
-  if (o.start_scan > 0) out << ", from scan " << o.start_scan;
-  out << "), " << predict_only << " prediction-only";
-  if (estimates.size() != rec.steps) out << ", " << estimates.size() << " poses written";
-  if (!log.has_odometry) out << ", no odometry in the log (matcher alone)";
-  if (log.backwards) out << ", " << log.backwards << " scans stamped before a record above them (kept in file order)";
-  out << "\n";
-  if (o.global || rec.lost > 0) {
-    out << "  compass: " << (use_compass ? (compass.kind == CompassSpec::Kind::kReference
-                                                ? "made from " + compass.reference
-                                                : std::string("the log's"))
-                                         : std::string("none")) << "\n";
-  }
-  if (o.global) {
-    if (rec.decision) {
-      const global::GlobalDecision& d = *rec.decision;
-      out << "  global localisation: decided after " << fmt("%.1f", rec.decision_log_s)
-          << " s of log and " << fmt("%.3f", rec.decision_cpu_s) << " s of CPU, at "
-          << fmt("%.3f", d.pose.x) << " " << fmt("%.3f", d.pose.y) << " "
-          << fmt("%.2f", rad2deg(d.pose.theta)) << " deg (hypothesis " << d.hypothesis_id
-          << " of " << d.survivors << " survivors, score " << d.score << ")\n";
-    } else {
-      out << "  global localisation: no decision in " << rec.steps
-          << " steps (no pose was written)\n";
-    }
-  }
-  if (rec.lost > 0 || localizer.restarts() > 0) {
-    out << "  lost " << rec.lost << " times, global localisation restarted "
-        << localizer.restarts() << " times\n";
-  }
-  for (const std::string& ev : rec.events) out << "    " << ev << "\n";
-  out << "  time per step: median " << fmt("%.1f", quantile(step_us, 0.5)) << " us, p99 "
-      << fmt("%.1f", quantile(step_us, 0.99)) << " us\n";
-  if (!estimates.empty()) {
-    const Pose2D& f = estimates.back().pose;
-    out << "  final pose: " << fmt("%.3f", f.x) << " " << fmt("%.3f", f.y) << " "
-        << fmt("%.2f", rad2deg(f.theta)) << " deg\n";
-  }
-  if (cmp) {
-    const Comparison& c = *cmp;
-    out << "  accuracy vs " << o.reference << " (" << c.position.n << " poses matched, "
-        << c.unmatched << " unmatched):\n"
-        << "    position error [m]: mean " << fmt("%.4f", c.position.mean) << ", median "
-        << fmt("%.4f", c.position.median) << ", rmse " << fmt("%.4f", c.position.rmse)
-        << ", p90 " << fmt("%.4f", c.position.p90) << ", max " << fmt("%.4f", c.position.max)
-        << "\n"
-        << "    heading error [deg]: mean " << fmt("%.3f", c.heading.mean) << ", median "
-        << fmt("%.3f", c.heading.median) << ", p90 " << fmt("%.3f", c.heading.p90)
-        << ", max " << fmt("%.3f", c.heading.max) << "\n";
-  }
-  for (const NamedRelations& r : rel) {
-    const RelationStats& st = r.stats;
-    out << "  relative error vs " << r.name << " (" << st.n << " relations, " << st.unmatched
-        << " unmatched): translation " << fmt("%.4f", st.trans_mean_m) << " +- "
-        << fmt("%.4f", st.trans_std_m) << " m, rotation " << fmt("%.3f", st.rot_mean_deg)
-        << " +- " << fmt("%.3f", st.rot_std_deg) << " deg\n";
-  }
-  if (!o.summary.empty()) {
-    std::ostringstream ini;
-    ini.precision(10);
-    ini << "# pm-localize summary\n[run]\nlog = " << o.log << "\nmap = " << o.map
-        << "\nsteps = " << rec.steps << "\nscans = " << total_scans
-        << "\nprediction_only = " << predict_only
-        << "\nlog_complete = " << (log.error.empty() ? "true" : "false") << "\n";
-    if (!estimates.empty()) {
-      const Pose2D& f = estimates.back().pose;
-      ini << "final_x_m = " << f.x << "\nfinal_y_m = " << f.y
-          << "\nfinal_theta_deg = " << rad2deg(f.theta) << "\n";
-    }
-    ini << "initialising = " << rec.initialising << "\nlost = " << rec.lost
-        << "\nrestarts = " << localizer.restarts() << "\nposes = " << estimates.size() << "\n";
-    if (o.global) {
-      ini << "\n[global]\ndecided = " << (rec.decision ? "true" : "false") << "\n";
-      if (rec.decision) {
-        const global::GlobalDecision& d = *rec.decision;
-        ini << "decision_log_s = " << rec.decision_log_s
-            << "\ndecision_cpu_s = " << rec.decision_cpu_s << "\nx_m = " << d.pose.x
-            << "\ny_m = " << d.pose.y << "\ntheta_deg = " << rad2deg(d.pose.theta)
-            << "\nhypothesis = " << d.hypothesis_id << "\nsurvivors = " << d.survivors << "\n";
-      }
-    }
-    ini << "\n[timing]\nstep_median_us = " << quantile(step_us, 0.5)
-        << "\nstep_p99_us = " << quantile(step_us, 0.99) << "\n";
-    if (cmp) {
-      const Comparison& c = *cmp;
-      ini << "\n[accuracy]\nreference = " << o.reference << "\nmatched = " << c.position.n
-          << "\nunmatched = " << c.unmatched << "\nposition_mean_m = " << c.position.mean
-          << "\nposition_median_m = " << c.position.median
-          << "\nposition_rmse_m = " << c.position.rmse << "\nposition_p90_m = " << c.position.p90
-          << "\nposition_max_m = " << c.position.max << "\nheading_mean_deg = " << c.heading.mean
-          << "\nheading_median_deg = " << c.heading.median
-          << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
-          << "\n";
-    }
-    for (const NamedRelations& r : rel) {
-      const RelationStats& st = r.stats;
-      ini << "\n[" << r.section << "]\nsource = " << r.name << "\nmatched = " << st.n
-          << "\nunmatched = " << st.unmatched << "\ntranslation_mean_m = " << st.trans_mean_m
-          << "\ntranslation_std_m = " << st.trans_std_m
-          << "\nrotation_mean_deg = " << st.rot_mean_deg
-          << "\nrotation_std_deg = " << st.rot_std_deg
-          << "\ntranslation_sq_mean_m2 = " << st.trans_sq_mean_m2
-          << "\nrotation_sq_mean_deg2 = " << st.rot_sq_mean_deg2 << "\n";
-    }
-    io::writeFileAtomically(o.summary, ini.str());
-  }
-  out << "  trajectory: " << o.out << "\n";
-  if (steps) out << "  steps: " << o.steps << "\n";
-  if (!o.summary.empty()) out << "  summary: " << o.summary << "\n";
-  for (const std::string& p : plots) out << "  plot: " << p << "\n";
-  if (!log.error.empty()) {
-    err << "pm-localize: the log broke off: " << log.error << "\n"
-        << "pm-localize: the outputs hold the " << estimates.size()
+  if (!o.summary.empty()) io::writeFileAtomically(o.summary, summaryIni(summary));
+  writeSummaryText(out, summary);
+  if (!summary.log_error.empty()) {
+    err << "pm-localize: the log broke off: " << summary.log_error << "\n"
+        << "pm-localize: the outputs hold the " << summary.poses
         << " steps before it and are complete up to there\n";
     return 1;
   }
   return 0;
 }
 
+int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
+  Inputs in = loadInputs(o);
+  localize::Localizer localizer(in.map.field, in.map.occupancy, in.cfg.localizer);
+  StepFiles files(o);
+  const RunRecord rec = replayLoop(o, in, localizer, files, bar_allowed);
+  files.commit();
+  Evaluation ev = evaluate(o, in, rec);
+  RunSummary summary = summarize(o, in, rec, localizer, ev);
+  return writeOutputs(o, in, rec, ev, summary, out, err);
+}
+
 }  // namespace
 
 int runLocalizeTool(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
-  bool help = false;
   Options o;
   try {
-    o = parse(argc, argv, &help);
+    o = parseOptions(argc, argv);
   } catch (const UsageError& e) {
     err << "pm-localize: " << e.what() << "\n\n" << kUsage;
     return 2;
   }
-  if (help) {
+  if (o.help) {
     out << kUsage;
     return 0;
   }

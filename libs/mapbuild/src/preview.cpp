@@ -6,7 +6,7 @@
 namespace pm::mapbuild {
 
 std::string renderPreviewPng(const pm::mapfile::MapData& map) {
-  return pm::plot::MapCanvas(map).png();
+  return pm::plot::MapCanvas(map.occupancy, map.field).png();
 }
 
 void writePreview(const std::string& path, const pm::mapfile::MapData& map) {

@@ -88,10 +88,11 @@ WorldBox WorldBox::united(const WorldBox& o) const {
           std::max(y_max, o.y_max)};
 }
 
-MapCanvas::MapCanvas(const pm::mapfile::MapData& map, const MapViewParams& params)
-    : canvas_(1, 1), params_(params), d_max_(map.field.dMax()) {
-  const pm::field::GridGeometry2D& g = map.field.geometry();
-  if (map.occupancy.state.size() != g.cells() || map.field.cells().size() != g.cells()) {
+MapCanvas::MapCanvas(const pm::field::OccupancyGrid2D& occupancy,
+                     const pm::field::GridField2D& field, const MapViewParams& params)
+    : canvas_(1, 1), params_(params), d_max_(field.dMax()) {
+  const pm::field::GridGeometry2D& g = field.geometry();
+  if (occupancy.state.size() != g.cells() || field.cells().size() != g.cells()) {
     throw std::invalid_argument("map occupancy and field disagree on the number of cells");
   }
   int cx0 = 0, cx1 = g.width, cy0 = 0, cy1 = g.height;  // the cells shown: [c0, c1)
@@ -124,11 +125,11 @@ MapCanvas::MapCanvas(const pm::mapfile::MapData& map, const MapViewParams& param
     for (int c = 0; c < cw / sub; ++c) {
       const int ix = cx0 + c * sub, iy = cy1 - 1 - r * sub;
       const std::size_t i = g.index(ix, iy);
-      const double t = std::clamp(map.field.cells()[i].d / d_max_, 0.0f, 1.0f);
+      const double t = std::clamp(field.cells()[i].d / d_max_, 0.0f, 1.0f);
       const double v = 30.0 + 225.0 * std::sqrt(t);  // sqrt: detail near the walls
       cv::Vec3b px(cv::saturate_cast<uchar>(v), cv::saturate_cast<uchar>(v),
                    cv::saturate_cast<uchar>(v));
-      const std::uint8_t s = map.occupancy.state[i];
+      const std::uint8_t s = occupancy.state[i];
       if (s == pm::field::kOccupied) {
         px = cv::Vec3b(30, 30, 220);
       } else if (s == pm::field::kUnknown) {  // blue tint (BGR)

@@ -1,7 +1,7 @@
 #pragma once
 // Initial Position Computation (METHOD §4): global localisation by many hypotheses, each
 // propagated with odometry and refined by Perfect Match, killed by the compass rule,
-// merged, and scored until one is chosen. Streaming like pm::localize::Tracker (one cycle
+// merged, and scored until one is chosen. Streaming like pm::track::Tracker (one cycle
 // per scan, odometry and compass as they arrive); no I/O, no clock. docs/global-localisation.md.
 
 #include <Eigen/Core>

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pm/common/pose.hpp"
-#include "pm/mapfile/pmmap.hpp"
+#include "pm/field/grid2d.hpp"
 #include "pm/plot/canvas.hpp"
 
 namespace pm::plot {
@@ -47,7 +47,10 @@ struct LegendEntry {
 
 class MapCanvas {
  public:
-  explicit MapCanvas(const pm::mapfile::MapData& map, const MapViewParams& params = {});
+  // The cells' states and the distance field over them (the same geometry; a map file's
+  // two layers). Throws std::invalid_argument when their sizes disagree.
+  MapCanvas(const pm::field::OccupancyGrid2D& occupancy, const pm::field::GridField2D& field,
+            const MapViewParams& params = {});
 
   // World metres -> continuous pixel coordinates of this picture (north up).
   Pixel toPixel(double x, double y) const;

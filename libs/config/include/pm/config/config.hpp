@@ -1,0 +1,30 @@
+#pragma once
+// The localiser's INI file -> every stage's params struct, for pm-localize and the
+// on-robot program: one section per stage, keys named as the params-struct fields
+// (CONVENTIONS §3-4), validated when read. Unknown keys and sections are errors.
+
+#include <string>
+
+#include "pm/evaluation/reference_compass.hpp"
+#include "pm/io/ini.hpp"
+#include "pm/localize/localizer.hpp"
+#include "pm/replay/replay.hpp"
+#include "pm/sensors/laser_scan.hpp"
+
+namespace pm::config {
+
+struct LocalizeConfig {
+  // [tracking], [odometry], [match], [rprop], [global], [lost]
+  localize::LocalizerParams localizer;
+  sensors::LaserToPointsParams laser;  // [laser]
+  replay::ReplayParams replay;         // [log]
+  // [compass]: the reference compass of --compass reference:REF, a test aid.
+  evaluation::ReferenceCompassParams compass;
+};
+
+// Sections: [log], [laser], [tracking], [odometry], [match], [rprop], [global], [lost],
+// [compass].
+void readConfig(io::ConfigReader& reader, LocalizeConfig& config);
+LocalizeConfig loadLocalizeConfig(const std::string& path);
+
+}  // namespace pm::config

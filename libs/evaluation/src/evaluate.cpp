@@ -1,0 +1,133 @@
+#include "pm/evaluation/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pm/io/carmen.hpp"
+#include "pm/io/error.hpp"
+#include "pm/io/path.hpp"
+#include "pm/io/tum.hpp"
+
+namespace pm::evaluation {
+
+Reference loadReference(const std::string& path) {
+  Reference ref;
+  const std::string base = io::withoutCompressionSuffix(path);
+  if (io::endsWith(base, ".log") || io::endsWith(base, ".clf")) {
+    const io::CarmenLog log = io::readCarmenLog(path);
+    if (!log.error.empty()) throw io::InputError(path, "", "reference log: " + log.error);
+    for (const io::CarmenLaser& l : log.lasers) {
+      ref.poses.push_back({l.logger_ts, l.laser_pose, scanFingerprint(l.ranges)});
+    }
+    ref.logger_time = true;
+    ref.laser_poses = true;
+  } else {
+    for (const io::TumPose& p : io::readTum(path)) ref.poses.push_back({p.t, p.pose});
+  }
+  if (ref.poses.empty()) throw io::InputError(path, "", "reference holds no pose");
+  std::stable_sort(ref.poses.begin(), ref.poses.end(),
+                   [](const ReferencePose& a, const ReferencePose& b) { return a.t < b.t; });
+  return ref;
+}
+
+std::uint64_t scanFingerprint(const std::vector<float>& ranges) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (const float r : ranges) {
+    const auto cm = static_cast<std::uint32_t>(std::isfinite(r) ? std::lround(r * 100.0) : -1);
+    for (int b = 0; b < 4; ++b) {
+      h ^= (cm >> (8 * b)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  }
+  return h == 0 ? 1 : h;
+}
+
+namespace {
+double quantileOfSorted(const std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+}  // namespace
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return quantileOfSorted(v, q);
+}
+
+ErrorStats errorStats(std::vector<double> v) {
+  ErrorStats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  double sum = 0.0, sq = 0.0;
+  for (double x : v) {
+    sum += x;
+    sq += x * x;
+  }
+  s.mean = sum / v.size();
+  s.rmse = std::sqrt(sq / v.size());
+  s.median = quantileOfSorted(v, 0.5);
+  s.p90 = quantileOfSorted(v, 0.9);
+  s.max = v.back();
+  return s;
+}
+
+EstimateLookup::EstimateLookup(const std::vector<EstimatedPose>& estimates,
+                               bool use_logger_time, double tolerance_s)
+    : est_(&estimates), logger_(use_logger_time), tol_(tolerance_s), order_(estimates.size()) {
+  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](std::size_t a, std::size_t b) { return time(a) < time(b); });
+}
+
+double EstimateLookup::time(std::size_t i) const {
+  return logger_ ? (*est_)[i].t_logger : (*est_)[i].t;
+}
+
+std::size_t EstimateLookup::find(double t, std::uint64_t scan_id) const {
+  auto it = std::lower_bound(order_.begin(), order_.end(), t - tol_,
+                             [&](std::size_t i, double v) { return time(i) < v; });
+  std::size_t best = est_->size();
+  double best_dt = tol_;
+  bool same_scan = false;
+  for (; it != order_.end() && time(*it) <= t + tol_; ++it) {
+    const double dt = std::abs(time(*it) - t);
+    const bool same = scan_id != 0 && (*est_)[*it].scan_id == scan_id;
+    if ((same && !same_scan) || (same == same_scan && dt <= best_dt)) {
+      best_dt = dt;
+      best = *it;
+      same_scan = same;
+    }
+  }
+  return best;
+}
+
+Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
+                   double tolerance_s) {
+  Comparison c;
+  const EstimateLookup lookup(est, ref.logger_time, tolerance_s);
+  double travelled = 0.0;
+  const ReferencePose* prev = nullptr;
+  for (const ReferencePose& r : ref.poses) {
+    if (prev) travelled += std::hypot(r.pose.x - prev->pose.x, r.pose.y - prev->pose.y);
+    prev = &r;
+    const std::size_t best = lookup.find(r.t, r.scan_id);
+    if (best == est.size()) {
+      ++c.unmatched;
+      continue;
+    }
+    const Pose2D p = ref.laser_poses ? compose(est[best].pose, est[best].mount) : est[best].pose;
+    c.estimate_index.push_back(best);
+    c.position_error_m.push_back(std::hypot(p.x - r.pose.x, p.y - r.pose.y));
+    c.heading_error_deg.push_back(std::abs(rad2deg(wrapAngle(p.theta - r.pose.theta))));
+    c.distance_m.push_back(travelled);
+  }
+  c.position = errorStats(c.position_error_m);
+  c.heading = errorStats(c.heading_error_deg);
+  return c;
+}
+
+}  // namespace pm::evaluation

@@ -1,0 +1,6 @@
+# pm::evaluation: the relations metric against analytically known errors, and the
+# reference compass (a test aid).
+pm_add_test(evaluation_unit_test
+  SOURCES relations_test.cpp reference_compass_test.cpp
+  DEPS pm::evaluation pm::io
+  LABELS unit)

@@ -1,0 +1,220 @@
+// Initial Position Computation on the simulator: a robot driving a loop through the rooms
+// world (asymmetric, so the truth is the only answer), with a simulated compass or none,
+// and the bad inputs of the issue. The Localizer's LOST/recovery: libs/localize/tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "pm/global/global_localizer.hpp"
+#include "pm/sim/world.hpp"
+#include "sim_drive.hpp"
+
+namespace pm::global {
+namespace {
+
+using test::Compass;
+using test::headingErrorDeg;
+using test::path;
+using test::positionError;
+using test::rooms;
+
+struct GlobalRun {
+  std::optional<GlobalDecision> decision;
+  double t_decision = 0.0;  // since the start
+  Pose2D truth;             // at the decision
+  std::string notes;
+  std::vector<GlobalCycle> cycles;
+};
+
+GlobalRun runGlobal(std::size_t from, const GlobalParams& gp, bool use_compass,
+                    std::optional<double> compass_bias, double max_s = 60.0) {
+  GlobalLocalizer g(rooms().field, gp);
+  Compass compass{compass_bias};
+  GlobalRun run;
+  const auto& p = path();
+  g.addOdometry(p[from].t, p[from].odometry);
+  g.start(rooms().occ, {}, use_compass);
+  for (std::size_t k = from; k < p.size() && p[k].t - p[from].t <= max_s; ++k) {
+    g.addOdometry(p[k].t, p[k].odometry);
+    if (const auto c = compass.read(p[k].truth)) g.addCompass(p[k].t, *c);
+    GlobalCycle c =
+        g.addScan(p[k].t, sim::simulateScan(rooms().world, p[k].truth,
+                                            test::scanParams(static_cast<std::uint32_t>(k))));
+    if (!c.note.empty()) run.notes += c.note + "\n";
+    if (c.decision) {
+      run.decision = c.decision;
+      run.t_decision = p[k].t - p[from].t;
+      run.truth = p[k].truth;
+      run.cycles.push_back(std::move(c));
+      break;
+    }
+    run.cycles.push_back(std::move(c));
+  }
+  return run;
+}
+
+TEST(Hypothesis, IsSmall) {
+  // Thousands at the start without a compass: a pose and a few numbers, no buffers.
+  EXPECT_LE(sizeof(Hypothesis), 96u);
+}
+
+TEST(GridPositions, OnePerBlockAtTheFreeCellNearestItsCentreWithClearance) {
+  GlobalParams p;
+  const std::vector<Eigen::Vector2d> pos = gridPositions(rooms().occ, rooms().field, p);
+  // The 12 x 8 m room at 2 m: 6 x 4 blocks, every one has free space with clearance.
+  ASSERT_EQ(pos.size(), 24u);
+  for (const Eigen::Vector2d& q : pos) {
+    EXPECT_GE(rooms().world.clearance(q), p.min_clearance_m - 0.05) << q.transpose();
+    // Nearest to the centre: blocks without a wall near their centre hold it exactly
+    // (to the cell), e.g. (1, 1), (3, 3), (11, 7).
+    const Eigen::Vector2d c = ((q / 2.0).array().floor() * 2.0 + 1.0).matrix();
+    if (rooms().world.clearance(c) > 0.3) {
+      EXPECT_LT((q - c).norm(), 0.05) << q.transpose();
+    }
+  }
+  // A corridor 1 m wide between two grid lines still gets one position per block.
+  const sim::World corridor = sim::corridorWorld(20.0, 1.0);
+  auto occ = sim::rasterize(corridor, 0.05, 0.5);
+  for (int iy = 0; iy < occ.geometry.height; ++iy) {
+    for (int ix = 0; ix < occ.geometry.width; ++ix) {
+      const double x = occ.geometry.cellCenterX(ix), y = occ.geometry.cellCenterY(iy);
+      auto& c = occ.state[occ.geometry.index(ix, iy)];
+      if (c == field::kFree && !(y > 0.0 && y < 1.0 && x > 0.0 && x < 20.0)) c = field::kUnknown;
+    }
+  }
+  const auto field = field::GridField2D::build(occ, {2.0});
+  const std::vector<Eigen::Vector2d> cpos = gridPositions(occ, field, p);
+  // Blocks [0, 2) x [0, 2): the centre (x, 1) lies on the wall at y = 1, so the position
+  // is the free cell nearest to it with 0.2 m clearance, at y = 0.8.
+  ASSERT_EQ(cpos.size(), 10u);
+  for (std::size_t i = 0; i < cpos.size(); ++i) {
+    EXPECT_NEAR(cpos[i].x(), 2.0 * static_cast<double>(i) + 1.0, 0.03);
+    EXPECT_NEAR(cpos[i].y(), 0.8, 0.03);
+  }
+}
+
+TEST(GlobalSim, ChoosesTheTruePoseWithACompass) {
+  for (std::size_t from : {0u, 700u, 1500u}) {
+    const GlobalRun r = runGlobal(from, GlobalParams{}, true, 0.0);
+    ASSERT_TRUE(r.decision) << "start " << from << "\n" << r.notes;
+    EXPECT_LT(positionError(r.decision->pose, r.truth), 0.1) << from;
+    EXPECT_LT(headingErrorDeg(r.decision->pose, r.truth), 2.0) << from;
+    EXPECT_LT(r.t_decision, 30.0) << from;
+    EXPECT_TRUE(r.cycles.front().with_compass);
+    // One hypothesis per grid position, at the compass heading.
+    EXPECT_EQ(r.cycles.front().live + r.cycles.front().merged + r.cycles.front().killed, 24u);
+  }
+}
+
+TEST(GlobalSim, ChoosesTheTruePoseWithoutACompass) {
+  for (std::size_t from : {0u, 700u, 1500u}) {
+    const GlobalRun r = runGlobal(from, GlobalParams{}, false, std::nullopt);
+    ASSERT_TRUE(r.decision) << "start " << from << "\n" << r.notes;
+    EXPECT_LT(positionError(r.decision->pose, r.truth), 0.1) << from;
+    EXPECT_LT(headingErrorDeg(r.decision->pose, r.truth), 2.0) << from;
+    EXPECT_LT(r.t_decision, 30.0) << from;
+    EXPECT_FALSE(r.cycles.front().with_compass);
+    EXPECT_EQ(r.cycles.front().live + r.cycles.front().merged + r.cycles.front().killed,
+              24u * GlobalParams{}.headings_without_compass);
+  }
+}
+
+TEST(GlobalSim, CycleReportsEveryHypothesisOnce) {
+  const GlobalRun r = runGlobal(0, GlobalParams{}, false, std::nullopt, 10.0);
+  for (const GlobalCycle& c : r.cycles) {
+    std::size_t alive = 0, killed = 0, merged = 0, chosen = 0;
+    for (const HypothesisSnapshot& h : c.hypotheses) {
+      alive += h.state == HypothesisState::kAlive;
+      killed += h.state == HypothesisState::kKilled;
+      merged += h.state == HypothesisState::kMerged;
+      chosen += h.state == HypothesisState::kChosen;
+      if (h.state == HypothesisState::kKilled) {
+        EXPECT_NE(h.reason, KillReason::kNone);
+      }
+      if (h.state == HypothesisState::kMerged) {
+        EXPECT_NE(h.merged_into, 0u);
+      }
+    }
+    EXPECT_EQ(alive + chosen, c.live);
+    EXPECT_EQ(killed, c.killed);
+    EXPECT_EQ(merged, c.merged);
+    EXPECT_EQ(chosen, c.decision ? 1u : 0u);
+  }
+}
+
+TEST(GlobalBadInput, AMapWithoutFreeCellsIsAClearError) {
+  GlobalLocalizer g(rooms().field, GlobalParams{});
+  field::OccupancyGrid2D occ(rooms().occ.geometry, field::kUnknown);
+  try {
+    g.start(occ);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no free position"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 free cells"), std::string::npos) << e.what();
+  }
+  // Free cells, but none with clearance from an obstacle.
+  field::OccupancyGrid2D thin(rooms().occ.geometry, field::kOccupied);
+  thin.state[thin.geometry.index(100, 60)] = field::kFree;
+  const auto thin_field = field::GridField2D::build(thin, {2.0});
+  GlobalLocalizer g2(thin_field, GlobalParams{});
+  try {
+    g2.start(thin);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("1 free cells, none at least 0.2 m"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(g2.start(std::vector<Eigen::Vector2d>{}), std::invalid_argument);
+}
+
+TEST(GlobalBadInput, ACompassThatNeverReportsFallsBackToTheCompassFreeMode) {
+  GlobalParams gp;
+  const GlobalRun r = runGlobal(0, gp, true, std::nullopt);
+  // Waiting for compass_wait_s, then the compass-free hypotheses, said so.
+  ASSERT_GT(r.cycles.size(), 20u);
+  EXPECT_EQ(r.cycles.front().phase, GlobalPhase::kWaitingForCompass);
+  EXPECT_EQ(r.cycles.front().live, 0u);
+  std::size_t waited = 0;
+  while (r.cycles[waited].phase == GlobalPhase::kWaitingForCompass) ++waited;
+  EXPECT_NEAR(r.cycles[waited].t - r.cycles.front().t, gp.compass_wait_s, 0.11);
+  EXPECT_NE(r.cycles[waited].note.find("no compass reading within compass_wait_s"),
+            std::string::npos)
+      << r.cycles[waited].note;
+  EXPECT_FALSE(r.cycles[waited].with_compass);
+  ASSERT_TRUE(r.decision) << r.notes;
+  EXPECT_LT(positionError(r.decision->pose, r.truth), 0.1);
+}
+
+TEST(GlobalBadInput, HypothesesThatAllDieRestartAndSaySo) {
+  GlobalParams gp;
+  // Every position far outside the map: each hypothesis sees its scan outside the field.
+  const std::vector<Eigen::Vector2d> far = {{100.0, 100.0}, {110.0, 100.0}};
+  const auto& p = path();
+  for (bool use_compass : {true, false}) {
+    GlobalLocalizer g(rooms().field, gp);
+    g.start(far, {}, use_compass);
+    g.addOdometry(p[0].t, p[0].odometry);
+    g.addCompass(p[0].t, p[0].truth.theta);
+    const GlobalCycle c =
+        g.addScan(p[0].t, sim::simulateScan(rooms().world, p[0].truth, test::scanParams(1)));
+    const std::size_t headings = static_cast<std::size_t>(gp.headings_without_compass);
+    EXPECT_EQ(c.killed, use_compass ? 2u : 2u * headings);
+    EXPECT_TRUE(c.restarted);
+    EXPECT_EQ(c.attempt, 1);
+    EXPECT_NE(c.note.find("all hypotheses died"), std::string::npos) << c.note;
+    // The next attempt runs without the compass (it disagreed, or there was none).
+    EXPECT_FALSE(c.with_compass);
+    EXPECT_EQ(c.live, 2u * headings);
+    for (const HypothesisSnapshot& h : c.hypotheses) {
+      if (h.state == HypothesisState::kKilled) {
+        EXPECT_EQ(h.reason, KillReason::kOutsideMap);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pm::global

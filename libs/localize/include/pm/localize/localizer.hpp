@@ -1,0 +1,97 @@
+#pragma once
+// The localiser: Initial Position Computation (METHOD §4, pm::global) hands over to
+// Position Tracking (METHOD §3, pm::track), and a match that stays bad sends it back:
+//   INITIALISING -> TRACKING -> LOST -> INITIALISING -> ...
+// Started either with an initial pose (tracking from the first scan) or global. No I/O
+// and no clock, like the two parts it drives. docs/global-localisation.md.
+
+#include <optional>
+#include <string>
+
+#include "pm/field/distance_field.hpp"
+#include "pm/field/grid2d.hpp"
+#include "pm/global/global_localizer.hpp"
+#include "pm/track/tracker.hpp"
+
+namespace pm::localize {
+
+// [lost] section of the config. The tracker's inlier fraction (0 for a failed match),
+// low-pass filtered with time constant filter_tau_s, below min_inlier_fraction for at
+// least time_s (log time) makes the localiser LOST; global localisation restarts, seeded
+// with the last good pose. Measured on the Radish logs (docs/global-localisation.md): a
+// located robot's inlier fraction has p1 0.59 (Intel) / 0.74 (FR079), a wrong lock's
+// median is about 0.3, a kidnapped robot's 0.3-0.45.
+struct LostParams {
+  bool enabled = true;
+  double min_inlier_fraction = 0.5;
+  double filter_tau_s = 1.0;
+  double time_s = 2.5;
+  // A LOST within this long after a decision made with the compass restarts without the
+  // compass: a compass that is wrong all the time leads to wrong decisions that do not
+  // hold, and must not lead to the same one again.
+  double compass_trust_s = 30.0;
+};
+
+struct LocalizerParams {
+  track::TrackerParams tracking;  // [tracking], [odometry], [match], [rprop]
+  global::GlobalParams global;    // [global]
+  LostParams lost;                // [lost]
+};
+
+enum class LocalizerState { kInitialising, kTracking, kLost };
+const char* toString(LocalizerState s);  // "INITIALISING", "TRACKING", "LOST"
+
+struct LocalizerStep {
+  double t = 0.0;
+  LocalizerState state = LocalizerState::kInitialising;
+  // False while initialising and on the LOST step: no pose is output then.
+  bool pose_valid = false;
+  track::EkfState estimate;                      // meaningful when pose_valid
+  std::optional<track::StepResult> tracking;  // when the tracker ran this step
+  std::optional<global::GlobalCycle> global;     // when global localisation ran this step
+  std::string note;                              // why the state changed, when it did
+};
+
+class Localizer {
+ public:
+  // `field` and `occupancy` (the map's cells, for the hypothesis grid) must outlive it.
+  Localizer(const field::DistanceField& field, const field::OccupancyGrid2D& occupancy,
+            LocalizerParams params);
+
+  // Tracking from a known pose (as pm-localize without --global); use_compass is for the
+  // global localisation after a LOST.
+  void startTracking(const Pose2D& pose, bool use_compass = true);
+  // Global localisation, optionally seeded and with or without the compass.
+  void startGlobal(std::optional<Pose2D> seed = {}, bool use_compass = true);
+
+  void addOdometry(double t, const Pose2D& odometry);
+  void addCompass(double t, double heading_rad);
+  LocalizerStep addScan(double t, const PointCloud& points);
+
+  LocalizerState state() const { return state_; }
+  const global::GlobalLocalizer& global() const { return global_; }
+  const track::Tracker& tracker() const { return tracker_; }
+  const LocalizerParams& params() const { return params_; }
+  int restarts() const { return restarts_; }  // LOST -> INITIALISING transitions
+  double inlierFiltered() const { return inlier_filtered_; }
+
+ private:
+  const field::OccupancyGrid2D* occupancy_;
+  LocalizerParams params_;
+  track::Tracker tracker_;
+  global::GlobalLocalizer global_;
+  LocalizerState state_ = LocalizerState::kInitialising;
+  bool use_compass_ = true;
+  bool started_ = false;
+  std::optional<double> bad_since_;  // first step of the current run below the threshold
+  double inlier_filtered_ = 1.0;
+  std::optional<double> last_t_;      // of the last tracking step
+  std::optional<double> decided_at_;  // time of the last decision
+  bool decided_with_compass_ = false;
+  std::optional<Pose2D> last_good_pose_;
+  std::optional<Pose2D> odom_at_good_;
+  std::optional<Pose2D> odom_latest_;
+  int restarts_ = 0;
+};
+
+}  // namespace pm::localize

@@ -1,0 +1,13 @@
+# pm::localize: the Localizer state machine (no pose while initialising, LOST and back,
+# a wrong compass) in simulation, and global localisation on the Radish logs (Intel,
+# FR079) from 50 starts per log and mode as a dataset regression.
+pm_add_test(localize_unit_test
+  SOURCES localizer_sim_test.cpp
+  DEPS pm::localize pm::sim
+  LABELS unit)
+
+pm_add_test(localize_dataset_test
+  SOURCES radish_global_test.cpp
+  DEPS pm::localize pm::config pm::replay pm::evaluation pm::mapbuild pm::mapfile pm::io
+  LABELS dataset
+  TIMEOUT 600)

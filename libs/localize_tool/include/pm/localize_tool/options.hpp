@@ -1,0 +1,40 @@
+#pragma once
+// pm-localize's command line: the options and the --compass spec.
+
+#include <stdexcept>
+#include <string>
+
+#include "pm/common/pose.hpp"
+
+namespace pm::localize_tool {
+
+// The command line's --compass none | log | reference:REF (REF a TUM file or a corrected
+// CARMEN log). parseCompassSpec throws std::invalid_argument with what was expected.
+struct CompassSpec {
+  enum class Kind { kNone, kLog, kReference };
+  Kind kind = Kind::kNone;
+  std::string reference;  // kReference: the path after "reference:"
+};
+CompassSpec parseCompassSpec(const std::string& text);
+
+struct Options {
+  std::string map, log, out, config, steps, reference, sensor, summary, relations, report;
+  std::string compass, hypotheses;
+  bool global = false;
+  Pose2D init;
+  long start_scan = 0;
+  bool quiet = false;
+  bool help = false;
+};
+
+// A command line that cannot be run: exit code 2 with the usage.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+extern const char* const kUsage;
+
+// Throws UsageError naming the option. With --help the rest is not checked.
+Options parseOptions(int argc, const char* const* argv);
+
+}  // namespace pm::localize_tool

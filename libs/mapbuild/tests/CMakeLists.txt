@@ -1,0 +1,14 @@
+# pm::mapbuild: synthetic unit tests (sources, the tool end to end on bad input) and
+# dataset checks against the radish corrected-map pictures and MRPT's demo maps.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+pm_add_test(mapbuild_unit_test
+  SOURCES sources_test.cpp tool_test.cpp
+  DEPS pm::mapbuild
+  LABELS unit)
+
+pm_add_test(mapbuild_dataset_test
+  SOURCES dataset_test.cpp
+  DEPS pm::mapbuild opencv_core opencv_imgproc opencv_imgcodecs
+  LABELS dataset
+  TIMEOUT 120)

@@ -1,0 +1,89 @@
+#pragma once
+// Log sources: recorded logs (MRPT rawlogs, CARMEN logs) turned into one stream of
+// odometry, scan and compass events in file order, for the streaming localiser. The
+// on-robot program's replay source and a streaming reader use the same LogSource.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pm/common/pose.hpp"
+#include "pm/sensors/laser_scan.hpp"
+
+namespace pm::replay {
+
+// [log] section of the config: how logs are replayed.
+struct ReplayParams {
+  std::string sensor_label;          // which laser of a rawlog (empty: the only one)
+  double carmen_range_max_m = 81.0;  // FLASER/RLASER "no echo" threshold (no PARAM line)
+  // Records stay in file order. A timestamp a little before the one above it (the Intel
+  // log has hundreds, < 1 s) is jitter and accepted; a jump back by more than this is an
+  // error naming the line.
+  double max_time_backwards_s = 1.0;
+  // Which compass of a rawlog (CObservationIMU with a yaw; empty: the only one).
+  std::string compass_label;
+};
+
+struct ReplayEvent {
+  enum class Type { kOdometry, kScan, kCompass };
+  Type type = Type::kOdometry;
+  double t = 0.0;         // the timestamp outputs use (CARMEN: ipc_ts of the line)
+  double t_logger = 0.0;  // CARMEN logger_ts (the clock the corrected logs share); else = t
+  Pose2D odometry;        // kOdometry: cumulative odometry pose
+  sensors::LaserScan scan;  // kScan
+  double compass_heading_rad = 0.0;  // kCompass: heading in the compass's frame
+  std::string where;      // "line 123" / "entry 45", for messages
+};
+
+// Compass events in the replay (global localisation, METHOD §4): off by default, so a
+// consumer that knows only odometry and scans never sees one.
+struct ReplayCompassOptions {
+  bool read = false;
+  std::string label;  // MRPT rawlog IMU label; empty = the only IMU with a yaw
+};
+
+struct ReplayLog {
+  std::string file;
+  std::string format;  // "CARMEN" or "MRPT rawlog"
+  std::vector<ReplayEvent> events;  // in file order
+  bool has_odometry = false;
+  bool has_compass = false;  // at least one kCompass event
+  std::size_t backwards = 0;  // scans stamped before a record above them (kept in file order)
+  // Non-empty when the log is truncated or corrupt: events hold what came before.
+  std::string error;
+};
+
+// Chooses the reader by extension: .rawlog (MRPT), .clf/.log (CARMEN), with .gz/.bz2.
+// Throws io::InputError for an unreadable file, an unknown extension, or a timestamp
+// jump backwards larger than max_time_backwards_s (naming the record).
+ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params);
+// The same, with compass events when compass.read: an MRPT rawlog's CObservationIMU with
+// a yaw (chosen by label; InputError for a label the log lacks or several unchosen); a
+// CARMEN log has none (pm/evaluation/reference_compass.hpp makes them from a reference).
+ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
+                        const ReplayCompassOptions& compass);
+
+// Events one at a time, in file order: what a replay loop reads, whether the events come
+// from a loaded log or from a reader that streams them.
+class LogSource {
+ public:
+  virtual ~LogSource() = default;
+  // The next event, or nothing at the end of the log.
+  virtual std::optional<ReplayEvent> next() = 0;
+};
+
+// A loaded log as a LogSource: each event is moved out as it is read (a scan is never
+// copied), so the log's events are spent once the source has passed them.
+class ReplayLogSource : public LogSource {
+ public:
+  explicit ReplayLogSource(ReplayLog& log) : log_(&log) {}
+  std::optional<ReplayEvent> next() override;
+  std::size_t position() const { return next_; }  // events read so far
+
+ private:
+  ReplayLog* log_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace pm::replay

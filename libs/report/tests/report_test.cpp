@@ -1,0 +1,160 @@
+// writeTrackingReport: three PNGs that decode, written atomically (no temporaries left),
+// the estimate drawn as compare() measured it, and failures that name the path.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "plot_test_util.hpp"
+#include "pm/io/error.hpp"
+#include "pm/evaluation/evaluate.hpp"
+#include "pm/report/report.hpp"
+#include "pm/plot/map_canvas.hpp"
+#include "pm/sim/world.hpp"
+
+namespace pm::report {
+namespace {
+
+using pm::test::at;
+using pm::test::decode;
+using pm::test::near;
+using evaluation::Comparison;
+using evaluation::EstimatedPose;
+using evaluation::Reference;
+using evaluation::ReferencePose;
+
+pm::test::TestMap mapOf(const pm::sim::World& world, double res) {
+  pm::test::TestMap m;
+  m.occupancy = pm::sim::rasterize(world, res, 0.5);
+  m.field = pm::field::GridField2D::build(m.occupancy, pm::field::FieldParams{});
+  return m;
+}
+
+// A loop through the rooms world at 1 m/s sampled at 10 Hz, heading along the path.
+Reference loopReference() {
+  Reference ref;
+  for (int i = 0; i < 200; ++i) {
+    const double a = 2.0 * kPi * i / 200.0;
+    const Pose2D p{6.0 + 3.0 * std::cos(a), 4.0 + 2.0 * std::sin(a), wrapAngle(a + kPi / 2)};
+    ref.poses.push_back({100.0 + 0.1 * i, p});
+  }
+  return ref;
+}
+
+std::vector<EstimatedPose> offsetEstimates(const Reference& ref, double dx) {
+  std::vector<EstimatedPose> est;
+  for (const ReferencePose& r : ref.poses) {
+    est.push_back({r.t, r.t, {r.pose.x + dx, r.pose.y, r.pose.theta}, {}});
+  }
+  return est;
+}
+
+TEST(TrackingReport, WritesThreePicturesAndNoTemporaries) {
+  const std::string dir = pm::test::makeTempDir("report") + "/new/sub";  // created
+  const pm::test::TestMap map = mapOf(pm::sim::roomsWorld(), 0.05);
+  const Reference ref = loopReference();
+  const std::vector<EstimatedPose> est = offsetEstimates(ref, 0.1);
+  const Comparison c = evaluation::compare(est, ref);
+  ASSERT_EQ(c.position.n, 200u);
+  const std::vector<std::string> paths = writeTrackingReport(dir, {map.occupancy, map.field}, est, ref, c);
+  ASSERT_EQ(paths.size(), 3u);
+  EXPECT_EQ(paths[0], dir + "/position_error.png");
+  EXPECT_EQ(paths[1], dir + "/heading_error.png");
+  EXPECT_EQ(paths[2], dir + "/trajectory.png");
+  for (const std::string& p : paths) {
+    const cv::Mat img = decode(pm::test::readFile(p));
+    ASSERT_FALSE(img.empty()) << p;
+    if (p != paths[2]) {
+      EXPECT_EQ(img.cols, 1000) << p;
+      EXPECT_EQ(img.rows, 600) << p;
+    }
+  }
+  EXPECT_EQ(
+      pm::test::sortedDir(dir),
+      (std::vector<std::string>{"heading_error.png", "position_error.png", "trajectory.png"}));
+  // The rooms map (13 x 9 m) is small: shown whole, at the size of its own picture.
+  const cv::Mat traj = decode(pm::test::readFile(paths[2]));
+  const pm::plot::MapCanvas whole(map.occupancy, map.field);
+  EXPECT_EQ(traj.cols, whole.canvas().width());
+  EXPECT_EQ(traj.rows, whole.canvas().height());
+
+  // Writing again replaces the files; still no temporaries.
+  writeTrackingReport(dir, {map.occupancy, map.field}, est, ref, c);
+  EXPECT_EQ(pm::test::sortedDir(dir).size(), 3u);
+}
+
+TEST(TrackingReport, DrawsTheEstimateThroughTheMountForLaserPoses) {
+  // The reference holds laser poses; the laser sits 0.4 m left of the robot, so the
+  // estimate's robot poses are 0.4 m right of the loop and its laser poses
+  // compose(pose, mount) are exactly the reference.
+  const pm::test::TestMap map = mapOf(pm::sim::roomsWorld(), 0.05);
+  Reference ref = loopReference();
+  ref.laser_poses = true;
+  const Pose2D mount{0.0, 0.4, 0.0};
+  std::vector<EstimatedPose> est;
+  for (const ReferencePose& r : ref.poses) {
+    est.push_back({r.t, r.t, compose(r.pose, {0.0, -0.4, 0.0}), mount});
+  }
+  const Comparison c = evaluation::compare(est, ref);
+  EXPECT_NEAR(c.position.max, 0.0, 1e-9);
+  const std::string dir = pm::test::makeTempDir("report_laser");
+  const std::vector<std::string> paths = writeTrackingReport(dir, {map.occupancy, map.field}, est, ref, c);
+  const cv::Mat img = decode(pm::test::readFile(paths[2]));
+  const pm::plot::MapCanvas frame(map.occupancy, map.field);  // the same (whole-map) transform
+  // The estimate is drawn last, over the reference: its colour is on the loop's west
+  // point (3, 4), heading south...
+  const pm::plot::Pixel on = frame.toPixel(3.0, 4.0);
+  EXPECT_TRUE(near(at(img, int(on.x), int(on.y)), pm::plot::kMagenta));
+  // ...and not where the robot was, 0.4 m to the right of that heading (west).
+  const pm::plot::Pixel robot = frame.toPixel(2.6, 4.0);
+  EXPECT_FALSE(near(at(img, int(robot.x), int(robot.y)), pm::plot::kMagenta));
+}
+
+TEST(TrackingReport, CropsALargeMapToTheTrajectories) {
+  // A 60 m corridor, 4 m wide (61 x 5 m map at 0.1 m); the robot drives along its middle
+  // from x = 10 to x = 15.
+  const pm::test::TestMap map = mapOf(pm::sim::corridorWorld(60.0, 4.0), 0.1);
+  Reference ref;
+  for (int i = 0; i <= 50; ++i) ref.poses.push_back({0.1 * i, {10.0 + 0.1 * i, 2.0, 0.0}});
+  const std::vector<EstimatedPose> est = offsetEstimates(ref, 0.0);
+  const std::string dir = pm::test::makeTempDir("report_crop");
+  const std::vector<std::string> paths = writeTrackingReport(dir, {map.occupancy, map.field}, est, ref, evaluation::compare(est, ref));
+  const cv::Mat img = decode(pm::test::readFile(paths[2]));
+  ASSERT_FALSE(img.empty());
+  // Box x in [8, 17], y in [0, 4] (the path + 2 m margins): 9 : 4, to a cell. The whole
+  // map would be 61 : 5.
+  EXPECT_NEAR(double(img.cols) / img.rows, 9.0 / 4.0, 0.05);
+}
+
+TEST(TrackingReport, NoMatchesStillDraws) {
+  const pm::test::TestMap map = mapOf(pm::sim::roomsWorld(), 0.05);
+  const Reference ref = loopReference();
+  const std::vector<EstimatedPose> none;
+  const std::string dir = pm::test::makeTempDir("report_empty");
+  const std::vector<std::string> paths =
+      writeTrackingReport(dir, {map.occupancy, map.field}, none, ref, evaluation::compare(none, ref));
+  for (const std::string& p : paths) EXPECT_FALSE(decode(pm::test::readFile(p)).empty()) << p;
+}
+
+TEST(TrackingReport, UnwritableFolderNamesThePath) {
+  const pm::test::TestMap map = mapOf(pm::sim::roomsWorld(), 0.05);
+  const Reference ref = loopReference();
+  const std::vector<EstimatedPose> est = offsetEstimates(ref, 0.0);
+  const Comparison c = evaluation::compare(est, ref);
+  const std::string base = pm::test::makeTempDir("report_bad");
+  const std::string file = base + "/plain.txt";
+  pm::test::writeFile(file, "not a folder");
+  for (const std::string& dir : {file, file + "/report"}) {
+    try {
+      writeTrackingReport(dir, {map.occupancy, map.field}, est, ref, c);
+      ADD_FAILURE() << "no exception for " << dir;
+    } catch (const pm::io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(dir), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(pm::test::sortedDir(base), (std::vector<std::string>{"plain.txt"}));
+}
+
+}  // namespace
+}  // namespace pm::report

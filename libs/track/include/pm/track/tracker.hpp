@@ -1,0 +1,88 @@
+#pragma once
+// Position Tracking (METHOD §3): the tracker, one EKF step per laser scan (odometry
+// prediction, Perfect Match, update), odometry fed as it arrives. pm::localize::Localizer
+// drives it (the log replayer and the on-robot loop through it), so it does no I/O and
+// owns no clock.
+
+#include <optional>
+#include <string>
+
+#include "pm/field/distance_field.hpp"
+#include "pm/match/perfect_match.hpp"
+#include "pm/track/ekf.hpp"
+
+namespace pm::track {
+
+// [tracking] section of the config.
+struct TrackingParams {
+  // Initial covariance around the given start pose.
+  double init_sigma_xy_m = 0.2;
+  double init_sigma_theta_rad = 0.0873;  // 5 degrees
+  // Used when the log has no odometry: per-step growth, so the match decides alone.
+  double no_odometry_sigma_xy_m = 0.3;
+  double no_odometry_sigma_theta_rad = 0.1745;  // 10 degrees
+  // A match is used only with at least this many points and this inlier fraction;
+  // otherwise the step is prediction only.
+  int min_points = 10;
+  double min_inlier_fraction = 0.2;
+  // A match that moves the pose further than this from the prediction is rejected (0
+  // turns a limit off). Not in METHOD §3: RPROP's basin is about 0.35 m (METHOD §4), so a
+  // larger correction in one step is more likely a wrong minimum (a part of the world the
+  // map lacks, a corridor) than odometry error; the step is then prediction only.
+  double max_correction_xy_m = 0.3;
+  double max_correction_theta_rad = 0.1745;  // 10 degrees
+  // ... unless the match explains at least this fraction of the points, so that a drifted
+  // estimate snaps back where the scan fits the map well.
+  double large_correction_min_inlier_fraction = 0.85;
+};
+
+// The tracker's parameters: [tracking], [odometry], [match] and [rprop] of the config.
+struct TrackerParams {
+  TrackingParams tracking;
+  OdometryModelParams odometry;
+  match::MatchParams match;
+};
+
+enum class StepState {
+  kTracking,      // predicted and updated with a good match
+  kPredictOnly,   // no usable points or a rejected match: odometry only
+};
+const char* toString(StepState s);
+
+struct StepResult {
+  double t = 0.0;
+  EkfState state;        // after the step
+  match::MatchResult match;     // the Perfect Match run of this step (status says if any)
+  StepState step_state = StepState::kPredictOnly;
+  std::string note;             // why a step was prediction only
+  std::size_t points = 0;       // points given to the matcher
+  double match_time_us = 0.0;   // filled by the caller that owns a clock
+};
+
+class Tracker {
+ public:
+  Tracker(const field::DistanceField& field, TrackerParams params);
+
+  void reset(const Pose2D& pose);
+  void reset(const EkfState& state);
+  const EkfState& state() const { return state_; }
+  const TrackerParams& params() const { return params_; }
+
+  // Cumulative odometry pose at time t. The increment since the last step is applied at
+  // the next scan.
+  void addOdometry(double t, const Pose2D& odometry);
+
+  // One step: predict with the odometry since the previous scan (or statically if the
+  // log has none), Perfect Match from the prediction, EKF update.
+  StepResult addScan(double t, const PointCloud& points);
+
+ private:
+  const field::DistanceField* field_;
+  TrackerParams params_;
+  match::PerfectMatcher matcher_;
+  EkfState state_;
+  std::optional<Pose2D> odom_last_step_;  // odometry at the previous step
+  std::optional<Pose2D> odom_latest_;
+};
+
+}  // namespace pm::track

@@ -1,0 +1,97 @@
+// Position Tracking end to end on the simulator: drifting odometry corrected by the map.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "pm/track/tracker.hpp"
+#include "pm/sim/world.hpp"
+
+namespace {
+
+struct DriveResult {
+  double mean_error = 0.0, max_error = 0.0, max_heading_error = 0.0;
+  int tracking_steps = 0, steps = 0;
+};
+
+// A loop through the rooms world; odometry has a 3 % scale error and 2 deg/m heading drift.
+DriveResult drive(bool with_odometry, std::uint32_t seed) {
+  const pm::sim::World world = pm::sim::roomsWorld();
+  const auto field = pm::field::GridField2D::build(pm::sim::rasterize(world, 0.05, 1.0), {2.0});
+  pm::track::Tracker tracker(field, {});
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const std::vector<Eigen::Vector2d> way = {{1.5, 1.5}, {3.0, 4.0}, {6.0, 4.0}, {7.0, 6.5},
+                                            {10.5, 3.5}, {6.0, 3.0}, {1.5, 1.5}};
+  pm::Pose2D truth{1.5, 1.5, std::atan2(2.5, 1.5)};
+  pm::Pose2D odom{0.0, 0.0, 0.0};  // odometry frame differs from the map frame
+  tracker.reset(truth);
+  if (with_odometry) tracker.addOdometry(0.0, odom);
+  pm::sim::ScanParams sp;
+  sp.range_noise_sigma_m = 0.01;
+  DriveResult r;
+  double t = 0.0;
+  for (std::size_t w = 1; w < way.size(); ++w) {
+    while ((way[w] - Eigen::Vector2d(truth.x, truth.y)).norm() > 0.1) {
+      const Eigen::Vector2d to = way[w] - Eigen::Vector2d(truth.x, truth.y);
+      const double dth = std::clamp(pm::wrapAngle(std::atan2(to.y(), to.x()) - truth.theta),
+                                    -0.15, 0.15);
+      const double d = std::min(0.1, to.norm());
+      truth.theta = pm::wrapAngle(truth.theta + dth);
+      truth.x += d * std::cos(truth.theta);
+      truth.y += d * std::sin(truth.theta);
+      // Odometry: scaled, drifting, noisy increments.
+      const double od = d * 1.03 + 0.002 * n(rng);
+      const double oth = dth + pm::deg2rad(2.0) * d + 0.002 * n(rng);
+      odom.theta = pm::wrapAngle(odom.theta + oth);
+      odom.x += od * std::cos(odom.theta);
+      odom.y += od * std::sin(odom.theta);
+      t += 0.1;
+      if (with_odometry) tracker.addOdometry(t, odom);
+      sp.seed = static_cast<std::uint32_t>(seed * 1000 + r.steps);
+      const auto step = tracker.addScan(t, pm::sim::simulateScan(world, truth, sp));
+      const double e = std::hypot(step.state.pose.x - truth.x, step.state.pose.y - truth.y);
+      r.mean_error += e;
+      r.max_error = std::max(r.max_error, e);
+      r.max_heading_error = std::max(
+          r.max_heading_error, std::abs(pm::wrapAngle(step.state.pose.theta - truth.theta)));
+      r.tracking_steps += step.step_state == pm::track::StepState::kTracking;
+      ++r.steps;
+    }
+  }
+  r.mean_error /= std::max(r.steps, 1);
+  return r;
+}
+
+TEST(Tracker, CorrectsDriftingOdometryInTheRoomsWorld) {
+  const DriveResult r = drive(true, 1);
+  EXPECT_GT(r.steps, 200);
+  EXPECT_EQ(r.tracking_steps, r.steps);
+  EXPECT_LT(r.mean_error, 0.02);
+  EXPECT_LT(r.max_error, 0.06);
+  EXPECT_LT(r.max_heading_error, pm::deg2rad(1.0));
+}
+
+TEST(Tracker, TracksWithTheMatcherAloneWithoutOdometry) {
+  const DriveResult r = drive(false, 2);
+  EXPECT_EQ(r.tracking_steps, r.steps);
+  EXPECT_LT(r.mean_error, 0.03);
+  EXPECT_LT(r.max_error, 0.10);
+}
+
+TEST(Tracker, ScanWithNoValidPointIsPredictionOnly) {
+  const pm::sim::World world = pm::sim::roomsWorld();
+  const auto field = pm::field::GridField2D::build(pm::sim::rasterize(world, 0.05, 1.0), {2.0});
+  pm::track::Tracker tracker(field, {});
+  tracker.reset(pm::Pose2D{5.0, 4.0, 0.0});
+  tracker.addOdometry(0.0, {0.0, 0.0, 0.0});
+  tracker.addOdometry(0.1, {0.2, 0.0, 0.0});
+  pm::PointCloud nan_points = pm::PointCloud::Constant(3, 10, NAN);
+  const auto step = tracker.addScan(0.1, nan_points);
+  EXPECT_EQ(step.step_state, pm::track::StepState::kPredictOnly);
+  EXPECT_FALSE(step.note.empty());
+  EXPECT_NEAR(step.state.pose.x, 5.2, 1e-9);  // odometry was applied
+  EXPECT_GT(step.state.covariance(0, 0), 0.2 * 0.2);
+}
+
+}  // namespace
