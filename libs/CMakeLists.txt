@@ -11,6 +11,7 @@ set(PM_LIBS
   localize    # the Localizer state machine INITIALISING -> TRACKING -> LOST
   sim         # synthetic worlds and scans for tests, benchmarks and datasets/ (Eigen only)
   io          # files: CARMEN logs, INI config, TUM, atomic output, progress bar
+  cli         # the one command-line parser of the tools
   mapfile     # the .pmmap format
   plot        # PNG pictures: the map with overlays, line and bar charts (OpenCV)
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "pm/cli/command_line.hpp"
 #include "pm/common/pose.hpp"
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/carmen.hpp"
@@ -121,40 +122,31 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
+  bool help = false;
+  try {
+    pm::cli::CommandLine cl;
+    cl.flag("--help", &help, "-h")
+        .option("--estimate", &o.estimate)
+        .option("--log", &o.log)
+        .option("--reference", &o.reference)
+        .option("--summary", &o.summary)
+        .option("--converged-below-m", [&o](const std::string& v) {
+          o.converged_below_m = pm::cli::number("--converged-below-m", v);
+          if (!(o.converged_below_m > 0)) {
+            throw pm::cli::UsageError("--converged-below-m takes a distance > 0");
+          }
+        });
+    cl.parse(argc, argv);
+    if (!help && (o.estimate.empty() || o.log.empty() || o.reference.empty())) {
+      throw pm::cli::UsageError("--estimate, --log and --reference are required");
     }
-    if (i + 1 >= argc) {
-      std::cerr << "pm_score: " << a << " needs a value\n" << kUsage;
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (a == "--estimate") {
-      o.estimate = v;
-    } else if (a == "--log") {
-      o.log = v;
-    } else if (a == "--reference") {
-      o.reference = v;
-    } else if (a == "--summary") {
-      o.summary = v;
-    } else if (a == "--converged-below-m") {
-      char* end = nullptr;
-      o.converged_below_m = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(o.converged_below_m > 0)) {
-        std::cerr << "pm_score: --converged-below-m takes a distance > 0\n";
-        return 2;
-      }
-    } else {
-      std::cerr << "pm_score: unknown option '" << a << "'\n" << kUsage;
-      return 2;
-    }
-  }
-  if (o.estimate.empty() || o.log.empty() || o.reference.empty()) {
-    std::cerr << kUsage;
+  } catch (const pm::cli::UsageError& e) {
+    std::cerr << "pm_score: " << e.what() << "\n" << kUsage;
     return 2;
+  }
+  if (help) {
+    std::cout << kUsage;
+    return 0;
   }
   try {
     return run(o);

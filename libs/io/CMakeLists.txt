@@ -5,6 +5,7 @@ find_package(BZip2 REQUIRED)
 pm_add_library(io
   SOURCES
     src/error.cpp
+    src/file_kind.cpp
     src/atomic_file.cpp
     src/progress.cpp
     src/compressed.cpp

@@ -3,7 +3,7 @@
 # pm::replay, pm::localize, pm::evaluation and pm::report.
 pm_add_library(localize_tool
   SOURCES src/options.cpp src/summary.cpp src/tool.cpp
-  PUBLIC_DEPS pm::evaluation pm::global pm::common
+  PUBLIC_DEPS pm::cli pm::evaluation pm::global pm::common
   PRIVATE_DEPS pm::config pm::replay pm::localize pm::report pm::mapfile pm::sensors pm::io)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)

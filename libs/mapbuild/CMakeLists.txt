@@ -1,7 +1,7 @@
 # Map sources -> occupancy grid -> field, and the pm-map-build tool as a library
 # function (CONVENTIONS §2). MRPT and OpenCV stay private to this library; the preview is
-# drawn by pm::plot, OpenCV here only reads map images.
-find_package(MRPT 2.5 REQUIRED COMPONENTS maps obs io serialization)
+# drawn by pm::plot, OpenCV here only reads map images; MRPT's yaml reads ROS map yamls.
+find_package(MRPT 2.5 REQUIRED COMPONENTS maps obs io serialization containers)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 pm_add_library(mapbuild
   SOURCES
@@ -13,7 +13,8 @@ pm_add_library(mapbuild
     src/scan_grid.cpp
     src/tool.cpp
   PUBLIC_DEPS pm::mapfile pm::field pm::io pm::common
-  PRIVATE_DEPS pm::plot mrpt::maps mrpt::obs mrpt::io mrpt::serialization
+  PRIVATE_DEPS pm::cli pm::plot pm::mrpt_io mrpt::maps mrpt::obs mrpt::io mrpt::serialization
+               mrpt::containers
                opencv_core opencv_imgcodecs)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)

@@ -6,6 +6,7 @@ pm_add_library(mrpt_io
   SOURCES
     src/rawlog.cpp
     src/mrpt_convert.cpp
+    src/mrpt_error.cpp
   PUBLIC_DEPS pm::common pm::sensors
   PRIVATE_DEPS pm::io mrpt::io mrpt::serialization mrpt::poses mrpt::obs mrpt::maps
                ZLIB::ZLIB)

@@ -1,10 +1,12 @@
 #pragma once
 // Helpers every test folder shares: temp folders, whole-file reads and writes, running a
-// tool in-process, and the message of an expected exception.
+// tool in-process, the message of an expected exception, and CSV files read by column
+// name.
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -73,6 +75,66 @@ std::string thrownMessage(Fn&& fn) {
   }
   ADD_FAILURE() << "expected an exception";
   return "";
+}
+
+// One CSV line split into cells; a cell in double quotes may hold commas and "" for a
+// quote (RFC 4180).
+inline std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cells.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+    } else if (c != '\r') {
+      cells.back() += c;
+    }
+  }
+  return cells;
+}
+
+// A CSV file with a header line, its cells read by column name, so a test does not
+// depend on where a column is.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  std::size_t size() const { return rows.size(); }
+  // The cell of row `row` in column `name`; a missing column or a short row fails the
+  // test and gives "".
+  std::string at(std::size_t row, const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      ADD_FAILURE() << "no column '" << name << "'";
+      return "";
+    }
+    const auto col = static_cast<std::size_t>(it - header.begin());
+    if (row >= rows.size() || col >= rows[row].size()) {
+      ADD_FAILURE() << "no cell (" << row << ", " << name << ")";
+      return "";
+    }
+    return rows[row][col];
+  }
+};
+
+inline CsvTable readCsv(const std::string& path) {
+  CsvTable t;
+  std::istringstream in(readFile(path));
+  std::string line;
+  if (std::getline(in, line)) t.header = splitCsvLine(line);
+  while (std::getline(in, line)) t.rows.push_back(splitCsvLine(line));
+  return t;
 }
 
 }  // namespace pm::test

@@ -3,9 +3,16 @@
 #include <sstream>
 
 #include "pm/io/error.hpp"
+#include "pm/io/number.hpp"
 
 namespace pm::config {
 namespace {
+
+std::string trimmed(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
 
 // "start_s:duration_s:offset_deg, ..." of [compass] bursts.
 std::vector<evaluation::CompassBurst> parseBursts(const io::ConfigReader& r, const std::string& text) {
@@ -13,11 +20,16 @@ std::vector<evaluation::CompassBurst> parseBursts(const io::ConfigReader& r, con
   std::stringstream list(text);
   std::string item;
   while (std::getline(list, item, ',')) {
-    double v[3];
-    char c1 = 0, c2 = 0, rest = 0;
-    std::istringstream one(item);
-    if (!(one >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ':' || c2 != ':' ||
-        (one >> rest) || !(v[1] >= 0)) {
+    double v[3] = {0.0, 0.0, 0.0};
+    std::stringstream fields(item);
+    std::string f;
+    int n = 0;
+    bool ok = true;
+    while (std::getline(fields, f, ':')) {
+      ok = ok && n < 3 && io::parseFinite(trimmed(f), v[n]);
+      ++n;
+    }
+    if (!ok || n != 3 || !(v[1] >= 0)) {
       const io::IniDocument::Entry* e = r.document().find("compass", "bursts");
       throw io::ConfigError(r.document().name(), e ? std::to_string(e->line) : "",
                             "[compass] bursts: '" + item +

@@ -5,15 +5,14 @@
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
-#include "pm/io/path.hpp"
+#include "pm/io/file_kind.hpp"
 #include "pm/io/tum.hpp"
 
 namespace pm::evaluation {
 
 Reference loadReference(const std::string& path) {
   Reference ref;
-  const std::string base = io::withoutCompressionSuffix(path);
-  if (io::endsWith(base, ".log") || io::endsWith(base, ".clf")) {
+  if (io::fileKind(path) == io::FileKind::kCarmenLog) {
     const io::CarmenLog log = io::readCarmenLog(path);
     if (!log.error.empty()) throw io::InputError(path, "", "reference log: " + log.error);
     for (const io::CarmenLaser& l : log.lasers) {

@@ -8,6 +8,7 @@
 
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/number.hpp"
 
 namespace pm::evaluation {
 namespace {
@@ -22,13 +23,6 @@ std::vector<std::string_view> splitWhitespace(std::string_view s) {
     if (i > start) out.push_back(s.substr(start, i - start));
   }
   return out;
-}
-
-bool parseFinite(std::string_view tok, double& v) {
-  const std::string s(tok);
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && !s.empty() && std::isfinite(v);
 }
 
 double mean(const std::vector<double>& v) {
@@ -68,7 +62,7 @@ std::vector<Relation> parseRelations(const std::string& text, const std::string&
     }
     double v[8];
     for (int i = 0; i < 8; ++i) {
-      if (!parseFinite(tok[i], v[i])) {
+      if (!io::parseFinite(tok[i], v[i])) {
         throw io::InputError(name, place,
                              std::string("field ") + kFields[i] + " is '" + std::string(tok[i]) +
                                  "': expected a finite number");

@@ -1,5 +1,8 @@
 #include "pm/io/error.hpp"
 
+#include <filesystem>
+#include <system_error>
+
 namespace pm::io {
 namespace {
 
@@ -17,5 +20,11 @@ InputError::InputError(const std::string& file, const std::string& place,
       file_(file),
       place_(place),
       message_(message) {}
+
+void requireFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
+}
 
 }  // namespace pm::io

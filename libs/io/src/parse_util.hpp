@@ -1,11 +1,11 @@
 #pragma once
 // Token and number helpers shared by the text readers (locale-independent, strict).
 
-#include <charconv>
-#include <cmath>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "pm/io/number.hpp"
 
 namespace pm::io::detail {
 
@@ -28,21 +28,8 @@ inline std::string_view trim(std::string_view s) {
   return s;
 }
 
-// Whole token must be a finite decimal number (NaN and inf are rejected).
-inline bool parseFinite(std::string_view s, double& value) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), value);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(value);
-}
-
-template <typename Int>
-bool parseInteger(std::string_view s, Int& value) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), value);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
+using io::parseFinite;
+using io::parseInteger;
 
 // Next line of text without its '\n' (and without a trailing '\r'); false at the end.
 inline bool nextLine(const std::string& text, std::size_t& pos, std::string_view& line) {

@@ -1,11 +1,13 @@
-// The real radish CARMEN logs (../shared/datasets/README.md). Expected counts were taken
-// with awk/python over the decompressed files, not with this reader.
+// The real radish CARMEN logs (../shared/datasets/README.md). The record counts are
+// checked against the dataset README's figures and against an independent count of the
+// decompressed lines by their first word, not against this reader's own output.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/compressed.hpp"
@@ -39,6 +41,22 @@ std::size_t countLasers(const CarmenLog& log, CarmenLaser::Kind kind, std::size_
       [&](const CarmenLaser& l) { return l.kind == kind && l.ranges.size() == beams; }));
 }
 
+// Lines of the decompressed log per first word ("ODOM", "FLASER", "PARAM", ...): a count
+// that shares nothing with the reader but the decompression.
+std::map<std::string, std::size_t> linesByFirstWord(const std::string& name) {
+  const std::string text = readWholeFile(kRadish + name);
+  std::map<std::string, std::size_t> n;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::size_t word_end = text.find_first_of(" \t\r\n", pos);
+    ++n[text.substr(pos, std::min(word_end, end) - pos)];
+    pos = end + 1;
+  }
+  return n;
+}
+
 template <typename T, typename Time>
 std::size_t decreases(const std::vector<T>& v, Time time) {
   std::size_t n = 0;
@@ -69,11 +87,15 @@ TEST(CarmenDataset, IntelRaw) {
   const CarmenLog* log = load("intel.clf.bz2");
   ASSERT_NE(log, nullptr);
   EXPECT_EQ(log->error, "");
-  EXPECT_EQ(log->odometry.size(), 26915u);
-  EXPECT_EQ(log->lasers.size(), 13631u);
-  EXPECT_EQ(countLasers(*log, CarmenLaser::Kind::kFront, 180), 13631u);
-  EXPECT_EQ(log->records.size(), 26915u + 13631u);
-  EXPECT_EQ(log->params.size(), 2u);
+  // The dataset README: 26,915 ODOM and 13,631 FLASER lines.
+  const std::map<std::string, std::size_t> lines = linesByFirstWord("intel.clf.bz2");
+  EXPECT_EQ(lines.at("ODOM"), 26915u);
+  EXPECT_EQ(lines.at("FLASER"), 13631u);
+  EXPECT_EQ(log->odometry.size(), lines.at("ODOM"));
+  EXPECT_EQ(log->lasers.size(), lines.at("FLASER"));
+  EXPECT_EQ(countLasers(*log, CarmenLaser::Kind::kFront, 180), lines.at("FLASER"));
+  EXPECT_EQ(log->records.size(), lines.at("ODOM") + lines.at("FLASER"));
+  EXPECT_EQ(log->params.size(), lines.at("PARAM"));
   EXPECT_TRUE(log->ignored.empty());
   expectGeometry(*log, 1.0, CarmenReadOptions{}.default_range_max_m);
 
@@ -97,10 +119,14 @@ TEST(CarmenDataset, Fr079Raw) {
   const CarmenLog* log = load("fr079.clf.bz2");
   ASSERT_NE(log, nullptr);
   EXPECT_EQ(log->error, "");
-  EXPECT_EQ(log->odometry.size(), 8951u);
-  EXPECT_EQ(log->lasers.size(), 4934u);
-  EXPECT_EQ(countLasers(*log, CarmenLaser::Kind::kFront, 360), 4934u);
-  EXPECT_EQ(log->params.size(), 187u);
+  // The dataset README: 8,951 ODOM and 4,934 FLASER lines.
+  const std::map<std::string, std::size_t> lines = linesByFirstWord("fr079.clf.bz2");
+  EXPECT_EQ(lines.at("ODOM"), 8951u);
+  EXPECT_EQ(lines.at("FLASER"), 4934u);
+  EXPECT_EQ(log->odometry.size(), lines.at("ODOM"));
+  EXPECT_EQ(log->lasers.size(), lines.at("FLASER"));
+  EXPECT_EQ(countLasers(*log, CarmenLaser::Kind::kFront, 360), lines.at("FLASER"));
+  EXPECT_EQ(log->params.size(), lines.at("PARAM"));
   EXPECT_EQ(log->params.at("laser_front_laser_resolution"), "0.5");
   // PARAM robot_front_laser_max 80.99 is in the log; the no-return marker is 81.91.
   expectGeometry(*log, 0.5, 80.99);

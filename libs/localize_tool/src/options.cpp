@@ -1,9 +1,8 @@
 #include "pm/localize_tool/options.hpp"
 
-#include <cmath>
-#include <cstdlib>
-#include <sstream>
 #include <vector>
+
+#include "pm/io/number.hpp"
 
 namespace pm::localize_tool {
 
@@ -44,25 +43,6 @@ const char* const kUsage =
     "  --quiet             no progress bar\n"
     "  --help              this text\n";
 
-namespace {
-
-std::vector<double> parseNumbers(const std::string& s, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(x)) {
-      throw UsageError(what + ": '" + s + "' is not a comma-separated list of numbers");
-    }
-    v.push_back(x);
-  }
-  return v;
-}
-
-}  // namespace
-
 CompassSpec parseCompassSpec(const std::string& text) {
   CompassSpec s;
   const std::string prefix = "reference:";
@@ -82,66 +62,45 @@ CompassSpec parseCompassSpec(const std::string& text) {
 
 Options parseOptions(int argc, const char* const* argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      o.help = true;
-    } else if (a == "--map") {
-      o.map = value();
-    } else if (a == "--log") {
-      o.log = value();
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--config") {
-      o.config = value();
-    } else if (a == "--steps") {
-      o.steps = value();
-    } else if (a == "--reference") {
-      o.reference = value();
-    } else if (a == "--global") {
-      o.global = true;
-    } else if (a == "--compass") {
-      o.compass = value();
-      try {
-        parseCompassSpec(o.compass);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--compass: ") + e.what());
-      }
-    } else if (a == "--hypotheses") {
-      o.hypotheses = value();
-    } else if (a == "--relations") {
-      o.relations = value();
-    } else if (a == "--report") {
-      o.report = value();
-    } else if (a == "--summary") {
-      o.summary = value();
-    } else if (a == "--sensor") {
-      o.sensor = value();
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (a == "--init") {
-      const auto v = parseNumbers(value(), "--init");
-      if (v.size() != 3) throw UsageError("--init takes x,y,yaw_deg");
-      o.init = {v[0], v[1], deg2rad(v[2])};
-    } else if (a == "--start-scan") {
-      const auto v = parseNumbers(value(), "--start-scan");
-      if (v.size() != 1 || v[0] < 0 || v[0] != std::floor(v[0])) {
-        throw UsageError("--start-scan takes a scan index >= 0");
-      }
-      o.start_scan = static_cast<long>(v[0]);
-    } else {
-      throw UsageError("unknown option '" + a + "'");
-    }
-  }
+  cli::CommandLine cl;
+  cl.flag("--help", &o.help, "-h")
+      .option("--map", &o.map)
+      .option("--log", &o.log)
+      .option("--out", &o.out)
+      .option("--config", &o.config)
+      .option("--steps", &o.steps)
+      .option("--reference", &o.reference)
+      .flag("--global", &o.global)
+      .option("--compass",
+              [&o](const std::string& v) {
+                o.compass = v;
+                try {
+                  parseCompassSpec(v);
+                } catch (const std::invalid_argument& e) {
+                  throw UsageError(std::string("--compass: ") + e.what());
+                }
+              })
+      .option("--hypotheses", &o.hypotheses)
+      .option("--relations", &o.relations)
+      .option("--report", &o.report)
+      .option("--summary", &o.summary)
+      .option("--sensor", &o.sensor)
+      .flag("--quiet", &o.quiet)
+      .option("--init",
+              [&o](const std::string& v) {
+                const std::vector<double> p = cli::numbers("--init", v, 3, "x,y,yaw_deg");
+                o.init = {p[0], p[1], deg2rad(p[2])};
+              })
+      .option("--start-scan", [&o](const std::string& v) {
+        if (!io::parseInteger(v, o.start_scan) || o.start_scan < 0) {
+          throw UsageError("--start-scan takes a scan index >= 0, got '" + v + "'");
+        }
+      });
+  cl.parse(argc, argv);
   if (o.help) return o;
   if (o.map.empty()) throw UsageError("--map is required");
   if (o.log.empty()) throw UsageError("--log is required");
   if (o.out.empty()) throw UsageError("--out is required");
-
   return o;
 }
 

@@ -100,11 +100,20 @@ TEST(LocalizeDataset, IntelGlobalWithoutCompassDecidesAndThenTracks) {
   EXPECT_EQ(number(s, "run", "lost"), 0.0);
 }
 
-// MRPT's own test expects its particle filter to end near (15.89, -10.0, 4.8 deg). That
-// figure is itself a particle-filter estimate (MRPT 2.5 here ends at 15.909, -10.005,
-// 4.88 deg with tr(cov) 0.055 m^2); from that pose a single Perfect Match of the last scan
-// moves 0.12 m to ours, so the tolerance is 0.15 m, not the issue's 0.1 m (see
-// docs/accuracy.md). The start pose comes from an exhaustive search of the first scan.
+// MRPT's own test expects its particle filter to end near (15.89, -10.0, 4.8 deg). Why
+// 0.15 m is the honest bound and 0.1 m is not (docs/accuracy.md, "MRPT's
+// localization_demo"):
+// - that figure is itself a particle-filter estimate, not ground truth: MRPT 2.5's
+//   pf-localization with the demo's own config ends at (15.909, -10.005, 4.88 deg) with a
+//   covariance trace of 0.055 m^2, i.e. sigma = 0.17 m per axis. A bound tighter than
+//   one sigma of the reference would test the reference, not us;
+// - the demo's last scan fits the map best where we end: a single Perfect Match of it
+//   started at MRPT's pose moves 0.12 m to (15.790, -9.956, 4.48 deg), 4 mm from our
+//   final pose; and the end point does not move with our settings (map resolution
+//   0.02-0.1 m, occupancy threshold 0.52-0.9, Lc 0.5-2 m, K x10 all end within 15.75-15.81
+//   in x).
+// So we assert 0.15 m (under one sigma of MRPT's estimate) and 2 deg. The start pose comes
+// from an exhaustive search of the first scan.
 TEST(LocalizeDataset, LocalizationDemoEndsWithin15cmAnd2DegOfMrptsPose) {
   const std::string mrpt = PM_MRPT_DATASETS;
   const io::IniDocument s =

@@ -35,22 +35,8 @@ bool has(const std::string& text, const std::string& what) {
   return text.find(what) != std::string::npos;
 }
 
-std::vector<std::string> csvRows(const std::string& path) {
-  std::vector<std::string> rows;
-  std::istringstream in(readFile(path));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) rows.push_back(line);
-  return rows;
-}
-
-// Column `col` (0-based) of a CSV row.
-std::string field(const std::string& row, int col) {
-  std::istringstream in(row);
-  std::string f;
-  for (int i = 0; i <= col; ++i) std::getline(in, f, ',');
-  return f;
-}
+using test::CsvTable;
+using test::readCsv;
 
 class LocalizeTool : public ::testing::Test {
  protected:
@@ -97,12 +83,12 @@ TEST_F(LocalizeTool, TracksTheSyntheticRunWithin3cmDespiteOdometryDrift) {
   const ToolRun r = run(base(path("run.clf")));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_LT(maxErrorAgainstTruth(), 0.03);
-  const auto rows = csvRows(path("steps.csv"));
+  const CsvTable rows = readCsv(path("steps.csv"));
   ASSERT_EQ(rows.size(), scenario_.truth.size());
-  for (const auto& row : rows) EXPECT_EQ(field(row, 15), "TRACKING") << row;
+  for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(rows.at(k, "state"), "TRACKING") << k;
   // Both clocks of a CARMEN log are in the steps file.
-  EXPECT_NEAR(std::stod(field(rows[3], 2)), scenario_.t_ipc[3], 1e-6);
-  EXPECT_NEAR(std::stod(field(rows[3], 3)), scenario_.t_logger[3], 1e-6);
+  EXPECT_NEAR(std::stod(rows.at(3, "t")), scenario_.t_ipc[3], 1e-6);
+  EXPECT_NEAR(std::stod(rows.at(3, "t_logger")), scenario_.t_logger[3], 1e-6);
 }
 
 TEST_F(LocalizeTool, ReferenceAndSummaryReportTheErrorAgainstTheTruth) {
@@ -210,7 +196,7 @@ TEST_F(LocalizeTool, TruncatedLogStopsSayingWhereAndKeepsCompleteOutputs) {
   EXPECT_TRUE(has(r.err, "30 steps")) << r.err;
   // Whatever was written is whole: every TUM line parses and the CSV has 30 rows.
   EXPECT_EQ(io::readTum(path("traj.tum")).size(), 30u);
-  EXPECT_EQ(csvRows(path("steps.csv")).size(), 30u);
+  EXPECT_EQ(readCsv(path("steps.csv")).size(), 30u);
 }
 
 TEST_F(LocalizeTool, ScansWithNoValidRangeArePredictionOnlyAndSaySo) {
@@ -226,14 +212,14 @@ TEST_F(LocalizeTool, ScansWithNoValidRangeArePredictionOnlyAndSaySo) {
   writeFile(path("blind.clf"), text);
   const ToolRun r = run(base(path("blind.clf")));
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto rows = csvRows(path("steps.csv"));
+  const CsvTable rows = readCsv(path("steps.csv"));
   ASSERT_EQ(rows.size(), scenario_.truth.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const bool blind = k >= 10 && k < 15;
-    EXPECT_EQ(field(rows[k], 15), blind ? "PREDICT_ONLY" : "TRACKING") << rows[k];
+    EXPECT_EQ(rows.at(k, "state"), blind ? "PREDICT_ONLY" : "TRACKING") << k;
     if (blind) {
-      EXPECT_EQ(field(rows[k], 11), "0") << "no point may come from an invalid range";
-      EXPECT_FALSE(field(rows[k], 16).empty()) << "the note says why";
+      EXPECT_EQ(rows.at(k, "points"), "0") << "no point may come from an invalid range";
+      EXPECT_FALSE(rows.at(k, "note").empty()) << "the note says why";
     }
   }
   EXPECT_TRUE(has(r.out, "5 prediction-only")) << r.out;
@@ -354,16 +340,16 @@ TEST_F(LocalizeTool, GlobalWritesNoPoseWhileInitialisingThenTracksTheTruth) {
   const io::IniDocument doc = io::IniDocument::load(path("s.ini"));
   ASSERT_EQ(doc.find("global", "decided")->value, "true") << r.out;
   const std::vector<io::TumPose> est = io::readTum(path("traj.tum"));
-  const auto rows = csvRows(path("steps.csv"));
+  const CsvTable rows = readCsv(path("steps.csv"));
   ASSERT_EQ(rows.size(), scenario_.truth.size());
   const std::size_t first = scenario_.truth.size() - est.size();
   ASSERT_GT(first, 0u) << "a pose was written before any decision";
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (k < first) {
-      EXPECT_EQ(field(rows[k], 15), "INITIALISING") << rows[k];
-      EXPECT_TRUE(field(rows[k], 4).empty()) << "no pose while initialising: " << rows[k];
+      EXPECT_EQ(rows.at(k, "state"), "INITIALISING") << k;
+      EXPECT_TRUE(rows.at(k, "x").empty()) << "no pose while initialising: step " << k;
     } else {
-      EXPECT_NE(field(rows[k], 15), "INITIALISING") << rows[k];
+      EXPECT_NE(rows.at(k, "state"), "INITIALISING") << k;
     }
   }
   for (std::size_t i = 0; i < est.size(); ++i) {
@@ -371,9 +357,11 @@ TEST_F(LocalizeTool, GlobalWritesNoPoseWhileInitialisingThenTracksTheTruth) {
     EXPECT_NEAR(est[i].t, scenario_.t_ipc[first + i], 1e-6);
     EXPECT_LT(std::hypot(est[i].pose.x - t.x, est[i].pose.y - t.y), 0.1) << "step " << first + i;
   }
-  const auto hyp = csvRows(path("hyp.csv"));
-  ASSERT_FALSE(hyp.empty());
-  EXPECT_TRUE(has(readFile(path("hyp.csv")), ",chosen,")) << "the chosen hypothesis is marked";
+  const CsvTable hyp = readCsv(path("hyp.csv"));
+  ASSERT_GT(hyp.size(), 0u);
+  bool chosen = false;
+  for (std::size_t k = 0; k < hyp.size(); ++k) chosen = chosen || hyp.at(k, "state") == "chosen";
+  EXPECT_TRUE(chosen) << "the chosen hypothesis is marked";
   std::vector<std::string> names = listDir(path("rep"));
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"decision_cost.png", "decision_score.png",

@@ -11,6 +11,7 @@
 #include "pm/io/carmen.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/file_kind.hpp"
 #include "pm/io/path.hpp"
 #include "pm/mapbuild/image_grid.hpp"
 #include "pm/mapbuild/msl_field.hpp"
@@ -18,16 +19,10 @@
 namespace pm::mapbuild {
 namespace {
 
-using io::endsWith;
 
 using pm::io::InputError;
 
 constexpr double kDefaultResolution = 0.05;
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string fileName(const std::string& path) {
   return std::filesystem::path(path).filename().string();
@@ -38,12 +33,6 @@ std::string num(double v) {
   o.precision(10);
   o << v;
   return o.str();
-}
-
-void requireFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
 }
 
 void requireNoOrigin(const BuildParams& p, SourceKind kind) {
@@ -72,7 +61,7 @@ pm::field::OccupancyGrid2D maybeResample(pm::field::OccupancyGrid2D grid, const 
 }
 
 SourceGrid loadCarmen(const std::string& path, const BuildParams& p, const ProgressFn& progress) {
-  requireFile(path);
+  io::requireFile(path);
   const pm::io::CarmenLog log = pm::io::readCarmenLog(path);
   if (!log.error.empty()) {
     // A map from half a log is a wrong map; refuse rather than build it.
@@ -105,7 +94,7 @@ SourceGrid loadCarmen(const std::string& path, const BuildParams& p, const Progr
 }
 
 SourceGrid loadRosYaml(const std::string& path, const BuildParams& p) {
-  requireFile(path);
+  io::requireFile(path);
   const RosMapYaml y = parseRosMapYaml(pm::io::readWholeFile(path), path);
   const GreyImage im = loadGreyImage(y.image_path);
   const double res = p.resolution_m > 0 ? p.resolution_m : y.resolution;
@@ -144,7 +133,7 @@ SourceGrid loadPlainImage(const std::string& path, const BuildParams& p) {
 }
 
 SourceGrid loadMsl(const std::string& path, const BuildParams& p) {
-  requireFile(path);
+  io::requireFile(path);
   const MslMapSpec spec = loadMslFieldIni(path);
   const double res = p.resolution_m > 0 ? p.resolution_m : spec.resolution_m;
   checkMemory(mslFieldGeometry(spec.field, res), p, path);
@@ -171,15 +160,15 @@ SourceGrid loadMsl(const std::string& path, const BuildParams& p) {
 }  // namespace
 
 SourceKind sourceKindOf(const std::string& path) {
-  const std::string n = lower(fileName(path));
-  if (endsWith(n, ".simplemap") || endsWith(n, ".simplemap.gz")) return SourceKind::kMrptSimpleMap;
-  if (endsWith(n, ".gridmap") || endsWith(n, ".gridmap.gz")) return SourceKind::kMrptGridMap;
-  if (endsWith(n, ".yaml") || endsWith(n, ".yml")) return SourceKind::kRosYaml;
-  if (endsWith(n, ".png") || endsWith(n, ".pgm")) return SourceKind::kImage;
-  if (endsWith(n, ".ini")) return SourceKind::kMslField;
-  if (endsWith(n, ".bt") || endsWith(n, ".ot")) return SourceKind::kOctoMap;
-  if (endsWith(n, ".log") || endsWith(n, ".clf") || endsWith(n, ".gz") || endsWith(n, ".bz2")) {
-    return SourceKind::kCarmenLog;
+  switch (io::fileKind(path)) {
+    case io::FileKind::kMrptSimpleMap: return SourceKind::kMrptSimpleMap;
+    case io::FileKind::kMrptGridMap: return SourceKind::kMrptGridMap;
+    case io::FileKind::kRosYaml: return SourceKind::kRosYaml;
+    case io::FileKind::kImage: return SourceKind::kImage;
+    case io::FileKind::kIni: return SourceKind::kMslField;
+    case io::FileKind::kOctoMap: return SourceKind::kOctoMap;
+    case io::FileKind::kCarmenLog: return SourceKind::kCarmenLog;
+    default: break;
   }
   throw InputError(path, "",
                    "unknown input type (by extension); pm-map-build --help lists the types");
@@ -277,7 +266,7 @@ SourceGrid loadSourceGrid(const std::string& path, const BuildParams& p,
       break;
     }
     case SourceKind::kOctoMap:
-      requireFile(path);
+      io::requireFile(path);
       throw InputError(path, "",
                        "OctoMap (3D) maps are not supported yet: the .pmmap format has room for "
                        "them (docs/map-build.md), the builder does not");

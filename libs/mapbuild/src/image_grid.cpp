@@ -1,88 +1,71 @@
 #include "pm/mapbuild/image_grid.hpp"
 
 #include <algorithm>
-#include <cerrno>
+#include <any>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <mrpt/containers/yaml.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
+#include <variant>
 
 #include "pm/io/error.hpp"
+#include "pm/io/number.hpp"
+#include "pm/mrpt_io/mrpt_error.hpp"
 
 namespace pm::mapbuild {
 namespace {
 
 using pm::io::InputError;
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
+using mrpt::containers::yaml;
 
-std::string unquote(const std::string& s) {
-  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front()) {
-    return s.substr(1, s.size() - 2);
-  }
-  return s;
-}
-
-// A '#' starts a comment unless it is inside quotes.
-std::string stripComment(const std::string& line) {
-  char quote = 0;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-    } else if (c == '#') {
-      return line.substr(0, i);
-    }
-  }
-  return line;
-}
-
-bool parseDouble(const std::string& s, double* v) {
-  const std::string t = trim(s);
-  if (t.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  *v = std::strtod(t.c_str(), &end);
-  return errno == 0 && end == t.c_str() + t.size() && std::isfinite(*v);
+// A scalar node's text ("" for a sequence or a map).
+std::string scalarText(const yaml::node_t& n) {
+  if (!n.isScalar()) return "";
+  const yaml::scalar_t& v = std::get<yaml::scalar_t>(n.d);
+  if (v.type() == typeid(std::string)) return std::any_cast<std::string>(v);
+  return yaml(n).as<std::string>();
 }
 
 struct YamlValue {
-  std::string text;
-  std::size_t line;
+  const yaml::node_t* node;
+  std::size_t line;  // 1-based, of the value
+  std::string text;  // a scalar's text, "[a, b, ...]" for a sequence
 };
 
 }  // namespace
 
+// mrpt::containers::yaml parses; the map_server semantics are checked here.
 RosMapYaml parseRosMapYaml(const std::string& text, const std::string& name) {
+  yaml doc;
+  try {
+    doc = yaml::FromText(text);
+  } catch (const std::exception& e) {
+    throw InputError(name, "", "not valid YAML: " + pm::mrpt_io::describeMrptError(e.what()));
+  }
+  if (!doc.isMap()) {
+    throw InputError(name, "", "expected \"key: value\" lines (a map_server yaml)");
+  }
   std::map<std::string, YamlValue> kv;
-  std::istringstream in(text);
-  std::string raw;
-  std::size_t line_no = 0;
-  while (std::getline(in, raw)) {
-    ++line_no;
-    const std::string line = trim(stripComment(raw));
-    if (line.empty() || line == "---") continue;
-    const auto colon = line.find(':');
-    if (colon == std::string::npos) {
-      throw InputError(name, "line " + std::to_string(line_no),
-                       "expected \"key: value\", got \"" + line + "\"");
+  for (const auto& [k, v] : doc.asMap()) {
+    YamlValue y{&v, static_cast<std::size_t>(v.marks.line) + 1, scalarText(v)};
+    // MRPT's parser keeps the last of two equal keys: the key then still marks the line
+    // of the first, the value that of the second.
+    if (v.isScalar() && k.marks.line != v.marks.line) {
+      throw InputError(name, "line " + std::to_string(y.line),
+                       "duplicate key '" + scalarText(k) + "' (first on line " +
+                           std::to_string(k.marks.line + 1) + ")");
     }
-    const std::string key = trim(line.substr(0, colon));
-    if (kv.count(key)) {
-      throw InputError(name, "line " + std::to_string(line_no),
-                       "duplicate key '" + key + "' (first on line " +
-                           std::to_string(kv[key].line) + ")");
+    if (v.isSequence()) {
+      y.text = "[";
+      for (const yaml::node_t& item : std::get<yaml::sequence_t>(v.d)) {
+        y.text += (y.text.size() > 1 ? ", " : "") + scalarText(item);
+      }
+      y.text += "]";
     }
-    kv[key] = {trim(line.substr(colon + 1)), line_no};
+    kv[scalarText(k)] = y;
   }
 
   auto need = [&](const std::string& key) -> const YamlValue& {
@@ -102,31 +85,31 @@ RosMapYaml parseRosMapYaml(const std::string& text, const std::string& name) {
   };
   auto number = [&](const std::string& key) {
     double v = 0;
-    if (!parseDouble(unquote(need(key).text), &v)) throw fail(key, "a number");
+    if (!pm::io::parseFinite(need(key).text, v)) throw fail(key, "a number");
     return v;
   };
 
   RosMapYaml y;
-  y.image = unquote(need("image").text);
+  y.image = need("image").text;
   if (y.image.empty()) throw fail("image", "an image file name");
   y.resolution = number("resolution");
   if (!(y.resolution > 0)) throw fail("resolution", "a resolution > 0 (metres per pixel)");
 
-  const std::string origin = need("origin").text;
+  const YamlValue& origin = need("origin");
   std::vector<double> o;
-  if (origin.size() >= 2 && origin.front() == '[' && origin.back() == ']') {
-    std::stringstream items(origin.substr(1, origin.size() - 2));
-    std::string item;
-    while (std::getline(items, item, ',')) {
+  if (origin.node->isSequence()) {
+    for (const yaml::node_t& item : std::get<yaml::sequence_t>(origin.node->d)) {
       double v = 0;
-      if (!parseDouble(item, &v)) throw fail("origin", "[x, y, yaw] with three numbers");
+      if (!pm::io::parseFinite(scalarText(item), v)) {
+        throw fail("origin", "[x, y, yaw] with three numbers");
+      }
       o.push_back(v);
     }
   }
   if (o.size() != 3) throw fail("origin", "[x, y, yaw] with three numbers");
   y.origin = {o[0], o[1], o[2]};
 
-  const std::string negate = unquote(need("negate").text);
+  const std::string negate = need("negate").text;
   if (negate == "0" || negate == "false") {
     y.negate = false;
   } else if (negate == "1" || negate == "true") {
@@ -143,7 +126,7 @@ RosMapYaml parseRosMapYaml(const std::string& text, const std::string& name) {
     throw fail("free_thresh", "a probability in [0, occupied_thresh)");
   }
   if (kv.count("mode")) {
-    const std::string mode = unquote(kv["mode"].text);
+    const std::string mode = kv.at("mode").text;
     if (mode == "trinary") {
       y.mode = RosMapYaml::Mode::kTrinary;
     } else if (mode == "scale") {

@@ -7,27 +7,10 @@
 #include <mrpt/serialization/CArchive.h>
 
 #include "pm/io/error.hpp"
+#include "pm/mrpt_io/mrpt_error.hpp"
 
 namespace pm::mapbuild {
 namespace {
-
-void requireFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw pm::io::InputError(path, "", "no such file");
-  }
-}
-
-// MRPT's exception texts nest one "Message:" per level and end in a stack trace; the
-// innermost message is the cause (e.g. "(EOF?) Cannot read requested number of bytes").
-std::string firstLine(const std::string& s) {
-  std::size_t at = s.rfind("Message:");
-  at = at == std::string::npos ? 0 : at + 8;
-  const std::size_t begin = s.find_first_not_of(' ', at);
-  if (begin == std::string::npos) return s;
-  const std::size_t end = s.find('\n', begin);
-  return s.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-}
 
 pm::field::OccupancyGrid2D convert(const mrpt::maps::COccupancyGridMap2D& m,
                                    const ProbabilityThresholds& t, const std::string& path) {
@@ -58,7 +41,7 @@ pm::field::OccupancyGrid2D convert(const mrpt::maps::COccupancyGridMap2D& m,
 
 pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
                                            const ProbabilityThresholds& t) {
-  requireFile(path);
+  pm::io::requireFile(path);
   mrpt::maps::COccupancyGridMap2D grid;
   try {
     mrpt::io::CFileGZInputStream f;
@@ -70,7 +53,7 @@ pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
   } catch (const std::exception& e) {
     throw pm::io::InputError(path, "",
                              "not a readable MRPT COccupancyGridMap2D (corrupt or truncated): " +
-                                 firstLine(e.what()));
+                                 pm::mrpt_io::describeMrptError(e.what()));
   }
   return convert(grid, t, path);
 }
@@ -78,7 +61,7 @@ pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
 pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double resolution,
                                              const ProbabilityThresholds& t,
                                              std::size_t* keyframes) {
-  requireFile(path);
+  pm::io::requireFile(path);
   mrpt::maps::CSimpleMap sm;
   try {
     mrpt::io::CFileGZInputStream f;
@@ -90,7 +73,7 @@ pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double res
   } catch (const std::exception& e) {
     throw pm::io::InputError(path, "",
                              "not a readable MRPT CSimpleMap (corrupt or truncated): " +
-                                 firstLine(e.what()));
+                                 pm::mrpt_io::describeMrptError(e.what()));
   }
   if (sm.empty()) throw pm::io::InputError(path, "", "the simplemap holds no keyframe");
   if (keyframes) *keyframes = sm.size();
@@ -100,7 +83,7 @@ pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double res
     grid.loadFromSimpleMap(sm);
   } catch (const std::exception& e) {
     throw pm::io::InputError(path, "", "MRPT could not build a grid from the keyframes: " +
-                                           firstLine(e.what()));
+                                           pm::mrpt_io::describeMrptError(e.what()));
   }
   return convert(grid, t, path);
 }

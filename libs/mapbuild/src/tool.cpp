@@ -1,8 +1,5 @@
 #include "pm/mapbuild/tool.hpp"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <new>
@@ -11,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pm/cli/command_line.hpp"
 #include "pm/io/progress.hpp"
 #include "pm/mapbuild/build.hpp"
 #include "pm/mapbuild/preview.hpp"
@@ -19,9 +17,7 @@
 namespace pm::mapbuild {
 namespace {
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using cli::UsageError;
 
 struct Options {
   bool help = false;
@@ -57,68 +53,42 @@ std::string help() {
          "\nExit codes: 0 ok, 1 bad input or failed build, 2 bad command line.\n";
 }
 
-double parseNumber(const std::string& opt, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) {
-    throw UsageError(opt + ": expected a number, got \"" + text + "\"");
-  }
-  return v;
-}
-
 double parsePositive(const std::string& opt, const std::string& text) {
-  const double v = parseNumber(opt, text);
+  const double v = cli::number(opt, text);
   if (!(v > 0)) throw UsageError(opt + " must be > 0, got " + text);
   return v;
 }
 
 Options parse(int argc, const char* const* argv) {
   Options o;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string a = args[i];
-    std::optional<std::string> inline_value;
-    if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos) {
-      inline_value = a.substr(a.find('=') + 1);
-      a = a.substr(0, a.find('='));
-    }
-    auto value = [&]() -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      o.help = true;
-    } else if (a == "--quiet" || a == "-q") {
-      o.quiet = true;
-    } else if (a == "--info") {
-      o.info = value();
-    } else if (a == "--out" || a == "-o") {
-      o.out = value();
-    } else if (a == "--preview") {
-      o.preview = value();
-    } else if (a == "--resolution") {
-      o.params.resolution_m = parsePositive(a, value());
-    } else if (a == "--d-max") {
-      o.params.d_max_m = parsePositive(a, value());
-    } else if (a == "--max-memory-mb") {
-      o.params.max_memory_mb = parsePositive(a, value());
-    } else if (a == "--origin") {
-      const std::string v = value();
-      const auto comma = v.find(',');
-      if (comma == std::string::npos) throw UsageError("--origin: expected X,Y, got \"" + v + "\"");
-      o.params.origin_x_m = parseNumber(a, v.substr(0, comma));
-      o.params.origin_y_m = parseNumber(a, v.substr(comma + 1));
-      o.params.origin_given = true;
-    } else if (a.size() > 1 && a[0] == '-') {
-      throw UsageError("unknown option " + a);
-    } else if (o.input.empty()) {
-      o.input = a;
-    } else {
-      throw UsageError("more than one input given (\"" + o.input + "\" and \"" + a + "\")");
-    }
-  }
+  cli::CommandLine cl;
+  cl.flag("--help", &o.help, "-h")
+      .flag("--quiet", &o.quiet, "-q")
+      .option("--info", &o.info)
+      .option("--out", &o.out, "-o")
+      .option("--preview", &o.preview)
+      .option("--resolution",
+              [&o](const std::string& v) { o.params.resolution_m = parsePositive("--resolution", v); })
+      .option("--d-max",
+              [&o](const std::string& v) { o.params.d_max_m = parsePositive("--d-max", v); })
+      .option("--max-memory-mb",
+              [&o](const std::string& v) {
+                o.params.max_memory_mb = parsePositive("--max-memory-mb", v);
+              })
+      .option("--origin",
+              [&o](const std::string& v) {
+                const std::vector<double> xy = cli::numbers("--origin", v, 2, "X,Y");
+                o.params.origin_x_m = xy[0];
+                o.params.origin_y_m = xy[1];
+                o.params.origin_given = true;
+              })
+      .positional([&o](const std::string& v) {
+        if (!o.input.empty()) {
+          throw UsageError("more than one input given (\"" + o.input + "\" and \"" + v + "\")");
+        }
+        o.input = v;
+      });
+  cl.parse(argc, argv);
   if (o.help) return o;
   if (!o.info.empty()) {
     if (!o.input.empty() || !o.out.empty()) throw UsageError("--info takes no input and no --out");

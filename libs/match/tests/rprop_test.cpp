@@ -74,17 +74,20 @@ TEST(Rprop, ConvergesFromOffsetsUpTo30cmAnd15Degrees) {
   EXPECT_GE(ok, 190) << ok << " of " << trials << " trials within 1 cm / 0.2 deg";
 }
 
-TEST(Rprop, ReportsTheBasinOfConvergence) {
-  // Not a pass/fail of the basin's size beyond the 0.3 m: it prints the curve
-  // that docs/accuracy.md quotes (success rate at exactly this offset radius).
+TEST(Rprop, BasinOfConvergenceReachesOneMetreInTheRoomsWorld) {
+  // The basin docs/perfect-match.md states for this world (d_max = 2 m keeps a gradient
+  // up to 2 m from the walls and the rooms are small): from exactly each offset radius,
+  // in a random direction and 15 deg off in heading, at least 95 of 100 seeded trials end
+  // within 1 cm / 0.2 deg of the truth, out to 1 m (the paper's basin is 0.35 m). 95, not
+  // 100: from 0.7 m and 1 m one or two starts in a hundred end in another minimum (a
+  // start that far off can be nearer other walls than the true ones), and the bound is
+  // the basin's, not this seed's. The curve is printed for the documentation.
   std::printf("basin: offset_m offset_deg success_rate (100 trials each)\n");
-  double at_30 = 0.0;
   for (double off : {0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0}) {
     const double rate = successRate(off, 15.0, 100, 77);
-    if (off == 0.3) at_30 = rate;
     std::printf("basin: %.2f 15 %.2f\n", off, rate);
+    EXPECT_GE(rate, 0.95) << "offset " << off << " m";
   }
-  EXPECT_GE(at_30, 0.9);
 }
 
 TEST(Rprop, CorridorVarianceAlongIsTenTimesAcross) {

@@ -21,6 +21,7 @@
 
 #include "pm/io/error.hpp"
 #include "pm/mrpt_io/mrpt_convert.hpp"
+#include "pm/mrpt_io/mrpt_error.hpp"
 
 namespace pm::mrpt_io {
 namespace {
@@ -44,36 +45,6 @@ void registerMrptClasses() {
   (void)done;
 }
 
-// MRPT exceptions stack one "Message:" block per nesting level plus backtraces. Keep the
-// chain of objects being parsed and the innermost message.
-std::string describeMrptError(const std::exception& e) {
-  std::istringstream lines(e.what());
-  std::string line;
-  std::string innermost;
-  std::vector<std::string> chain;
-  const std::string kMessage = "Message:";
-  const std::string kTyped = "typed object '";
-  while (std::getline(lines, line)) {
-    const auto m = line.find(kMessage);
-    if (m == std::string::npos) continue;
-    std::string text = line.substr(m + kMessage.size());
-    text.erase(0, text.find_first_not_of(' '));
-    const auto q = text.find(kTyped);
-    if (q != std::string::npos) {
-      const auto start = q + kTyped.size();
-      const auto end = text.find('\'', start);
-      if (end != std::string::npos) chain.push_back(text.substr(start, end - start));
-    }
-    innermost = text;
-  }
-  if (innermost.empty()) {
-    innermost = e.what();
-    innermost = innermost.substr(0, innermost.find('\n'));
-  }
-  std::string out;
-  for (const auto& c : chain) out += (out.empty() ? "" : " > ") + c;
-  return out.empty() ? innermost : "in " + out + ": " + innermost;
-}
 
 // CFileGZInputStream reports a gzip stream cut short as a plain end of data, which is
 // indistinguishable from a clean end when the cut falls between two objects.
@@ -294,13 +265,13 @@ RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts
       // CArchive reports truncation inside an object as EOF too; only an EOF before the
       // first byte of an object is the file's clean end.
       if (in.getPosition() != start) {
-        reader.fail(out.entries, start, describeMrptError(e));
+        reader.fail(out.entries, start, describeMrptError(e.what()));
       } else if (gzipCutShort(path)) {
         reader.fail(out.entries, start, "the gzip stream ends early (file cut short)");
       }
       break;
     } catch (const std::exception& e) {
-      reader.fail(out.entries, start, describeMrptError(e));
+      reader.fail(out.entries, start, describeMrptError(e.what()));
       break;
     }
     const std::size_t index = out.entries++;

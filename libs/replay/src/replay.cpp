@@ -6,13 +6,11 @@
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
-#include "pm/io/path.hpp"
+#include "pm/io/file_kind.hpp"
 #include "pm/mrpt_io/rawlog.hpp"
 
 namespace pm::replay {
 namespace {
-
-using io::endsWith;
 
 // CARMEN: each laser line carries the odometry pose at its own time, which is exactly
 // what the prediction needs, so that pose becomes an odometry event just before the scan.
@@ -97,11 +95,11 @@ ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params) {
 
 ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
                         const ReplayCompassOptions& compass) {
-  const std::string base = io::withoutCompressionSuffix(path);
   ReplayLog log;
-  if (endsWith(base, ".rawlog")) {
+  const io::FileKind kind = io::fileKind(path);
+  if (kind == io::FileKind::kMrptRawlog) {
     log = fromRawlog(path, params, compass);
-  } else if (endsWith(base, ".clf") || endsWith(base, ".log")) {
+  } else if (kind == io::FileKind::kCarmenLog) {
     log = fromCarmen(path, params);
   } else {
     throw io::InputError(path, "", "unknown log type (expected .rawlog, .clf or .log, "

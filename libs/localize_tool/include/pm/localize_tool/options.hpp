@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "pm/cli/command_line.hpp"
 #include "pm/common/pose.hpp"
 
 namespace pm::localize_tool {
@@ -28,13 +29,12 @@ struct Options {
 };
 
 // A command line that cannot be run: exit code 2 with the usage.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using UsageError = cli::UsageError;
 
 extern const char* const kUsage;
 
-// Throws UsageError naming the option. With --help the rest is not checked.
+// Through the shared pm::cli parser; throws UsageError naming the option. With --help the
+// rest is not checked.
 Options parseOptions(int argc, const char* const* argv);
 
 }  // namespace pm::localize_tool
