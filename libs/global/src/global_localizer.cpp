@@ -161,9 +161,7 @@ void GlobalLocalizer::start(const field::OccupancyGrid2D& occ, std::optional<Pos
     throw std::invalid_argument(msg.str());
   }
   begin(std::move(pos), seed, use_compass);
-  free_geometry_ = occ.geometry;
-  free_.assign(occ.state.size(), false);
-  for (std::size_t i = 0; i < occ.state.size(); ++i) free_[i] = occ.state[i] == field::kFree;
+  free_ = FreeMask(occ);
 }
 
 void GlobalLocalizer::start(const std::vector<Eigen::Vector2d>& free_positions,
@@ -181,8 +179,7 @@ void GlobalLocalizer::start(const std::vector<Eigen::Vector2d>& free_positions,
 void GlobalLocalizer::begin(std::vector<Eigen::Vector2d> positions, std::optional<Pose2D> seed,
                             bool use_compass) {
   positions_ = std::move(positions);
-  free_.clear();
-  free_geometry_ = {};
+  free_ = FreeMask();
   seed_ = seed;
   started_ = true;
   want_compass_ = use_compass;
@@ -213,13 +210,6 @@ void GlobalLocalizer::addCompass(double t, double heading_rad) {
 std::optional<double> GlobalLocalizer::freshCompass(double t) const {
   if (!compass_ || std::abs(t - compass_->first) > params_.compass_max_age_s) return {};
   return compass_->second;
-}
-
-bool GlobalLocalizer::isFree(const Pose2D& p) const {
-  const field::GridGeometry2D& g = free_geometry_;
-  const double fx = (p.x - g.origin_x) / g.resolution, fy = (p.y - g.origin_y) / g.resolution;
-  if (!(fx >= 0 && fy >= 0 && fx < g.width && fy < g.height)) return false;
-  return free_[g.index(static_cast<int>(fx), static_cast<int>(fy))];
 }
 
 void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::string& why,
@@ -341,6 +331,25 @@ bool GlobalLocalizer::polish(Hypothesis& w, const PointCloud& points, GlobalDeci
   return true;
 }
 
+// The hypotheses that die in a cycle: reported with their reason, counted for the
+// convergence rule (the paper's removals, and the extensions' when they count).
+struct GlobalLocalizer::CycleKills {
+  GlobalCycle* out;
+  const GlobalParams* params;
+  std::size_t killed = 0, counted = 0;
+  void operator()(Hypothesis& h, KillReason why) {
+    h.state = HypothesisState::kKilled;
+    h.reason = why;
+    out->hypotheses.push_back(snapshot(h));
+    ++killed;
+    counted += why == KillReason::kCompass || params->convergence_counts_extensions;
+  }
+};
+
+// One cycle of METHOD §4.2 as named steps: odometry since the last cycle, the
+// hypotheses laid when it is time, the points, then per hypothesis the compass rule,
+// propagation, Perfect Match and the off-free rule; over the set pruning by cost,
+// merging, convergence and scoring; the decision or a restart.
 GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   GlobalCycle out;
   out.t = t;
@@ -359,33 +368,75 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   if (!start_t_) start_t_ = t;
   const double dt = last_t_ ? std::max(0.0, t - *last_t_) : 0.0;
   last_t_ = t;
-  // METHOD §3 odometry increment since the previous cycle.
-  track::OdometryIncrement inc;
-  if (odom_latest_ && odom_last_cycle_)
-    inc = track::incrementBetween(*odom_last_cycle_, *odom_latest_);
-  odom_last_cycle_ = odom_latest_;
-
+  track::OdometryIncrement inc = takeOdometryIncrement();
   if (!laid_) {
-    if (!want_compass_) {
-      layHypotheses(t, false, "", out);
-    } else if (freshCompass(t)) {
-      layHypotheses(t, true, "", out);
-    } else if (t - *start_t_ >= params_.compass_wait_s) {
-      std::ostringstream why;
-      why << "no compass reading within compass_wait_s = " << params_.compass_wait_s
-          << " s: running without the compass";
-      layHypotheses(t, false, why.str(), out);
-    } else {
-      out.phase = GlobalPhase::kWaitingForCompass;
-      out.with_compass = true;
-      out.note = "waiting for a compass reading";
-      return out;
-    }
-    out.hypotheses.clear();  // matched below, reported with their states after this cycle
-    inc = {};                // laid at this scan's time: nothing to propagate
+    if (!layWhenReady(t, out)) return out;  // waiting for the compass
+    inc = {};  // laid at this scan's time: nothing to propagate
   }
-
   const bool empty_scan = points.cols() == 0;
+  choosePoints(points, out);
+
+  const CycleContext cycle{t, dt, with_compass_ ? freshCompass(t) : std::nullopt};
+  CycleKills kills{&out, &params_};
+  updateHypotheses(cycle, inc, empty_scan, kills);
+  if (!empty_scan) CostPruneRule{&params_}.apply(live_, cycle, kills);
+  live_.erase(
+      std::remove_if(live_.begin(), live_.end(),
+                     [](const Hypothesis& h) { return h.state != HypothesisState::kAlive; }),
+      live_.end());
+  const std::size_t merged = empty_scan ? 0 : merge(out);
+  out.killed = kills.killed;
+  out.merged = merged;
+  // METHOD §4.2.4 convergence.
+  converged_ = convergence_.add(t, kills.counted + merged, params_);
+  if (converged_ && !empty_scan) decide(points, out);
+  for (const Hypothesis& h : live_) out.hypotheses.push_back(snapshot(h));
+
+  out.with_compass = with_compass_;
+  out.converged = converged_;
+  out.live = live_.size();
+  out.phase = decision_ ? GlobalPhase::kDecided
+                        : (converged_ ? GlobalPhase::kScoring : GlobalPhase::kConverging);
+  out.decision = decision_;
+  if (!decision_) restartIfStuck(t, kills.killed, out);
+  return out;
+}
+
+// METHOD §3 odometry increment since the previous cycle.
+track::OdometryIncrement GlobalLocalizer::takeOdometryIncrement() {
+  track::OdometryIncrement inc;
+  if (odom_latest_ && odom_last_cycle_) {
+    inc = track::incrementBetween(*odom_last_cycle_, *odom_latest_);
+  }
+  odom_last_cycle_ = odom_latest_;
+  return inc;
+}
+
+// METHOD §4.1 at the first scan: with the compass heading when one is asked for and
+// fresh, without after compass_wait_s. False while waiting.
+bool GlobalLocalizer::layWhenReady(double t, GlobalCycle& out) {
+  if (!want_compass_) {
+    layHypotheses(t, false, "", out);
+  } else if (freshCompass(t)) {
+    layHypotheses(t, true, "", out);
+  } else if (t - *start_t_ >= params_.compass_wait_s) {
+    std::ostringstream why;
+    why << "no compass reading within compass_wait_s = " << params_.compass_wait_s
+        << " s: running without the compass";
+    layHypotheses(t, false, why.str(), out);
+  } else {
+    out.phase = GlobalPhase::kWaitingForCompass;
+    out.with_compass = true;
+    out.note = "waiting for a compass reading";
+    return false;
+  }
+  out.hypotheses.clear();  // matched below, reported with their states after this cycle
+  return true;
+}
+
+// The same evenly subsampled points for every hypothesis: cycle_point_budget / live,
+// clamped to [min, max].
+void GlobalLocalizer::choosePoints(const PointCloud& points, GlobalCycle& out) {
   const std::size_t all_points = static_cast<std::size_t>(points.cols());
   const std::size_t live0 = std::max<std::size_t>(1, live_.size());
   std::size_t n = static_cast<std::size_t>(std::max(0, params_.cycle_point_budget)) / live0;
@@ -395,27 +446,22 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   }
   selectPoints(points, n);
   out.points = std::min(n, all_points);
+}
 
-  const std::optional<double> compass = with_compass_ ? freshCompass(t) : std::nullopt;
-  const double a_cost = lowPassGain(dt, params_.cost_filter_tau_s);
-  const bool use_free = !free_.empty() && params_.off_free_time_s > 0;
-  std::size_t killed = 0, counted = 0;
-  const auto kill = [&](Hypothesis& h, KillReason why) {
-    h.state = HypothesisState::kKilled;
-    h.reason = why;
-    out.hypotheses.push_back(snapshot(h));
-    ++killed;
-    counted += why == KillReason::kCompass || params_.convergence_counts_extensions;
-  };
-
+// Per hypothesis: the compass rule (METHOD §4.2.1), odometry propagation with the model
+// of METHOD §3 (its covariance is not kept: the match result is the hypothesis' new
+// pose), Perfect Match (METHOD §4.2.2), then the off-free rule.
+void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
+                                       const track::OdometryIncrement& inc, bool empty_scan,
+                                       CycleKills& kills) {
+  const CompassRule compass_rule{&params_};
+  const OffFreeRule off_free_rule{&params_, &free_};
+  const double a_cost = lowPassGain(cycle.dt, params_.cost_filter_tau_s);
   for (Hypothesis& h : live_) {
-    // METHOD §4.2.1: kill on the filtered compass difference.
-    if (compass && compassRuleKills(h, *compass, dt, t, params_)) {
-      kill(h, KillReason::kCompass);
+    if (const KillReason why = compass_rule.check(h, cycle); why != KillReason::kNone) {
+      kills(h, why);
       continue;
     }
-    // METHOD §4.2.2: odometry propagation with the model of METHOD §3 (its covariance is
-    // not kept: the match result is the hypothesis' new pose), then Perfect Match.
     track::EkfState s;
     s.pose = h.pose;
     track::predict(s, inc, odometry_params_);
@@ -423,7 +469,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
     if (empty_scan) continue;
     const match::MatchResult r = matcher_.match(*field_, subset_, h.pose);
     if (r.status == match::MatchStatus::kOutsideMap) {
-      kill(h, KillReason::kOutsideMap);
+      kills(h, KillReason::kOutsideMap);
       continue;
     }
     if (!r.ok()) continue;
@@ -436,110 +482,60 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
     } else {
       h.mean_cost_filtered += static_cast<float>(a_cost * (mean - h.mean_cost_filtered));
     }
-    if (use_free) {
-      if (isFree(h.pose)) {
-        h.off_free_since = NAN;
-      } else {
-        if (std::isnan(h.off_free_since)) h.off_free_since = t;
-        if (t - h.off_free_since >= params_.off_free_time_s) {
-          kill(h, KillReason::kOffFree);
-          continue;
-        }
-      }
+    if (const KillReason why = off_free_rule.check(h, cycle); why != KillReason::kNone) {
+      kills(h, why);
     }
   }
-  // Pruning by cost against the best live hypothesis (extension).
-  if (params_.prune_cost_ratio > 0 && !empty_scan) {
-    float best = INFINITY;
-    for (const Hypothesis& h : live_) {
-      if (h.state == HypothesisState::kAlive && h.mean_cost_filtered >= 0) {
-        best = std::min(best, h.mean_cost_filtered);
-      }
-    }
-    const double limit = params_.prune_cost_ratio * best + params_.prune_cost_margin;
-    for (Hypothesis& h : live_) {
-      if (h.state != HypothesisState::kAlive || h.mean_cost_filtered < 0) continue;
-      if (h.mean_cost_filtered > limit) {
-        if (std::isnan(h.cost_since)) h.cost_since = t;
-        if (t - h.cost_since >= params_.prune_time_s) kill(h, KillReason::kCost);
-      } else {
-        h.cost_since = NAN;
-      }
-    }
-  }
-  live_.erase(
-      std::remove_if(live_.begin(), live_.end(),
-                     [](const Hypothesis& h) { return h.state != HypothesisState::kAlive; }),
-      live_.end());
+}
 
-  // METHOD §4.2.3 merge.
+// METHOD §4.2.3: merged hypotheses are reported with the one they joined.
+std::size_t GlobalLocalizer::merge(GlobalCycle& out) {
   std::size_t merged = 0;
-  if (!empty_scan) {
-    for (const MergeRecord& m : mergeHypotheses(live_, params_)) {
-      HypothesisSnapshot snap = snapshot(m.merged);
-      snap.merged_into = m.into;
-      out.hypotheses.push_back(snap);
-      ++merged;
-    }
+  for (const MergeRecord& m : MergeRule{&params_}.apply(live_)) {
+    HypothesisSnapshot snap = snapshot(m.merged);
+    snap.merged_into = m.into;
+    out.hypotheses.push_back(snap);
+    ++merged;
   }
-  out.killed = killed;
-  out.merged = merged;
+  return merged;
+}
 
-  // METHOD §4.2.4 convergence.
-  converged_ = convergence_.add(t, counted + merged, params_);
-
-  // METHOD §4.2.5: after convergence, the hypothesis whose cost is at most score_ratio x
-  // every other's scores a point; the first at h_score is the robot's pose.
-  Hypothesis* chosen = nullptr;
-  if (converged_ && !empty_scan) {
-    const std::size_t i = scoreCycle(live_, params_);
-    if (i != kNone && live_[i].score >= params_.h_score) chosen = &live_[i];
+// METHOD §4.2.5 after convergence: the first hypothesis at h_score is the robot's pose,
+// once the polish and local check let it through.
+void GlobalLocalizer::decide(const PointCloud& points, GlobalCycle& out) {
+  Hypothesis* chosen = ScoringRule{&params_}.apply(live_);
+  if (!chosen) return;
+  GlobalDecision d;
+  std::string why;
+  if (polish(*chosen, points, &d, &why)) {
+    chosen->state = HypothesisState::kChosen;
+    d.held = held_;
+    decision_ = d;
+  } else {
+    // It has to earn its h_score points again, with the robot seeing more meanwhile.
+    ++held_;
+    chosen->score = 0;
+    out.note += (out.note.empty() ? "" : "; ") + why;
   }
-  if (chosen) {
-    GlobalDecision d;
-    std::string why;
-    if (polish(*chosen, points, &d, &why)) {
-      chosen->state = HypothesisState::kChosen;
-      d.held = held_;
-      decision_ = d;
-    } else {
-      // It has to earn its h_score points again, with the robot seeing more meanwhile.
-      ++held_;
-      chosen->score = 0;
-      out.note += (out.note.empty() ? "" : "; ") + why;
-    }
-  }
-  for (const Hypothesis& h : live_) out.hypotheses.push_back(snapshot(h));
+}
 
-  out.with_compass = with_compass_;
-  out.converged = converged_;
-  out.live = live_.size();
-  out.phase = decision_ ? GlobalPhase::kDecided
-                        : (converged_ ? GlobalPhase::kScoring : GlobalPhase::kConverging);
-  out.decision = decision_;
-  if (decision_) return out;
-
-  // Restarts: every hypothesis died, or the compass attempt took too long.
+// Restarts: every hypothesis died, or the compass attempt took too long.
+void GlobalLocalizer::restartIfStuck(double t, std::size_t killed, GlobalCycle& out) {
+  std::ostringstream why;
   if (live_.empty()) {
-    std::ostringstream why;
     why << "all hypotheses died (" << killed << " killed in the last cycle): restart"
         << (with_compass_ ? " without the compass" : "");
-    restart(t, why.str(), out);
-    out.live = live_.size();
-    out.phase = GlobalPhase::kConverging;
-    out.converged = false;
-    out.with_compass = with_compass_;
   } else if (with_compass_ && t - attempt_t_ >= params_.compass_attempt_timeout_s) {
-    std::ostringstream why;
     why << "no decision within compass_attempt_timeout_s = " << params_.compass_attempt_timeout_s
         << " s with the compass: restart without it";
-    restart(t, why.str(), out);
-    out.live = live_.size();
-    out.phase = GlobalPhase::kConverging;
-    out.converged = false;
-    out.with_compass = with_compass_;
+  } else {
+    return;
   }
-  return out;
+  restart(t, why.str(), out);
+  out.live = live_.size();
+  out.phase = GlobalPhase::kConverging;
+  out.converged = false;
+  out.with_compass = with_compass_;
 }
 
 }  // namespace pm::global

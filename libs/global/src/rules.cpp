@@ -116,4 +116,27 @@ std::size_t scoreCycle(std::vector<Hypothesis>& live, const GlobalParams& p) {
   return best;
 }
 
+FreeMask::FreeMask(const field::OccupancyGrid2D& occ)
+    : geometry_(occ.geometry), free_(occ.state.size(), false) {
+  for (std::size_t i = 0; i < occ.state.size(); ++i) free_[i] = occ.state[i] == field::kFree;
+}
+
+bool FreeMask::isFree(const Pose2D& p) const {
+  const field::GridGeometry2D& g = geometry_;
+  const double fx = (p.x - g.origin_x) / g.resolution, fy = (p.y - g.origin_y) / g.resolution;
+  if (!(fx >= 0 && fy >= 0 && fx < g.width && fy < g.height)) return false;
+  return free_[g.index(static_cast<int>(fx), static_cast<int>(fy))];
+}
+
+KillReason OffFreeRule::check(Hypothesis& h, const CycleContext& c) const {
+  if (!enabled()) return KillReason::kNone;
+  if (mask->isFree(h.pose)) {
+    h.off_free_since = std::numeric_limits<double>::quiet_NaN();
+    return KillReason::kNone;
+  }
+  if (std::isnan(h.off_free_since)) h.off_free_since = c.t;
+  return c.t - h.off_free_since >= params->off_free_time_s ? KillReason::kOffFree
+                                                           : KillReason::kNone;
+}
+
 }  // namespace pm::global

@@ -64,11 +64,20 @@ class GlobalLocalizer {
   void begin(std::vector<Eigen::Vector2d> positions, std::optional<Pose2D> seed, bool use_compass);
   void layHypotheses(double t, bool with_compass, const std::string& why, GlobalCycle& out);
   void restart(double t, const std::string& why, GlobalCycle& out);
-  bool isFree(const Pose2D& p) const;
   std::optional<double> freshCompass(double t) const;
   void selectPoints(const PointCloud& points, std::size_t n);
   // Polish and local check (see GlobalParams); false when held, with the reason in *why.
   bool polish(Hypothesis& winner, const PointCloud& points, GlobalDecision* d, std::string* why);
+  // The steps of one cycle (addScan), in order.
+  struct CycleKills;
+  track::OdometryIncrement takeOdometryIncrement();
+  bool layWhenReady(double t, GlobalCycle& out);
+  void choosePoints(const PointCloud& points, GlobalCycle& out);
+  void updateHypotheses(const CycleContext& cycle, const track::OdometryIncrement& inc,
+                        bool empty_scan, CycleKills& kills);
+  std::size_t merge(GlobalCycle& out);
+  void decide(const PointCloud& points, GlobalCycle& out);
+  void restartIfStuck(double t, std::size_t killed, GlobalCycle& out);
 
   const field::DistanceField* field_;
   GlobalParams params_;
@@ -78,9 +87,7 @@ class GlobalLocalizer {
 
   std::vector<Eigen::Vector2d> positions_;  // the grid of METHOD §4.1
   std::optional<Pose2D> seed_;
-  // Free-cell mask for the off-free rule (empty without a grid).
-  field::GridGeometry2D free_geometry_;
-  std::vector<bool> free_;
+  FreeMask free_;  // for the off-free rule (empty without a grid)
 
   bool started_ = false;
   bool want_compass_ = true;   // asked for at start()

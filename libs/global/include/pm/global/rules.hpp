@@ -1,14 +1,22 @@
 #pragma once
-// The rules of METHOD §4.2 as functions on a hypothesis set, so each can be checked on a
-// constructed set (tests/global) and GlobalLocalizer stays a loop that calls them.
+// The rules of METHOD §4.2, each a function on a hypothesis set (checked on constructed
+// sets in libs/global/tests) and, for GlobalLocalizer's cycle, a small rule object: one
+// policy per rule, composed by the cycle as small_gicp composes its registration
+// policies. The per-hypothesis kill rules share one shape, check(h, cycle) -> the reason
+// the hypothesis dies or kNone; the set rules (prune by cost, merge, score) take the set.
+// The objects hold pointers to the parameters and are made for each cycle.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "pm/field/grid2d.hpp"
 #include "pm/global/types.hpp"
 
 namespace pm::global {
@@ -52,5 +60,93 @@ class ConvergenceMonitor {
 // score_min_inlier_fraction, gains a point. Returns its index, or npos when none scores.
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 std::size_t scoreCycle(std::vector<Hypothesis>& live, const GlobalParams& params);
+
+// ---- The rule objects of one cycle -------------------------------------------------
+
+// What a cycle's rules know besides the hypothesis: the log time, the time since the
+// previous cycle, and the compass reading when this attempt uses one and it is fresh.
+struct CycleContext {
+  double t = 0.0;
+  double dt = 0.0;
+  std::optional<double> compass;  // heading in the map frame
+};
+
+// METHOD §4.2.1: the filtered compass difference above alpha_lost for t_lost.
+struct CompassRule {
+  const GlobalParams* params;
+  KillReason check(Hypothesis& h, const CycleContext& c) const {
+    return c.compass && compassRuleKills(h, *c.compass, c.dt, c.t, *params) ? KillReason::kCompass
+                                                                           : KillReason::kNone;
+  }
+};
+
+// The map's free cells, for the off-free rule (empty without a grid).
+class FreeMask {
+ public:
+  FreeMask() = default;
+  explicit FreeMask(const field::OccupancyGrid2D& occupancy);
+  bool empty() const { return free_.empty(); }
+  bool isFree(const Pose2D& p) const;  // false outside the grid
+
+ private:
+  field::GridGeometry2D geometry_;
+  std::vector<bool> free_;
+};
+
+// Extension: a hypothesis off the map's free cells for off_free_time_s dies. Off without
+// a grid (start() from a list of positions) or with off_free_time_s <= 0.
+struct OffFreeRule {
+  const GlobalParams* params;
+  const FreeMask* mask;
+  bool enabled() const { return !mask->empty() && params->off_free_time_s > 0; }
+  KillReason check(Hypothesis& h, const CycleContext& c) const;
+};
+
+// Extension, pruning by cost: the filtered per-point cost above prune_cost_ratio x the
+// best live one + prune_cost_margin for prune_time_s kills (prune_cost_ratio <= 0: off).
+// `kill` is called for each hypothesis that dies.
+struct CostPruneRule {
+  const GlobalParams* params;
+  template <typename Kill>
+  void apply(std::vector<Hypothesis>& live, const CycleContext& c, Kill&& kill) const;
+};
+
+// METHOD §4.2.3 and §4.2.5 as set rules of the cycle.
+struct MergeRule {
+  const GlobalParams* params;
+  std::vector<MergeRecord> apply(std::vector<Hypothesis>& live) const {
+    return mergeHypotheses(live, *params);
+  }
+};
+struct ScoringRule {
+  const GlobalParams* params;
+  // The hypothesis that reached h_score this cycle, or nullptr.
+  Hypothesis* apply(std::vector<Hypothesis>& live) const {
+    const std::size_t i = scoreCycle(live, *params);
+    return i != kNone && live[i].score >= params->h_score ? &live[i] : nullptr;
+  }
+};
+
+template <typename Kill>
+void CostPruneRule::apply(std::vector<Hypothesis>& live, const CycleContext& c,
+                          Kill&& kill) const {
+  if (!(params->prune_cost_ratio > 0)) return;
+  float best = std::numeric_limits<float>::infinity();
+  for (const Hypothesis& h : live) {
+    if (h.state == HypothesisState::kAlive && h.mean_cost_filtered >= 0) {
+      best = std::min(best, h.mean_cost_filtered);
+    }
+  }
+  const double limit = params->prune_cost_ratio * best + params->prune_cost_margin;
+  for (Hypothesis& h : live) {
+    if (h.state != HypothesisState::kAlive || h.mean_cost_filtered < 0) continue;
+    if (h.mean_cost_filtered > limit) {
+      if (std::isnan(h.cost_since)) h.cost_since = c.t;
+      if (c.t - h.cost_since >= params->prune_time_s) kill(h, KillReason::kCost);
+    } else {
+      h.cost_since = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+}
 
 }  // namespace pm::global
