@@ -1,6 +1,6 @@
 #include "pm/mrpt_io/rawlog.hpp"
 
-#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/io/CStream.h>
 #include <mrpt/maps/registerAllClasses.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
@@ -46,19 +46,41 @@ void registerMrptClasses() {
 }
 
 
-// CFileGZInputStream reports a gzip stream cut short as a plain end of data, which is
-// indistinguishable from a clean end when the cut falls between two objects.
-bool gzipCutShort(const std::string& path) {
-  gzFile f = gzopen(path.c_str(), "rb");
-  if (!f) return false;
-  std::vector<char> buf(1 << 16);
-  while (gzread(f, buf.data(), static_cast<unsigned>(buf.size())) > 0) {
+// The rawlog (plain or gzip) read once, through zlib, as an MRPT stream. Unlike
+// CFileGZInputStream it remembers how the data ended: zlib reports a gzip stream cut
+// short as a plain end of data, which is indistinguishable from a clean end when the cut
+// falls between two objects, so cutShort() asks zlib once the end is reached.
+class GzReadStream : public mrpt::io::CStream {
+ public:
+  explicit GzReadStream(const std::string& path) : f_(gzopen(path.c_str(), "rb")) {}
+  ~GzReadStream() override {
+    if (f_) gzclose(f_);
   }
-  int err = Z_OK;
-  gzerror(f, &err);
-  gzclose(f);
-  return err != Z_OK;
-}
+  GzReadStream(const GzReadStream&) = delete;
+  GzReadStream& operator=(const GzReadStream&) = delete;
+
+  bool isOpen() const { return f_ != nullptr; }
+  size_t Read(void* buffer, size_t count) override {
+    const int n = gzread(f_, buffer, static_cast<unsigned>(count));
+    if (n < static_cast<int>(count)) ended_ = true;
+    return n > 0 ? static_cast<size_t>(n) : 0;
+  }
+  size_t Write(const void*, size_t) override { return 0; }
+  uint64_t Seek(int64_t, mrpt::io::CStream::TSeekOrigin) override { return getPosition(); }
+  uint64_t getTotalBytesCount() const override { return 0; }
+  uint64_t getPosition() const override { return static_cast<uint64_t>(gztell(f_)); }
+  // After the end was reached: true when the data ended inside the gzip stream.
+  bool cutShort() const {
+    if (!ended_) return false;
+    int err = Z_OK;
+    gzerror(f_, &err);
+    return err != Z_OK;
+  }
+
+ private:
+  gzFile f_;
+  bool ended_ = false;
+};
 
 enum class OdometrySource { kNone, kAction, kObservation };
 
@@ -250,8 +272,8 @@ RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts
     throw pm::io::InputError(path, "", "cannot open rawlog: no such file");
   }
   registerMrptClasses();
-  mrpt::io::CFileGZInputStream in;
-  if (!in.open(path)) throw pm::io::InputError(path, "", "cannot open rawlog for reading");
+  GzReadStream in(path);
+  if (!in.isOpen()) throw pm::io::InputError(path, "", "cannot open rawlog for reading");
   auto archive = mrpt::serialization::archiveFrom(in);
 
   RawlogContents out;
@@ -266,7 +288,7 @@ RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts
       // first byte of an object is the file's clean end.
       if (in.getPosition() != start) {
         reader.fail(out.entries, start, describeMrptError(e.what()));
-      } else if (gzipCutShort(path)) {
+      } else if (in.cutShort()) {
         reader.fail(out.entries, start, "the gzip stream ends early (file cut short)");
       }
       break;
