@@ -108,10 +108,11 @@ TEST(LocalizeDataset, IntelGlobalWithoutCompassDecidesAndThenTracks) {
 //   covariance trace of 0.055 m^2, i.e. sigma = 0.17 m per axis. A bound tighter than
 //   one sigma of the reference would test the reference, not us;
 // - the demo's last scan fits the map best where we end: a single Perfect Match of it
-//   started at MRPT's pose moves 0.12 m to (15.790, -9.956, 4.48 deg), 4 mm from our
-//   final pose; and the end point does not move with our settings (map resolution
-//   0.02-0.1 m, occupancy threshold 0.52-0.9, Lc 0.5-2 m, K x10 all end within 15.75-15.81
-//   in x).
+//   started at MRPT's pose moves 0.12 m to (15.790, -9.956, 4.48 deg), 5 mm from our
+//   final pose (15.795, -9.957, 4.56 deg); and the end point does not move with our
+//   settings (map resolution 0.02-0.1 m, occupancy threshold 0.52-0.9, Lc 0.5-2 m, K x10
+//   all end within 15.75-15.81 in x; measured on the map MRPT's inserter made, whose run
+//   ended 6 mm from today's).
 // So we assert 0.15 m (under one sigma of MRPT's estimate) and 2 deg. The start pose comes
 // from an exhaustive search of the first scan.
 TEST(LocalizeDataset, LocalizationDemoEndsWithin15cmAnd2DegOfMrptsPose) {

@@ -60,6 +60,22 @@ pm::field::OccupancyGrid2D maybeResample(pm::field::OccupancyGrid2D grid, const 
   return placeLocalGrid(grid.state, g.width, g.height, g.resolution, origin, p.resolution_m);
 }
 
+// The one occupancy rule for range scans at known poses (CARMEN logs, simplemaps): each
+// beam ray-cast through the grid, hits against misses (scan_grid.hpp).
+SourceGrid gridFromScans(const std::vector<RangeScan>& scans, const BuildParams& p,
+                         const std::string& path, const ProgressFn& progress) {
+  const double res = p.resolution_m > 0 ? p.resolution_m : kDefaultResolution;
+  const pm::field::GridGeometry2D g = scanGridGeometry(scans, res, p.scans);
+  checkMemory(g, p, path, 8.0);  // hit and miss counters
+  SourceGrid out;
+  out.occupancy = occupancyFromScans(scans, g, p.scans, progress);
+  out.parameters = {{"scan_max_range_m", num(p.scans.max_range_m)},
+                    {"scan_free_range_m", num(p.scans.free_range_m)},
+                    {"scan_occupied_ratio", num(p.scans.occupied_ratio)},
+                    {"scan_min_hits", std::to_string(p.scans.min_hits)}};
+  return out;
+}
+
 SourceGrid loadCarmen(const std::string& path, const BuildParams& p, const ProgressFn& progress) {
   io::requireFile(path);
   const pm::io::CarmenLog log = pm::io::readCarmenLog(path);
@@ -78,18 +94,10 @@ SourceGrid loadCarmen(const std::string& path, const BuildParams& p, const Progr
   if (scans.empty()) {
     throw InputError(path, "", "no FLASER (or ROBOTLASER1) line with a pose: nothing to map");
   }
-  const double res = p.resolution_m > 0 ? p.resolution_m : kDefaultResolution;
-  const pm::field::GridGeometry2D g = scanGridGeometry(scans, res, p.scans);
-  checkMemory(g, p, path, 8.0);  // hit and miss counters
-  SourceGrid out;
-  out.occupancy = occupancyFromScans(scans, g, p.scans, progress);
+  SourceGrid out = gridFromScans(scans, p, path, progress);
   out.description = "CARMEN log " + fileName(path) + ": " + std::to_string(scans.size()) +
                     " laser keyframes at their logged (SLAM-corrected) poses, " +
                     std::to_string(scans.front().ranges.size()) + " beams in the first";
-  out.parameters = {{"scan_max_range_m", num(p.scans.max_range_m)},
-                    {"scan_free_range_m", num(p.scans.free_range_m)},
-                    {"scan_occupied_ratio", num(p.scans.occupied_ratio)},
-                    {"scan_min_hits", std::to_string(p.scans.min_hits)}};
   return out;
 }
 
@@ -257,12 +265,11 @@ SourceGrid loadSourceGrid(const std::string& path, const BuildParams& p,
     }
     case SourceKind::kMrptSimpleMap: {
       std::size_t keyframes = 0;
-      const double res = p.resolution_m > 0 ? p.resolution_m : kDefaultResolution;
-      out.occupancy = loadMrptSimpleMap(path, res, thresholds(p), &keyframes);
-      checkMemory(out.occupancy.geometry, p, path);
+      const std::vector<RangeScan> scans = loadMrptSimpleMapScans(path, &keyframes);
+      out = gridFromScans(scans, p, path, progress);
       out.description = "MRPT simplemap " + fileName(path) + ": " + std::to_string(keyframes) +
-                        " keyframes inserted into a COccupancyGridMap2D";
-      out.parameters = thresholdParams(p);
+                        " keyframes, " + std::to_string(scans.size()) +
+                        " laser scans ray-cast like a CARMEN log's";
       break;
     }
     case SourceKind::kOctoMap:

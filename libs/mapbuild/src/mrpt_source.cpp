@@ -4,9 +4,14 @@
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/maps/CSimpleMap.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/poses/CPose3D.h>
+#include <mrpt/poses/CPose3DPDF.h>
 #include <mrpt/serialization/CArchive.h>
 
 #include "pm/io/error.hpp"
+#include "pm/mrpt_io/mrpt_convert.hpp"
 #include "pm/mrpt_io/mrpt_error.hpp"
 
 namespace pm::mapbuild {
@@ -58,9 +63,7 @@ pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
   return convert(grid, t, path);
 }
 
-pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double resolution,
-                                             const ProbabilityThresholds& t,
-                                             std::size_t* keyframes) {
+std::vector<RangeScan> loadMrptSimpleMapScans(const std::string& path, std::size_t* keyframes) {
   pm::io::requireFile(path);
   mrpt::maps::CSimpleMap sm;
   try {
@@ -77,15 +80,35 @@ pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double res
   }
   if (sm.empty()) throw pm::io::InputError(path, "", "the simplemap holds no keyframe");
   if (keyframes) *keyframes = sm.size();
-  const float r = static_cast<float>(resolution);
-  mrpt::maps::COccupancyGridMap2D grid(-r, r, -r, r, r);  // grows as scans are inserted
-  try {
-    grid.loadFromSimpleMap(sm);
-  } catch (const std::exception& e) {
-    throw pm::io::InputError(path, "", "MRPT could not build a grid from the keyframes: " +
-                                           pm::mrpt_io::describeMrptError(e.what()));
+  std::vector<RangeScan> scans;
+  for (const auto& kf : sm) {
+    if (!kf.pose || !kf.sf) continue;
+    const mrpt::poses::CPose3D robot = kf.pose->getMeanVal();
+    for (const auto& o : *kf.sf) {
+      const auto obs = std::dynamic_pointer_cast<mrpt::obs::CObservation2DRangeScan>(o);
+      if (!obs) continue;
+      // The beam geometry as pm::mrpt_io reads it (CObservation2DRangeScan::getScanAngle),
+      // placed at the keyframe's pose through the scan's sensorPose (seen from above).
+      const pm::sensors::LaserScan scan = pm::mrpt_io::toLaserScan(*obs);
+      const mrpt::poses::CPose3D laser = robot + obs->sensorPose;
+      RangeScan rs;
+      rs.laser_pose = {laser.x(), laser.y(), laser.yaw()};
+      rs.angle_start_rad = scan.angle_start_rad;
+      rs.angle_step_rad = scan.angle_step_rad;
+      rs.range_max_m = scan.range_max_m;
+      rs.ranges = scan.ranges;
+      // An invalid beam is MRPT's "no return": at the sensor's max range, as CARMEN
+      // writes it, so both inputs clear the same free space.
+      for (std::size_t i = 0; i < rs.ranges.size(); ++i) {
+        if (!scan.valid[i]) rs.ranges[i] = static_cast<float>(scan.range_max_m);
+      }
+      scans.push_back(std::move(rs));
+    }
   }
-  return convert(grid, t, path);
+  if (scans.empty()) {
+    throw pm::io::InputError(path, "", "the simplemap holds no 2D laser scan to map");
+  }
+  return scans;
 }
 
 }  // namespace pm::mapbuild

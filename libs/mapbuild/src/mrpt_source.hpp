@@ -1,9 +1,13 @@
 #pragma once
-// MRPT map files -> OccupancyGrid2D. MRPT stays inside this file pair.
+// MRPT map files -> OccupancyGrid2D (gridmaps) or range scans (simplemaps). MRPT stays
+// inside this file pair.
 
 #include <string>
 
+#include <vector>
+
 #include "pm/field/grid2d.hpp"
+#include "pm/mapbuild/scan_grid.hpp"
 
 namespace pm::mapbuild {
 
@@ -16,10 +20,10 @@ struct ProbabilityThresholds {
 pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
                                            const ProbabilityThresholds& thresholds);
 
-// .simplemap(.gz): keyframes (pose + sensory frame) inserted into a fresh
-// COccupancyGridMap2D at `resolution`. keyframes is set to the keyframe count.
-pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double resolution,
-                                             const ProbabilityThresholds& thresholds,
-                                             std::size_t* keyframes);
+// .simplemap(.gz): the keyframes' 2D laser scans at their laser poses (keyframe pose +
+// sensorPose), for the same occupancy rule as a CARMEN log's (scan_grid.hpp).
+// keyframes, when given, is set to the keyframe count.
+std::vector<RangeScan> loadMrptSimpleMapScans(const std::string& path,
+                                              std::size_t* keyframes = nullptr);
 
 }  // namespace pm::mapbuild
