@@ -83,13 +83,7 @@ int run(const Options& o) {
   std::cout << "pm_score: " << rows.size() << " estimates (" << lasers.size() << " laser lines in "
             << o.log << "), " << c.position.n << " reference poses matched, " << c.unmatched
             << " unmatched\n"
-            << "  position error [m]: mean " << fmt("%.4f", c.position.mean) << ", median "
-            << fmt("%.4f", c.position.median) << ", rmse " << fmt("%.4f", c.position.rmse)
-            << ", p90 " << fmt("%.4f", c.position.p90) << ", max " << fmt("%.4f", c.position.max)
-            << "\n"
-            << "  heading error [deg]: mean " << fmt("%.3f", c.heading.mean) << ", median "
-            << fmt("%.3f", c.heading.median) << ", p90 " << fmt("%.3f", c.heading.p90) << ", max "
-            << fmt("%.3f", c.heading.max) << "\n";
+            << pm::evaluation::accuracyLines(c, "  ");
   if (converged) {
     std::cout << "  below " << o.converged_below_m << " m for good from reference pose " << first
               << " (" << fmt("%.1f", converged_t) << " s after the first): mean "
@@ -101,15 +95,9 @@ int run(const Options& o) {
     std::ostringstream ini;
     ini.precision(10);
     ini << "# pm_score summary (the [accuracy] keys of pm-localize --summary)\n[run]\nsteps = "
-        << rows.size() << "\n\n[accuracy]\nreference = " << o.reference
-        << "\nmatched = " << c.position.n << "\nunmatched = " << c.unmatched
-        << "\nposition_mean_m = " << c.position.mean
-        << "\nposition_median_m = " << c.position.median
-        << "\nposition_rmse_m = " << c.position.rmse << "\nposition_p90_m = " << c.position.p90
-        << "\nposition_max_m = " << c.position.max << "\nheading_mean_deg = " << c.heading.mean
-        << "\nheading_median_deg = " << c.heading.median << "\nheading_p90_deg = " << c.heading.p90
-        << "\nheading_max_deg = " << c.heading.max
-        << "\n\n[convergence]\nbelow_m = " << o.converged_below_m
+        << rows.size() << "\n\n"
+        << pm::evaluation::accuracyIniSection(o.reference, c)
+        << "\n[convergence]\nbelow_m = " << o.converged_below_m
         << "\nconverged = " << (converged ? "true" : "false") << "\nfrom_reference_pose = " << first
         << "\nafter_s = " << converged_t << "\nposition_mean_after_m = " << after.mean
         << "\nposition_max_after_m = " << after.max << "\n";

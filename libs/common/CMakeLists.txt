@@ -1,3 +1,5 @@
+# The vocabulary every stage shares: Pose2D, compose/between/inverse, PointCloud, angle
+# helpers. Header-only (Eigen).
 add_library(pm_common INTERFACE)
 add_library(pm::common ALIAS pm_common)
 target_include_directories(pm_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)

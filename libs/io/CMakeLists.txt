@@ -1,4 +1,5 @@
-# Files: CARMEN logs, INI config, TUM trajectories, atomic output, progress bar.
+# Files: CARMEN logs, INI config, TUM trajectories, atomic output, progress bar, and the
+# one number parser, file-kind dispatcher and requireFile every reader uses.
 # No MRPT, no OpenCV (CONVENTIONS §1): the core libraries never see a file.
 find_package(ZLIB REQUIRED)
 find_package(BZip2 REQUIRED)

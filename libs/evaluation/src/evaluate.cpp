@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
@@ -127,6 +129,31 @@ Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
   c.position = errorStats(c.position_error_m);
   c.heading = errorStats(c.heading_error_deg);
   return c;
+}
+
+std::string accuracyLines(const Comparison& c, const std::string& indent) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%sposition error [m]: mean %.4f, median %.4f, rmse %.4f, p90 %.4f, max %.4f\n"
+                "%sheading error [deg]: mean %.3f, median %.3f, p90 %.3f, max %.3f\n",
+                indent.c_str(), c.position.mean, c.position.median, c.position.rmse,
+                c.position.p90, c.position.max, indent.c_str(), c.heading.mean, c.heading.median,
+                c.heading.p90, c.heading.max);
+  return buf;
+}
+
+std::string accuracyIniSection(const std::string& reference, const Comparison& c) {
+  std::ostringstream ini;
+  ini.precision(10);
+  ini << "[accuracy]\nreference = " << reference << "\nmatched = " << c.position.n
+      << "\nunmatched = " << c.unmatched << "\nposition_mean_m = " << c.position.mean
+      << "\nposition_median_m = " << c.position.median
+      << "\nposition_rmse_m = " << c.position.rmse << "\nposition_p90_m = " << c.position.p90
+      << "\nposition_max_m = " << c.position.max << "\nheading_mean_deg = " << c.heading.mean
+      << "\nheading_median_deg = " << c.heading.median
+      << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
+      << "\n";
+  return ini.str();
 }
 
 }  // namespace pm::evaluation

@@ -55,13 +55,7 @@ void writeSummaryText(std::ostream& out, const RunSummary& s) {
     const evaluation::Comparison& c = *s.accuracy;
     out << "  accuracy vs " << s.reference << " (" << c.position.n << " poses matched, "
         << c.unmatched << " unmatched):\n"
-        << "    position error [m]: mean " << fmt("%.4f", c.position.mean) << ", median "
-        << fmt("%.4f", c.position.median) << ", rmse " << fmt("%.4f", c.position.rmse)
-        << ", p90 " << fmt("%.4f", c.position.p90) << ", max " << fmt("%.4f", c.position.max)
-        << "\n"
-        << "    heading error [deg]: mean " << fmt("%.3f", c.heading.mean) << ", median "
-        << fmt("%.3f", c.heading.median) << ", p90 " << fmt("%.3f", c.heading.p90)
-        << ", max " << fmt("%.3f", c.heading.max) << "\n";
+        << evaluation::accuracyLines(c, "    ");
   }
   for (const RunSummary::Relations& r : s.relations) {
     const evaluation::RelationStats& st = r.stats;
@@ -103,15 +97,7 @@ std::string summaryIni(const RunSummary& s) {
   ini << "\n[timing]\nstep_median_us = " << s.step_median_us
       << "\nstep_p99_us = " << s.step_p99_us << "\n";
   if (s.accuracy) {
-    const evaluation::Comparison& c = *s.accuracy;
-    ini << "\n[accuracy]\nreference = " << s.reference << "\nmatched = " << c.position.n
-        << "\nunmatched = " << c.unmatched << "\nposition_mean_m = " << c.position.mean
-        << "\nposition_median_m = " << c.position.median
-        << "\nposition_rmse_m = " << c.position.rmse << "\nposition_p90_m = " << c.position.p90
-        << "\nposition_max_m = " << c.position.max << "\nheading_mean_deg = " << c.heading.mean
-        << "\nheading_median_deg = " << c.heading.median
-        << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
-        << "\n";
+    ini << "\n" << evaluation::accuracyIniSection(s.reference, *s.accuracy);
   }
   for (const RunSummary::Relations& r : s.relations) {
     const evaluation::RelationStats& st = r.stats;

@@ -42,42 +42,37 @@ pm::field::OccupancyGrid2D convert(const mrpt::maps::COccupancyGridMap2D& m,
   return out;
 }
 
+// One serialized MRPT object from a plain or gzip file; a file MRPT cannot parse is an
+// InputError with MRPT's innermost message.
+template <typename T>
+void readMrptFile(const std::string& path, const std::string& class_name, T& object) {
+  pm::io::requireFile(path);
+  try {
+    mrpt::io::CFileGZInputStream f;
+    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
+    auto arch = mrpt::serialization::archiveFrom(f);
+    arch >> object;
+  } catch (const pm::io::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw pm::io::InputError(path, "",
+                             "not a readable MRPT " + class_name + " (corrupt or truncated): " +
+                                 pm::mrpt_io::describeMrptError(e.what()));
+  }
+}
+
 }  // namespace
 
 pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
                                            const ProbabilityThresholds& t) {
-  pm::io::requireFile(path);
   mrpt::maps::COccupancyGridMap2D grid;
-  try {
-    mrpt::io::CFileGZInputStream f;
-    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
-    auto arch = mrpt::serialization::archiveFrom(f);
-    arch >> grid;
-  } catch (const pm::io::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw pm::io::InputError(path, "",
-                             "not a readable MRPT COccupancyGridMap2D (corrupt or truncated): " +
-                                 pm::mrpt_io::describeMrptError(e.what()));
-  }
+  readMrptFile(path, "COccupancyGridMap2D", grid);
   return convert(grid, t, path);
 }
 
 std::vector<RangeScan> loadMrptSimpleMapScans(const std::string& path, std::size_t* keyframes) {
-  pm::io::requireFile(path);
   mrpt::maps::CSimpleMap sm;
-  try {
-    mrpt::io::CFileGZInputStream f;
-    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
-    auto arch = mrpt::serialization::archiveFrom(f);
-    arch >> sm;
-  } catch (const pm::io::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw pm::io::InputError(path, "",
-                             "not a readable MRPT CSimpleMap (corrupt or truncated): " +
-                                 pm::mrpt_io::describeMrptError(e.what()));
-  }
+  readMrptFile(path, "CSimpleMap", sm);
   if (sm.empty()) throw pm::io::InputError(path, "", "the simplemap holds no keyframe");
   if (keyframes) *keyframes = sm.size();
   std::vector<RangeScan> scans;

@@ -86,4 +86,10 @@ struct Comparison {
 Comparison compare(const std::vector<EstimatedPose>& estimates, const Reference& reference,
                    double tolerance_s = 0.05);
 
+// The absolute errors as pm-localize and pm_score print them: "position error [m]: mean
+// ..., median ..., rmse ..., p90 ..., max ..." and "heading error [deg]: ..." lines, each
+// after `indent`; and the [accuracy] section of their INI summaries.
+std::string accuracyLines(const Comparison& c, const std::string& indent);
+std::string accuracyIniSection(const std::string& reference, const Comparison& c);
+
 }  // namespace pm::evaluation
