@@ -1,5 +1,7 @@
 #include "pm/config/config.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <sstream>
 
 #include "pm/io/error.hpp"
@@ -8,16 +10,14 @@
 namespace pm::config {
 namespace {
 
-std::string trimmed(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
 // "start_s:duration_s:offset_deg, ..." of [compass] bursts.
 std::vector<evaluation::CompassBurst> parseBursts(const io::ConfigReader& r, const std::string& text) {
   std::vector<evaluation::CompassBurst> out;
-  std::stringstream list(text);
+  std::string compact = text;  // "10:5:60, 40 : 2 : -30" -> "10:5:60,40:2:-30"
+  compact.erase(std::remove_if(compact.begin(), compact.end(),
+                               [](unsigned char c) { return std::isspace(c) != 0; }),
+                compact.end());
+  std::stringstream list(compact);
   std::string item;
   while (std::getline(list, item, ',')) {
     double v[3] = {0.0, 0.0, 0.0};
@@ -26,7 +26,7 @@ std::vector<evaluation::CompassBurst> parseBursts(const io::ConfigReader& r, con
     int n = 0;
     bool ok = true;
     while (std::getline(fields, f, ':')) {
-      ok = ok && n < 3 && io::parseFinite(trimmed(f), v[n]);
+      ok = ok && n < 3 && io::parseFinite(f, v[n]);
       ++n;
     }
     if (!ok || n != 3 || !(v[1] >= 0)) {
