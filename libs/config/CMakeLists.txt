@@ -3,3 +3,6 @@
 pm_add_library(config
   SOURCES src/config.cpp
   PUBLIC_DEPS pm::localize pm::replay pm::evaluation pm::sensors pm::io)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -10,6 +10,7 @@ pm_add_test(io_unit_test
     carmen_test.cpp
     ini_test.cpp
     tum_test.cpp
+    file_kind_number_test.cpp
   DEPS pm::io ZLIB::ZLIB BZip2::BZip2
   LABELS unit)
 

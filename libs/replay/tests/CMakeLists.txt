@@ -4,3 +4,7 @@ pm_add_test(replay_unit_test
   SOURCES rawlog_compass_test.cpp
   DEPS pm::replay pm::mrpt_io pm::io mrpt::io mrpt::serialization mrpt::obs
   LABELS unit)
+pm_add_test(replay_source_test
+  SOURCES log_source_test.cpp
+  DEPS pm::replay
+  LABELS unit)
