@@ -16,10 +16,11 @@ function(pm_add_library name)
   set_target_properties(pm_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# pm_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
-# One GoogleTest executable, registered with ctest by gtest_discover_tests.
+# pm_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s] [FIXTURES ...])
+# One GoogleTest executable, registered with ctest by gtest_discover_tests; FIXTURES are
+# ctest fixtures its tests require (made by a FIXTURES_SETUP test, e.g. generated inputs).
 function(pm_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS;FIXTURES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_compile_options(${name} PRIVATE ${PM_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
@@ -31,8 +32,12 @@ function(pm_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
+  set(fixture_props "")
+  if(ARG_FIXTURES)
+    set(fixture_props FIXTURES_REQUIRED "${ARG_FIXTURES}")
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
-                       DISCOVERY_TIMEOUT 60)
+                       ${fixture_props} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # pm_add_benchmark(<name> SOURCES ... DEPS ...)

@@ -1,0 +1,311 @@
+#!/usr/bin/env python3
+"""Writes the ROS bags the rosbag tests read, with the `rosbags` package (an independent
+writer: pure Python, from PyPI), never with this project's own code.
+
+    make-test-bags.py OUT_DIR RADISH_DIR
+
+OUT_DIR/unit/     small bags with known values (one of each container and compression)
+                  and the bad inputs (no laser topic, a /scan of the wrong type, a scan
+                  frame that tf does not link to base_link)
+OUT_DIR/radish/   the Intel and FR079 CARMEN logs as ROS 2 (sqlite3, MCAP) and ROS 1 bags
+
+CARMEN -> ROS mapping (docs/ros.md): one laser line gives, in this order, a /tf message
+odom -> base_link and a nav_msgs/Odometry on /odom (both the line's odometry pose), then
+a sensor_msgs/LaserScan on /scan in frame `laser`. Header stamps are the line's ipc time,
+the bag (receive) time is its logger time, both split exactly from the decimal text. The
+mounting base_link -> laser is between(robot pose, laser pose) of the line: one
+/tf_static message when every line gives the same value (Intel), else one /tf message per
+line just before its scan (FR079's laser poses are printed to 6 decimals, so the mounting
+they give varies in the last digits). ODOM lines are not written: pm-localize replays the
+odometry of the laser lines, so the bag carries exactly what the CARMEN replay uses.
+"""
+
+import bz2
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+from rosbags.rosbag1 import Writer as Writer1
+from rosbags.rosbag2 import StoragePlugin, Writer as Writer2
+from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+ROS2 = get_typestore(Stores.ROS2_HUMBLE)
+ROS1 = get_typestore(Stores.ROS1_NOETIC)
+# rosbags' ROS 1 store has no tf2_msgs: register it from its ROS 1 definition
+ROS1.register(get_types_from_msg('geometry_msgs/TransformStamped[] transforms',
+                                 'tf2_msgs/msg/TFMessage'))
+
+SCAN = 'sensor_msgs/msg/LaserScan'
+ODOM = 'nav_msgs/msg/Odometry'
+IMU = 'sensor_msgs/msg/Imu'
+TF = 'tf2_msgs/msg/TFMessage'
+STRING = 'std_msgs/msg/String'
+
+
+# ---- one writer interface over the three containers ---------------------------------
+
+class Bag:
+    """kind: 'db3', 'mcap', 'mcap-zstd' (ROS 2 folders) or 'ros1', 'ros1-bz2', 'ros1-lz4'."""
+
+    def __init__(self, path, kind):
+        self.kind = kind
+        self.ros1 = kind.startswith('ros1')
+        self.store = ROS1 if self.ros1 else ROS2
+        self.conns = {}
+        if self.ros1:
+            self.w = Writer1(path)
+            if kind != 'ros1':
+                fmt = Writer1.CompressionFormat.BZ2 if kind.endswith('bz2') else Writer1.CompressionFormat.LZ4
+                self.w.set_compression(fmt)
+        else:
+            plugin = StoragePlugin.SQLITE3 if kind == 'db3' else StoragePlugin.MCAP
+            self.w = Writer2(path, version=9, storage_plugin=plugin)
+            if kind == 'mcap-zstd':
+                self.w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+        self.w.open()
+
+    def write(self, topic, msgtype, msg, t_ns):
+        if topic not in self.conns:
+            self.conns[topic] = self.w.add_connection(topic, msgtype, typestore=self.store)
+        data = (self.store.serialize_ros1(msg, msgtype) if self.ros1
+                else self.store.serialize_cdr(msg, msgtype))
+        self.w.write(self.conns[topic], t_ns, bytes(data))
+
+    def close(self):
+        self.w.close()
+
+
+def T(store):
+    return store.types
+
+
+def stamp(store, sec, nsec):
+    return T(store)['builtin_interfaces/msg/Time'](sec=sec, nanosec=nsec)
+
+
+def header(store, sec, nsec, frame):
+    H = T(store)['std_msgs/msg/Header']
+    if store is ROS1:
+        return H(seq=0, stamp=stamp(store, sec, nsec), frame_id=frame)
+    return H(stamp=stamp(store, sec, nsec), frame_id=frame)
+
+
+def quat_yaw(store, yaw):
+    return T(store)['geometry_msgs/msg/Quaternion'](x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
+
+
+def transform(store, sec, nsec, parent, child, x, y, z, q):
+    t = T(store)
+    return t['geometry_msgs/msg/TransformStamped'](
+        header=header(store, sec, nsec, parent), child_frame_id=child,
+        transform=t['geometry_msgs/msg/Transform'](
+            translation=t['geometry_msgs/msg/Vector3'](x=x, y=y, z=z), rotation=q))
+
+
+def tf_msg(store, transforms):
+    return T(store)[TF](transforms=transforms)
+
+
+def odometry(store, sec, nsec, x, y, yaw):
+    t = T(store)
+    pose = t['geometry_msgs/msg/PoseWithCovariance'](
+        pose=t['geometry_msgs/msg/Pose'](position=t['geometry_msgs/msg/Point'](x=x, y=y, z=0.0),
+                                         orientation=quat_yaw(store, yaw)),
+        covariance=np.zeros(36, dtype=np.float64))
+    twist = t['geometry_msgs/msg/TwistWithCovariance'](
+        twist=t['geometry_msgs/msg/Twist'](linear=t['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0),
+                                           angular=t['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0)),
+        covariance=np.zeros(36, dtype=np.float64))
+    return t[ODOM](header=header(store, sec, nsec, 'odom'), child_frame_id='base_link', pose=pose,
+                   twist=twist)
+
+
+def laser_scan(store, sec, nsec, frame, angle_min, angle_inc, n, range_min, range_max, ranges,
+               intensities=()):
+    return T(store)[SCAN](
+        header=header(store, sec, nsec, frame), angle_min=angle_min,
+        angle_max=angle_min + angle_inc * (n - 1), angle_increment=angle_inc, time_increment=0.0,
+        scan_time=0.0, range_min=range_min, range_max=range_max,
+        ranges=np.array(ranges, dtype=np.float32), intensities=np.array(intensities, dtype=np.float32))
+
+
+def imu(store, sec, nsec, yaw, has_orientation=True):
+    t = T(store)
+    cov = np.zeros(9, dtype=np.float64)
+    if not has_orientation:
+        cov[0] = -1.0
+    zero = t['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0)
+    return t[IMU](header=header(store, sec, nsec, 'imu'), orientation=quat_yaw(store, yaw),
+                  orientation_covariance=cov, angular_velocity=zero,
+                  angular_velocity_covariance=np.zeros(9, dtype=np.float64),
+                  linear_acceleration=zero,
+                  linear_acceleration_covariance=np.zeros(9, dtype=np.float64))
+
+
+def open_bag(out, name, kind):
+    """A ROS 2 bag is a folder; a ROS 1 bag a file. Returns (writer, path of the bag)."""
+    path = out / (name + '.bag' if kind.startswith('ros1') else name)
+    return Bag(path, kind), path
+
+
+# ---- the unit bags: known values (the C++ test states the same numbers) --------------
+
+KINDS = ['db3', 'mcap', 'mcap-zstd', 'ros1', 'ros1-bz2', 'ros1-lz4']
+
+
+def write_known(out, kind):
+    b, _ = open_bag(out, 'known-' + kind, kind)
+    s = b.store
+    # static mounting base_link -> laser: (0.25, -0.1, 0.3), yaw 0.5 rad
+    b.write('/tf_static', TF, tf_msg(s, [transform(s, 100, 0, 'base_link', 'laser', 0.25, -0.1, 0.3,
+                                                   quat_yaw(s, 0.5))]), 100_000_000_000)
+    for k in range(3):
+        sec, nsec = 100 + k, 250_000_000
+        t_ns = sec * 1_000_000_000 + nsec + 1_000  # received 1 us after the stamp
+        b.write('/tf', TF, tf_msg(s, [transform(s, sec, nsec, 'odom', 'base_link', 1.0 + k, 2.0, 0.0,
+                                                quat_yaw(s, 0.1 * k))]), t_ns)
+        b.write('/odom', ODOM, odometry(s, sec, nsec, 1.0 + k, 2.0, 0.1 * k), t_ns)
+        b.write('/imu', IMU, imu(s, sec, nsec, -0.3 * k, has_orientation=k != 1), t_ns)
+        b.write('/scan', SCAN, laser_scan(s, sec, nsec, 'laser', -1.5, 0.75, 5, 0.1, 30.0,
+                                          [1.0 + k, 2.5, float('nan'), 30.0, 4.25],
+                                          [10.0, 20.0, 30.0, 40.0, 50.0]), t_ns + 2_000)
+    b.close()
+
+
+def write_bad(out, kind):
+    # no laser topic at all
+    b, _ = open_bag(out, 'nolaser-' + kind, kind)
+    s = b.store
+    b.write('/odom', ODOM, odometry(s, 5, 0, 0.0, 0.0, 0.0), 5_000_000_000)
+    b.write('/tf', TF, tf_msg(s, [transform(s, 5, 0, 'odom', 'base_link', 0.0, 0.0, 0.0, quat_yaw(s, 0.0))]),
+            5_000_000_000)
+    b.close()
+    # /scan of another type
+    b, _ = open_bag(out, 'wrongtype-' + kind, kind)
+    s = b.store
+    b.write('/scan', STRING, T(s)[STRING](data='not a scan'), 5_000_000_000)
+    b.close()
+    # a scan whose frame tf does not link to base_link
+    b, _ = open_bag(out, 'notf-' + kind, kind)
+    s = b.store
+    b.write('/tf_static', TF, tf_msg(s, [transform(s, 5, 0, 'base_link', 'camera', 0.0, 0.0, 0.0,
+                                                   quat_yaw(s, 0.0))]), 5_000_000_000)
+    b.write('/odom', ODOM, odometry(s, 5, 0, 0.0, 0.0, 0.0), 5_000_000_000)
+    b.write('/scan', SCAN, laser_scan(s, 5, 0, 'laser', -1.0, 1.0, 3, 0.0, 10.0, [1.0, 1.0, 1.0]),
+            5_000_000_000)
+    b.close()
+
+
+# ---- the Radish logs ----------------------------------------------------------------
+
+def split_time(text):
+    """'976052857.337530' -> (976052857, 337530000), exactly (no float on the way)."""
+    whole, _, frac = text.partition('.')
+    frac = (frac + '000000000')[:9]
+    return int(whole), int(frac)
+
+
+def wrap(a):
+    a = math.remainder(a, 2.0 * math.pi)
+    if a <= -math.pi:
+        a += 2.0 * math.pi
+    return a
+
+
+def between(a, b):
+    """pm/common/pose.hpp's between(), operation for operation (so the mounting is the
+    same double the CARMEN reader computes)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return (c * dx + s * dy, -s * dx + c * dy, wrap(b[2] - a[2]))
+
+
+def read_carmen(path):
+    """FLASER lines and the PARAMs before them, as pm::io's CARMEN reader reads them."""
+    params, lasers = {}, []
+    with bz2.open(path, 'rt') as f:
+        for line in f:
+            tok = line.split()
+            if not tok:
+                continue
+            if tok[0] == 'PARAM' and len(tok) >= 3:
+                params[tok[1]] = tok[2]
+            elif tok[0] == 'FLASER':
+                n = int(tok[1])
+                ranges = [float(v) for v in tok[2:2 + n]]
+                rest = tok[2 + n:]
+                laser = tuple(float(v) for v in rest[0:3])
+                robot = tuple(float(v) for v in rest[3:6])
+                lasers.append(dict(ranges=ranges, laser=laser, robot=robot, ipc=rest[6],
+                                   logger=rest[8], geometry=geometry(n, params)))
+    return lasers
+
+
+def geometry(n, params):
+    """(angle_min, angle_increment, range_max) as pm::io::flaserGeometry decides them."""
+    spans = n - 1 if n % 2 == 1 else n
+    start, step = -0.5 * math.pi, math.pi / spans
+    res = float(params.get('laser_front_laser_resolution', 0) or 0)
+    fov = float(params.get('laser_front_laser_fov', 0) or 0)
+    if res > 0:
+        step = res * math.pi / 180.0
+    elif fov > 0:
+        step = (fov * math.pi / 180.0) / spans
+    if res > 0 or fov > 0:
+        start = -0.5 * step * spans
+    mx = float(params.get('robot_front_laser_max', 0) or 0)
+    return start, step, mx if mx > 0 else 81.0
+
+
+def write_radish(lasers, out, name, kind):
+    b, path = open_bag(out, name, kind)
+    s = b.store
+    mounts = [between(l['robot'], l['laser']) for l in lasers]
+    static = all(m == mounts[0] for m in mounts)
+
+    def mount_tf(sec, nsec, m):
+        return transform(s, sec, nsec, 'base_link', 'laser', m[0], m[1], 0.0, quat_yaw(s, m[2]))
+
+    if static:
+        sec, nsec = split_time(lasers[0]['ipc'])
+        lsec, lnsec = split_time(lasers[0]["logger"])
+        b.write("/tf_static", TF, tf_msg(s, [mount_tf(sec, nsec, mounts[0])]),
+                lsec * 1_000_000_000 + lnsec)
+    for l, m in zip(lasers, mounts):
+        sec, nsec = split_time(l['ipc'])
+        lsec, lnsec = split_time(l['logger'])
+        t_ns = lsec * 1_000_000_000 + lnsec
+        x, y, th = l['robot']
+        odo_tf = transform(s, sec, nsec, 'odom', 'base_link', x, y, 0.0, quat_yaw(s, th))
+        b.write('/tf', TF, tf_msg(s, [odo_tf] if static else [odo_tf, mount_tf(sec, nsec, m)]), t_ns)
+        b.write('/odom', ODOM, odometry(s, sec, nsec, x, y, th), t_ns)
+        start, step, mx = l['geometry']
+        b.write('/scan', SCAN, laser_scan(s, sec, nsec, 'laser', start, step, len(l['ranges']), 0.0, mx,
+                                          l['ranges']), t_ns)
+    b.close()
+    return path
+
+
+def main():
+    out, radish = Path(sys.argv[1]), Path(sys.argv[2])
+    if out.exists():
+        shutil.rmtree(out)
+    (out / 'unit').mkdir(parents=True)
+    (out / 'radish').mkdir(parents=True)
+    for kind in KINDS:
+        write_known(out / 'unit', kind)
+    for kind in ['db3', 'mcap', 'ros1']:
+        write_bad(out / 'unit', kind)
+    for name in ['intel', 'fr079']:
+        lasers = read_carmen(radish / (name + '.clf.bz2'))
+        for kind in ['db3', 'mcap-zstd', 'ros1-lz4']:
+            p = write_radish(lasers, out / 'radish', name + '-' + kind, kind)
+            print(f'{p}: {len(lasers)} laser lines')
+    (out / 'done').write_text('ok\n')
+
+
+if __name__ == '__main__':
+    main()
