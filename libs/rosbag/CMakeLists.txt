@@ -11,6 +11,8 @@ pm_add_library(rosbag
     src/rosbag.cpp
   PUBLIC_DEPS pm::common pm::sensors Eigen3::Eigen
   PRIVATE_DEPS pm::io BZip2::BZip2 SQLite::SQLite3 PkgConfig::PM_ZSTD PkgConfig::PM_LZ4)
+# The test bags (scripts/make-test-bags.py), for this library's tests and pm-localize's.
+set(PM_TEST_BAGS ${PROJECT_BINARY_DIR}/test-bags CACHE INTERNAL "ROS bags written for the tests")
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -1,6 +1,8 @@
 #include "pm/rosbag/messages.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "bytes.hpp"
@@ -140,6 +142,15 @@ auto decode(std::string_view bytes, Encoding enc, Fn&& fn) {
 }
 
 }  // namespace
+
+double toSeconds(std::int64_t sec, std::uint32_t nanosec) {
+  char buf[48];
+  if (sec < 0) return static_cast<double>(sec) + nanosec / 1e9;  // no decimal text for these
+  std::snprintf(buf, sizeof buf, "%lld.%09u", static_cast<long long>(sec), nanosec);
+  return std::strtod(buf, nullptr);
+}
+
+double Header::stampSeconds() const { return toSeconds(stamp_sec, stamp_nanosec); }
 
 double yawOf(const Eigen::Quaterniond& q) {
   return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),

@@ -89,8 +89,19 @@ class TfTree {
     if (!l.known) l.parent = frameName(t.header.frame_id);
   }
 
-  // Pose of `frame` in `target`, when both hang from one root through known links.
+  // Pose of `frame` in `target`, when both hang from one root through known links. When
+  // target is an ancestor of frame (base_link above laser), only the links between them
+  // are composed, so a mounting comes out as exactly the transform the bag holds.
   std::optional<Eigen::Isometry3d> lookup(const std::string& target, const std::string& frame) const {
+    Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+    std::string f = frame;
+    for (int i = 0; i < 64 && f != target; ++i) {
+      const auto it = links_.find(f);
+      if (it == links_.end() || !it->second.known) break;
+      up = i == 0 ? it->second.transform : it->second.transform * up;
+      f = it->second.parent;
+    }
+    if (f == target) return up;
     const auto a = toRoot(target), b = toRoot(frame);
     if (!a || !b || a->first != b->first) return std::nullopt;
     return a->second.inverse() * b->second;
@@ -154,7 +165,8 @@ Pose2D planar(const Eigen::Isometry3d& T) {
 
 double seconds(std::int64_t ns) {
   const std::int64_t s = ns / 1000000000, rest = ns % 1000000000;
-  return static_cast<double>(s) + static_cast<double>(rest) * 1e-9;
+  if (rest < 0) return static_cast<double>(ns) * 1e-9;
+  return toSeconds(s, static_cast<std::uint32_t>(rest));
 }
 
 }  // namespace
@@ -173,7 +185,9 @@ RosbagContents readRosbag(const std::string& path, const RosbagReadOptions& opti
   }
   const BagTopic* imu = nullptr;
   if (options.read_compass) {
-    imu = chooseTopic(path, topics, options.imu_topic, "/imu", kImu, "compass", true);
+    // a bag without an Imu gives no compass (the tool then goes without); a named topic
+    // that is missing is an error
+    imu = chooseTopic(path, topics, options.imu_topic, "/imu", kImu, "compass", false);
   }
   std::vector<std::string> wanted = {scan->name};
   if (odom) wanted.push_back(odom->name);

@@ -1,6 +1,7 @@
 # pm::rosbag against bags written by an independent writer (the Python rosbags package,
 # installed from PyPI into a venv in the build folder by the fixture below).
-set(PM_TEST_BAGS ${PROJECT_BINARY_DIR}/test-bags)
+# PM_TEST_BAGS (libs/rosbag/CMakeLists.txt) is where they go; tests elsewhere that read
+# them require the fixture rosbag_test_bags.
 add_test(NAME rosbag_make_test_bags
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/make-test-bags.sh
                  ${PROJECT_BINARY_DIR}/rosbags-venv ${PM_TEST_BAGS} ${PM_SHARED_DATASETS}/radish)

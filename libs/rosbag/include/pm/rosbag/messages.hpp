@@ -29,7 +29,7 @@ struct Header {
   std::int32_t stamp_sec = 0;
   std::uint32_t stamp_nanosec = 0;
   std::string frame_id;
-  double stampSeconds() const { return stamp_sec + stamp_nanosec * 1e-9; }
+  double stampSeconds() const;  // the double nearest to sec.nanosec (toSeconds)
 };
 
 struct LaserScanMsg {
@@ -62,6 +62,12 @@ LaserScanMsg decodeLaserScan(std::string_view bytes, Encoding enc);
 OdometryMsg decodeOdometry(std::string_view bytes, Encoding enc);
 ImuMsg decodeImu(std::string_view bytes, Encoding enc);
 std::vector<TransformMsg> decodeTfMessage(std::string_view bytes, Encoding enc);
+
+// The double nearest to sec + nanosec / 1e9, correctly rounded (through the decimal
+// text): a stamp split exactly from a decimal time (a CARMEN log's "976052857.337530")
+// gives back the very double that text parses to, where sec + nanosec * 1e-9 can be a
+// bit off.
+double toSeconds(std::int64_t sec, std::uint32_t nanosec);
 
 // Yaw (rotation about z, radians) of a rotation: atan2 of its rotated x axis.
 double yawOf(const Eigen::Quaterniond& q);

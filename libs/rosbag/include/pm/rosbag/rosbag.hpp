@@ -24,7 +24,7 @@ struct RosbagReadOptions {
   // The robot frame the laser mounting is given in. Empty: the Odometry topic's
   // child_frame_id, else "base_link".
   std::string base_frame;
-  bool read_compass = false;  // compass events from a sensor_msgs/Imu topic's yaw
+  bool read_compass = false;  // compass events from a sensor_msgs/Imu topic's yaw, if any
   std::string imu_topic;      // empty: the only sensor_msgs/Imu topic
 };
 
