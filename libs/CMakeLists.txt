@@ -16,7 +16,8 @@ set(PM_LIBS
   plot        # PNG pictures: the map with overlays, line and bar charts (OpenCV)
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
-  replay      # log sources: CARMEN logs and rawlogs -> events, one at a time
+  rosbag      # ROS 1 / ROS 2 bags -> odometry/scan/compass events
+  replay      # log sources: CARMEN logs, rawlogs and ROS bags -> events, one at a time
   evaluation  # errors against a reference, relations, the reference compass (a test aid)
   config      # the localiser's INI file -> every stage's params
   report      # pm-localize's pictures
