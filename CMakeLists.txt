@@ -13,8 +13,7 @@ option(PM_BUILD_BENCHMARKS "Build the Google Benchmark programs (never run by ct
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(PmLibrary)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Ceres 2.1 REQUIRED)
+include(PmDependencies)
 
 if(PM_BUILD_TESTS)
   enable_testing()
@@ -39,4 +38,9 @@ if(PM_BUILD_TESTS)
 endif()
 if(PM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+include(PmInstall)
+if(PM_BUILD_TESTS)
+  add_subdirectory(packaging/tests)
 endif()

@@ -1,19 +1,59 @@
-# One helper for every library and test (CONVENTIONS §7).
+# One helper for every library, app and test (CONVENTIONS §7).
 
 set(PM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+include(GNUInstallDirs)
+
 # pm_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-# Creates target pm_<name> with alias pm::<name>; public headers under include/.
+# Creates target pm_<name> with alias pm::<name>; public headers under include/. The
+# library, its headers and its target (exported as pm::<name>) are installed
+# (cmake/PmInstall.cmake).
 function(pm_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(pm_${name} ${ARG_SOURCES})
   add_library(pm::${name} ALIAS pm_${name})
   target_include_directories(pm_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(pm_${name} PRIVATE ${PM_WARNINGS})
   target_link_libraries(pm_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
-  set_target_properties(pm_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(pm_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  pm_install_library(pm_${name} ${CMAKE_CURRENT_SOURCE_DIR}/include)
+endfunction()
+
+# pm_add_header_library(<name> [DEPS ...]): an INTERFACE library of headers only.
+function(pm_add_header_library name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  add_library(pm_${name} INTERFACE)
+  add_library(pm::${name} ALIAS pm_${name})
+  target_include_directories(pm_${name} INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(pm_${name} INTERFACE ${ARG_DEPS})
+  target_compile_features(pm_${name} INTERFACE cxx_std_17)
+  set_target_properties(pm_${name} PROPERTIES EXPORT_NAME ${name})
+  pm_install_library(pm_${name} ${CMAKE_CURRENT_SOURCE_DIR}/include)
+endfunction()
+
+# The library target joins the exported set; its public headers (include/pm/...) go to
+# the installed include folder. Private headers stay in src/ and are never installed.
+function(pm_install_library target include_dir)
+  install(TARGETS ${target} EXPORT pm_localizeTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+  if(EXISTS ${include_dir})
+    install(DIRECTORY ${include_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+  endif()
+endfunction()
+
+# pm_add_app(<name> SOURCES ... DEPS ...): a command-line tool, installed into bin/.
+function(pm_add_app name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE ${PM_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 endfunction()
 
 # pm_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])

@@ -1,6 +1,7 @@
 # Order follows the dependencies: core (Eigen only) first, then I/O and MRPT bridges.
 set(PM_LIBS
   common      # Pose2D, PointCloud, angle helpers (header-only)
+  buildinfo   # version, git commit and dependency versions for --version
   field       # distance/gradient fields, METHOD §1
   match       # Perfect Match with RPROP, METHOD §2
   match_ceres # Ceres cross-check of the matcher

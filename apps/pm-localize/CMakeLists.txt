@@ -1,3 +1,1 @@
-add_executable(pm-localize main.cpp)
-target_compile_options(pm-localize PRIVATE ${PM_WARNINGS})
-target_link_libraries(pm-localize PRIVATE pm::localize_tool)
+pm_add_app(pm-localize SOURCES main.cpp DEPS pm::localize_tool)

@@ -1,3 +1,1 @@
-add_executable(pm-map-build main.cpp)
-target_compile_options(pm-map-build PRIVATE ${PM_WARNINGS})
-target_link_libraries(pm-map-build PRIVATE pm::mapbuild)
+pm_add_app(pm-map-build SOURCES main.cpp DEPS pm::mapbuild)

@@ -1,0 +1,22 @@
+#pragma once
+// What a tool was built from, for every tool's --version (docs/install.md).
+
+#include <string>
+
+namespace pm::buildinfo {
+
+struct BuildInfo {
+  std::string project_version;  // CMake project version, e.g. "0.1.0"
+  std::string git_commit;       // short hash, "-dirty" with local changes, or "unknown"
+  std::string mrpt_version;     // the versions of the headers the build compiled against
+  std::string opencv_version;
+  std::string octomap_version;
+  std::string ceres_version;
+};
+
+BuildInfo buildInfo();
+
+// "<tool> <version> (commit <hash>)" and one line per dependency.
+std::string versionText(const std::string& tool);
+
+}  // namespace pm::buildinfo

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Builds the Debian packages with CPack from BUILD_DIR and checks, with dpkg-deb, what
+# they hold and what they declare: the tools, configs and service in pm-localize; headers,
+# libraries and the CMake package in pm-localize-dev; the Debian 12 runtime libraries of
+# MRPT, OpenCV, OctoMap, Ceres and libusb among pm-localize's dependencies.
+set -euo pipefail
+build=$1
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+(cd "$build" && cpack -G DEB -B "$out" > "$out/cpack.log" 2>&1) ||
+  { cat "$out/cpack.log" >&2; fail "cpack -G DEB failed"; }
+runtime=$(ls "$out"/pm-localize_*.deb 2>/dev/null | head -1)
+dev=$(ls "$out"/pm-localize-dev_*.deb 2>/dev/null | head -1)
+[ -f "$runtime" ] || fail "no pm-localize_*.deb in the CPack output: $(ls "$out")"
+[ -f "$dev" ] || fail "no pm-localize-dev_*.deb in the CPack output: $(ls "$out")"
+
+contents=$(dpkg-deb -c "$runtime")
+for f in ./usr/bin/pm-localize ./usr/bin/pm-map-build ./usr/bin/pm-robot \
+         ./usr/share/pm-localize/configs/radish.ini ./usr/lib/systemd/system/pm-robot.service; do
+  grep -q " $f\$" <<<"$contents" || fail "$(basename "$runtime") lacks $f"
+done
+grep -q '\.hpp$' <<<"$contents" && fail "$(basename "$runtime") carries headers"
+
+devcontents=$(dpkg-deb -c "$dev")
+for f in ./usr/include/pm/localize/localizer.hpp ./usr/include/pm/match/perfect_match.hpp \
+         ./usr/lib/LIBDIR/cmake/pm_localize/pm_localizeConfig.cmake \
+         ./usr/lib/LIBDIR/libpm_localize.a; do
+  # GNUInstallDirs puts libraries in lib/ or lib/<multiarch>/ depending on the prefix.
+  re=$(sed 's|/LIBDIR/|/([a-z0-9_-]+/)?|; s|\.|\\.|g' <<<"$f")
+  grep -Eq " $re\$" <<<"$devcontents" || fail "$(basename "$dev") lacks $f"
+done
+grep -q '/src/' <<<"$devcontents" && fail "$(basename "$dev") carries private headers (src/)"
+
+depends=$(dpkg-deb -f "$runtime" Depends)
+echo "pm-localize Depends: $depends"
+# The oracle: every shared library a packaged tool needs (its ELF NEEDED entries) belongs
+# to a Debian package that pm-localize declares.
+unpacked="$out/unpacked"
+dpkg-deb -x "$runtime" "$unpacked"
+for exe in "$unpacked"/usr/bin/*; do
+  for so in $(objdump -p "$exe" | awk '/NEEDED/ {print $2}'); do
+    path=$(ldconfig -p | awk -v so="$so" '$1 == so {print $NF; exit}')
+    [ -n "$path" ] || fail "$(basename "$exe") needs $so, which ldconfig does not know"
+    pkg=$(dpkg -S "$(readlink -f "$path")" 2>/dev/null | head -1 | cut -d: -f1) || true
+    [ -n "$pkg" ] || pkg=$(dpkg -S "$path" 2>/dev/null | head -1 | cut -d: -f1) || true
+    [ -n "$pkg" ] || fail "no Debian package owns $path ($so, needed by $(basename "$exe"))"
+    grep -Eq "(^|[ ,])$pkg( |,|\$)" <<<"$depends" ||
+      fail "$(basename "$exe") needs $so from $pkg, which pm-localize does not declare: $depends"
+  done
+done
+# ... and the ones the issue names are among them (pm-map-build reads OctoMaps, pm-robot
+# talks to USB devices and MRPT's laser drivers).
+for lib in libmrpt-maps libmrpt-hwdrivers libopencv-core liboctomap libusb-1.0-0; do
+  grep -q "$lib" <<<"$depends" || fail "pm-localize does not depend on $lib: $depends"
+done
+devdepends=$(dpkg-deb -f "$dev" Depends)
+echo "pm-localize-dev Depends: $devdepends"
+grep -q "pm-localize (= " <<<"$devdepends" || fail "pm-localize-dev does not depend on pm-localize"
+grep -q "libmrpt-dev" <<<"$devdepends" || fail "pm-localize-dev does not depend on libmrpt-dev"
+echo "PASS: $(basename "$runtime"), $(basename "$dev")"
