@@ -1,5 +1,10 @@
 # The localiser's INI file -> every stage's params struct (pm-localize, the on-robot
 # program), validated when read; unknown keys are errors.
 pm_add_library(config
-  SOURCES src/config.cpp
+  SOURCES src/config.cpp src/config_path.cpp
   PUBLIC_DEPS pm::localize pm::replay pm::evaluation pm::sensors pm::io)
+# Bare config names are also looked up in the source tree's configs/ (build-tree runs).
+target_compile_definitions(pm_config PRIVATE PM_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -11,8 +11,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 (cd "$build" && cpack -G DEB -B "$out" > "$out/cpack.log" 2>&1) ||
   { cat "$out/cpack.log" >&2; fail "cpack -G DEB failed"; }
-runtime=$(ls "$out"/pm-localize_*.deb 2>/dev/null | head -1)
-dev=$(ls "$out"/pm-localize-dev_*.deb 2>/dev/null | head -1)
+runtime=$(ls "$out"/pm-localize_*.deb 2>/dev/null | awk 'NR == 1') || true
+dev=$(ls "$out"/pm-localize-dev_*.deb 2>/dev/null | awk 'NR == 1') || true
 [ -f "$runtime" ] || fail "no pm-localize_*.deb in the CPack output: $(ls "$out")"
 [ -f "$dev" ] || fail "no pm-localize-dev_*.deb in the CPack output: $(ls "$out")"
 
@@ -37,16 +37,18 @@ depends=$(dpkg-deb -f "$runtime" Depends)
 echo "pm-localize Depends: $depends"
 # The oracle: every shared library a packaged tool needs (its ELF NEEDED entries) belongs
 # to a Debian package that pm-localize declares.
+declared=$(tr ',' '\n' <<<"$depends" | sed 's/(.*//; s/ //g')  # package names only
 unpacked="$out/unpacked"
 dpkg-deb -x "$runtime" "$unpacked"
 for exe in "$unpacked"/usr/bin/*; do
   for so in $(objdump -p "$exe" | awk '/NEEDED/ {print $2}'); do
-    path=$(ldconfig -p | awk -v so="$so" '$1 == so {print $NF; exit}')
+    # awk reads to the end (no early exit): a closed pipe would fail under pipefail.
+    path=$(ldconfig -p | awk -v so="$so" '$1 == so && !found {print $NF; found = 1}')
     [ -n "$path" ] || fail "$(basename "$exe") needs $so, which ldconfig does not know"
-    pkg=$(dpkg -S "$(readlink -f "$path")" 2>/dev/null | head -1 | cut -d: -f1) || true
-    [ -n "$pkg" ] || pkg=$(dpkg -S "$path" 2>/dev/null | head -1 | cut -d: -f1) || true
+    pkg=$(dpkg -S "$(readlink -f "$path")" 2>/dev/null | awk -F: 'NR == 1 {print $1}') || true
+    [ -n "$pkg" ] || pkg=$(dpkg -S "$path" 2>/dev/null | awk -F: 'NR == 1 {print $1}') || true
     [ -n "$pkg" ] || fail "no Debian package owns $path ($so, needed by $(basename "$exe"))"
-    grep -Eq "(^|[ ,])$pkg( |,|\$)" <<<"$depends" ||
+    grep -qxF "$pkg" <<<"$declared" ||
       fail "$(basename "$exe") needs $so from $pkg, which pm-localize does not declare: $depends"
   done
 done

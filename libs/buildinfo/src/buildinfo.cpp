@@ -32,4 +32,8 @@ std::string versionText(const std::string& tool) {
   return os.str();
 }
 
+bool isVersionRequest(int argc, const char* const* argv) {
+  return argc == 2 && std::string(argv[1]) == "--version";
+}
+
 }  // namespace pm::buildinfo

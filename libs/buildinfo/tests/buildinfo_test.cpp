@@ -27,4 +27,13 @@ TEST(BuildInfo, VersionTextStartsWithTheToolName) {
   EXPECT_NE(text.find("OctoMap "), std::string::npos);
 }
 
+TEST(BuildInfo, OnlyALoneVersionFlagIsAVersionRequest) {
+  const char* lone[] = {"pm-localize", "--version"};
+  const char* mixed[] = {"pm-localize", "--map", "--version"};
+  const char* none[] = {"pm-localize"};
+  EXPECT_TRUE(pm::buildinfo::isVersionRequest(2, lone));
+  EXPECT_FALSE(pm::buildinfo::isVersionRequest(3, mixed));
+  EXPECT_FALSE(pm::buildinfo::isVersionRequest(1, none));
+}
+
 }  // namespace

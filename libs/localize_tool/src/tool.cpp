@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "pm/config/config.hpp"
+#include "pm/config/config_path.hpp"
 #include "pm/evaluation/evaluate.hpp"
 #include "pm/evaluation/reference_compass.hpp"
 #include "pm/evaluation/relations.hpp"
@@ -154,6 +155,7 @@ struct Inputs {
   config::LocalizeConfig cfg;
   mapfile::MapData map;
   replay::ReplayLog log;
+  std::string config_file;  // the file --config named (docs/install.md), or empty
   CompassSpec compass;
   bool use_compass = false;
   std::size_t total_scans = 0;
@@ -162,7 +164,10 @@ struct Inputs {
 Inputs loadInputs(const Options& o) {
   Inputs in;
   config::LocalizeConfig& cfg = in.cfg;
-  if (!o.config.empty()) cfg = config::loadLocalizeConfig(o.config);
+  if (!o.config.empty()) {
+    in.config_file = config::resolveConfigPath(o.config);
+    cfg = config::loadLocalizeConfig(in.config_file);
+  }
   if (!o.sensor.empty()) cfg.replay.sensor_label = o.sensor;
   const match::MatchParams& match = cfg.localizer.tracking.match;
 
@@ -397,6 +402,8 @@ int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const
 
 int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
   Inputs in = loadInputs(o);
+  err << "pm-localize: config: "
+      << (in.config_file.empty() ? "none given, built-in defaults" : in.config_file) << "\n";
   localize::Localizer localizer(in.map.field, in.map.occupancy, in.cfg.localizer);
   StepFiles files(o);
   const RunRecord rec = replayLoop(o, in, localizer, files, bar_allowed);

@@ -19,4 +19,7 @@ BuildInfo buildInfo();
 // "<tool> <version> (commit <hash>)" and one line per dependency.
 std::string versionText(const std::string& tool);
 
+// For every tool's main(): true when the command line is `<tool> --version`.
+bool isVersionRequest(int argc, const char* const* argv);
+
 }  // namespace pm::buildinfo
