@@ -2,6 +2,7 @@
 # tools. docs/architecture.md has the picture and the table.
 set(PM_LIBS
   common      # Pose2D, PointCloud, angle helpers (header-only)
+  buildinfo   # version, git commit and dependency versions for --version
   field       # distance/gradient fields, METHOD §1
   match       # Perfect Match with RPROP, METHOD §2
   match_ceres # Ceres cross-check of the matcher
