@@ -15,6 +15,8 @@ set(PM_LIBS
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
   localize_tool # pm-localize: config, log replay, evaluation, the tool function
+  devices     # pm-robot's sources and hardware: UDP, serial, USB, Dynamixel, MRPT lasers, cameras
+  robot       # pm-robot: datagrams, the fixed-period loop over the Localizer, outputs
 )
 foreach(lib IN LISTS PM_LIBS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)

@@ -1,0 +1,3 @@
+#include "pm/robot/tool.hpp"
+
+int main(int argc, char** argv) { return pm::robot::runRobotTool(argc, argv); }

@@ -1,0 +1,29 @@
+#pragma once
+// The exploration command published while INITIALISING without a compass: the paper
+// lets the robot explore until global localisation decides (METHOD §4). Forward until an
+// obstacle is ahead, then turn on the spot. No I/O: points in, a command out.
+
+#include "pm/common/pose.hpp"
+
+namespace pm::robot {
+
+// [exploration] section.
+struct ExplorationParams {
+  bool enabled = true;
+  double forward_speed_mps = 0.2;
+  double turn_speed_rad_s = 0.5236;  // 30 deg/s, counter-clockwise
+  // An obstacle: a point ahead (x > 0) within obstacle_distance_m and |y| < half_width_m.
+  double obstacle_distance_m = 0.8;
+  double half_width_m = 0.35;
+};
+
+struct VelocityCommand {
+  double v_mps = 0.0;
+  double w_rad_s = 0.0;
+  bool turning = false;
+};
+
+// points: the last scan in the vehicle frame.
+VelocityCommand explorationCommand(const PointCloud& points, const ExplorationParams& params);
+
+}  // namespace pm::robot

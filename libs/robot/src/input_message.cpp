@@ -1,0 +1,164 @@
+#include "pm/robot/input_message.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+namespace pm::robot {
+namespace {
+
+std::vector<std::string> splitSpaces(const std::string& s) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t sp = s.find(' ', start);
+    parts.push_back(s.substr(start, sp == std::string::npos ? std::string::npos : sp - start));
+    if (sp == std::string::npos) break;
+    start = sp + 1;
+  }
+  return parts;
+}
+
+bool parseDouble(const std::string& s, double lo, double hi, double* v) {
+  if (s.empty() || s.size() > 32) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(s.c_str(), &end);
+  // strtod also takes "inf", "nan" and hex floats: finiteness and the range rule out the
+  // first two, and a hex float within range is still a number.
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(x) || x < lo || x > hi) {
+    return false;
+  }
+  *v = x;
+  return true;
+}
+
+bool parseSeq(const std::string& s, std::uint64_t* v) {
+  if (s.empty() || s.size() > 19) return false;  // < 2^63
+  std::uint64_t x = 0;
+  for (const char c : s) {
+    if (c < '0' || c > '9') return false;
+    x = x * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  *v = x;
+  return true;
+}
+
+}  // namespace
+
+const char* toString(ParseOutcome o) {
+  switch (o) {
+    case ParseOutcome::kOk: return "ok";
+    case ParseOutcome::kGarbage: return "garbage";
+    case ParseOutcome::kMalformed: return "malformed";
+    case ParseOutcome::kOversized: return "oversized";
+  }
+  return "?";
+}
+
+ParseResult parseInputLine(const std::string& bytes) {
+  ParseResult r;
+  if (bytes.size() > kMaxInputBytes) {
+    r.outcome = ParseOutcome::kOversized;
+    r.why = std::to_string(bytes.size()) + " bytes, at most " + std::to_string(kMaxInputBytes);
+    return r;
+  }
+  std::string s = bytes;
+  if (!s.empty() && s.back() == '\n') s.pop_back();
+  if (!s.empty() && s.back() == '\r') s.pop_back();
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c > 0x7E) {
+      r.outcome = ParseOutcome::kGarbage;
+      r.why = "byte " + std::to_string(c) + " is not printable ASCII";
+      return r;
+    }
+  }
+  const std::vector<std::string> f = splitSpaces(s);
+  InputMessage& m = r.message;
+  std::size_t want = 0;
+  if (f[0] == "PMO1") {
+    m.kind = InputMessage::Kind::kOdometry;
+    want = 6;
+  } else if (f[0] == "PMC1") {
+    m.kind = InputMessage::Kind::kCompass;
+    want = 4;
+  } else {
+    r.outcome = ParseOutcome::kGarbage;
+    r.why = "does not start with PMO1 or PMC1";
+    return r;
+  }
+  r.outcome = ParseOutcome::kMalformed;
+  if (f.size() != want) {
+    r.why = f[0] + " needs " + std::to_string(want - 1) + " fields, got " + std::to_string(f.size() - 1);
+    return r;
+  }
+  if (!parseSeq(f[1], &m.sequence)) {
+    r.why = "sequence '" + f[1] + "' is not an unsigned integer below 2^63";
+    return r;
+  }
+  if (!parseDouble(f[2], 0.0, 1e10, &m.t_s)) {
+    r.why = "t_s '" + f[2] + "' is not a number in [0, 1e10]";
+    return r;
+  }
+  if (m.kind == InputMessage::Kind::kOdometry) {
+    const char* names[3] = {"x_m", "y_m", "theta_rad"};
+    double v[3];
+    for (int i = 0; i < 3; ++i) {
+      const double lim = i < 2 ? 1e6 : 1e3;
+      if (!parseDouble(f[3 + i], -lim, lim, &v[i])) {
+        r.why = std::string(names[i]) + " '" + f[3 + i] + "' is not a number in [-" +
+                (i < 2 ? "1e6" : "1e3") + ", " + (i < 2 ? "1e6" : "1e3") + "]";
+        return r;
+      }
+    }
+    m.odometry = {v[0], v[1], v[2]};
+  } else if (!parseDouble(f[3], -1e3, 1e3, &m.heading_rad)) {
+    r.why = "heading_rad '" + f[3] + "' is not a number in [-1e3, 1e3]";
+    return r;
+  }
+  r.outcome = ParseOutcome::kOk;
+  return r;
+}
+
+std::string formatInputLine(const InputMessage& m) {
+  char buf[kMaxInputBytes];
+  if (m.kind == InputMessage::Kind::kOdometry) {
+    std::snprintf(buf, sizeof buf, "PMO1 %llu %.6f %.6f %.6f %.6f",
+                  static_cast<unsigned long long>(m.sequence), m.t_s, m.odometry.x, m.odometry.y,
+                  m.odometry.theta);
+  } else {
+    std::snprintf(buf, sizeof buf, "PMC1 %llu %.6f %.6f",
+                  static_cast<unsigned long long>(m.sequence), m.t_s, m.heading_rad);
+  }
+  return buf;
+}
+
+std::optional<InputMessage> InputFilter::accept(const std::string& bytes, std::string* why) {
+  ++counters_.received;
+  ParseResult r = parseInputLine(bytes);
+  if (why) *why = r.why;
+  switch (r.outcome) {
+    case ParseOutcome::kGarbage: ++counters_.garbage; return std::nullopt;
+    case ParseOutcome::kMalformed: ++counters_.malformed; return std::nullopt;
+    case ParseOutcome::kOversized: ++counters_.oversized; return std::nullopt;
+    case ParseOutcome::kOk: break;
+  }
+  const int k = r.message.kind == InputMessage::Kind::kOdometry ? 0 : 1;
+  if ((last_seq_[k] && r.message.sequence <= *last_seq_[k]) || r.message.t_s < last_t_[k]) {
+    ++counters_.replayed;
+    if (why) {
+      *why = "sequence " + std::to_string(r.message.sequence) + " at or below the last accepted " +
+             std::to_string(last_seq_[k] ? *last_seq_[k] : 0) + ", or time going backwards";
+    }
+    return std::nullopt;
+  }
+  last_seq_[k] = r.message.sequence;
+  last_t_[k] = r.message.t_s;
+  ++counters_.accepted;
+  return r.message;
+}
+
+}  // namespace pm::robot
