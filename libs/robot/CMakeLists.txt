@@ -1,11 +1,13 @@
 # pm-robot as a library: the pose datagram and the odometry/compass input format (pure
 # codecs), cycle-time accounting, the exploration command, the saved last pose, and the
 # fixed-period loop that drives the Localizer from live or replayed sources.
+find_package(MRPT 2.5 REQUIRED COMPONENTS io serialization obs poses)
 pm_add_library(robot
   SOURCES src/pose_message.cpp src/input_message.cpp src/cycle_stats.cpp src/exploration.cpp
-          src/last_pose.cpp src/periodic.cpp src/tool.cpp
-  PUBLIC_DEPS pm::common
-  PRIVATE_DEPS pm::io pm::devices)
+          src/last_pose.cpp src/periodic.cpp src/replay_source.cpp src/robot_core.cpp
+          src/robot_config.cpp src/session_rawlog.cpp src/robot_loop.cpp src/tool.cpp
+  PUBLIC_DEPS pm::common pm::global pm::localize_tool pm::sensors
+  PRIVATE_DEPS pm::io pm::devices pm::mapfile mrpt::io mrpt::serialization mrpt::obs mrpt::poses)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

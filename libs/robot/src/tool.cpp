@@ -1,46 +1,104 @@
 #include "pm/robot/tool.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pm/devices/usb.hpp"
+#include "pm/io/error.hpp"
+#include "pm/robot/robot_loop.hpp"
 
 namespace pm::robot {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: pm-robot --config ROBOT.ini [options]\n"
+    "usage: pm-robot --config ROBOT.ini [--init x,y,yaw_deg | --global] [--duration S]\n"
     "       pm-robot --list-devices\n"
     "\n"
     "The on-robot localiser: reads the sensors the config names (or replays a log), runs\n"
-    "one Localizer cycle per period and publishes pose, covariance and state over UDP.\n"
+    "one Localizer cycle per period and publishes pose, covariance and state over UDP\n"
+    "(docs/robot.md). SIGINT/SIGTERM stop it cleanly; SIGUSR1 prints the statistics.\n"
+    "  --config FILE       robot INI file (configs/robot-*.ini); unknown keys are errors\n"
+    "  --init x,y,yaw_deg  start tracking from this pose in the map frame\n"
+    "  --global            start with global localisation (ignore the last saved pose)\n"
+    "                      default: the [last_pose] file when it exists, else global\n"
+    "  --duration S        stop after S seconds (wall clock)\n"
     "  --list-devices      USB devices attached, and which config section would use them\n"
     "  --help              this text\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<double> numbers(const std::string& s, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(x)) {
+      throw UsageError(what + ": '" + s + "' is not a comma-separated list of numbers");
+    }
+    v.push_back(x);
+  }
+  return v;
+}
 
 }  // namespace
 
 int runRobotTool(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  std::string config;
   bool list = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      out << kUsage;
-      return 0;
+  RunOptions opt;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      const auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        out << kUsage;
+        return 0;
+      } else if (a == "--list-devices") {
+        list = true;
+      } else if (a == "--config") {
+        config = value();
+      } else if (a == "--init") {
+        const auto v = numbers(value(), "--init");
+        if (v.size() != 3) throw UsageError("--init takes x,y,yaw_deg");
+        opt.init = Pose2D{v[0], v[1], wrapAngle(deg2rad(v[2]))};
+      } else if (a == "--global") {
+        opt.global = true;
+      } else if (a == "--duration") {
+        const auto v = numbers(value(), "--duration");
+        if (v.size() != 1 || v[0] <= 0) throw UsageError("--duration takes seconds > 0");
+        opt.duration_s = v[0];
+      } else {
+        throw UsageError("unknown option '" + a + "'");
+      }
     }
-    if (a == "--list-devices") {
-      list = true;
-    } else {
-      err << "pm-robot: unknown option '" << a << "'\n" << kUsage;
-      return 2;
-    }
+    if (opt.init && opt.global) throw UsageError("--init and --global exclude each other");
+    if (!list && config.empty()) throw UsageError("--config is required");
+  } catch (const UsageError& e) {
+    err << "pm-robot: " << e.what() << "\n" << kUsage;
+    return 2;
   }
   if (list) {
     out << devices::formatDeviceList(devices::listUsbDevices());
     return 0;
   }
-  err << "pm-robot: --config is required\n" << kUsage;
-  return 2;
+  try {
+    return runRobot(loadRobotConfig(config), opt, err);
+  } catch (const std::exception& e) {
+    err << "pm-robot: " << e.what() << "\n";
+    return 1;
+  }
 }
 
 int runRobotTool(int argc, const char* const* argv) {

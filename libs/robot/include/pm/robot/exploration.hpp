@@ -11,7 +11,7 @@ namespace pm::robot {
 struct ExplorationParams {
   bool enabled = true;
   double forward_speed_mps = 0.2;
-  double turn_speed_rad_s = 0.5236;  // 30 deg/s, counter-clockwise
+  double turn_speed_rad_s = 0.5235987755982988;  // 30 deg/s, counter-clockwise (file: turn_speed_deg_per_s)
   // An obstacle: a point ahead (x > 0) within obstacle_distance_m and |y| < half_width_m.
   double obstacle_distance_m = 0.8;
   double half_width_m = 0.35;

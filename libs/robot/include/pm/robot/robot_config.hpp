@@ -1,0 +1,107 @@
+#pragma once
+// The pm-robot INI file (docs/robot.md): pm-localize's stage sections ([laser],
+// [tracking], [odometry], [match], [rprop], [global], [lost], [log]) plus pm-robot's
+// own. Keys are the params-struct fields; unknown keys and sections are errors, except
+// the MRPT laser section named by [laser_source] section, which is MRPT's
+// (rawlog-grabber's keys, read by the driver).
+
+#include <cstdint>
+#include <string>
+
+#include "pm/localize_tool/config.hpp"
+#include "pm/robot/exploration.hpp"
+#include "pm/robot/replay_source.hpp"
+#include "pm/robot/robot_core.hpp"
+
+namespace pm::robot {
+
+// [robot] section.
+struct LoopParams {
+  std::string map;            // .pmmap built by pm-map-build (relative to the config file)
+  std::string source = "replay";  // replay | live
+  double period_ms = 100.0;   // the cycle: 100 RobVigil, 40 MSL (10..1000)
+};
+
+// [udp_out] section: where poses go.
+struct UdpOutParams {
+  std::string address = "127.0.0.1";
+  int port = 5600;
+  std::string format = "binary";  // binary | json
+};
+
+// [odometry_in] section: odometry/compass lines over UDP (pm/robot/input_message.hpp).
+struct OdometryInParams {
+  bool enabled = false;
+  std::string address = "127.0.0.1";  // listen only here; 0.0.0.0 = every interface
+  int port = 5601;
+};
+
+// [odometry_serial] section: the same lines over a serial port.
+struct OdometrySerialParams {
+  bool enabled = false;
+  std::string device = "/dev/ttyUSB0";
+  int baud = 115200;
+};
+
+// [laser_source] section (source = live): which MRPT grabber section is the laser.
+struct LaserSourceParams {
+  std::string section;  // e.g. LASER; empty = no live laser
+  double reopen_interval_s = 2.0;  // a laser that failed is reopened this often
+};
+
+// [dynamixel] section: the tilting laser's servo (source = live).
+struct DynamixelParams {
+  bool enabled = false;
+  std::string device = "/dev/ttyUSB0";
+  int baud = 1000000;
+  int id = 1;
+  double sweep_min_deg = 120.0;
+  double sweep_max_deg = 180.0;
+  double speed_rpm = 10.0;
+};
+
+// [camera] section (source = live): OpenCV VideoCapture ("0", /dev/video0, a file).
+struct CameraParams {
+  bool enabled = false;
+  std::string device = "0";
+};
+
+// [usb] section.
+struct UsbParams {
+  bool watch = true;  // enumerate at start and report hot-plug events
+};
+
+// [last_pose] section.
+struct LastPoseParams {
+  std::string file;          // empty: not saved, no resume
+  double interval_s = 5.0;   // saved this often (wall clock) and on exit
+};
+
+// [output] section.
+struct OutputParams {
+  std::string jsonl;           // JSON-lines log of every published message; empty = none
+  std::string session_rawlog;  // MRPT rawlog of everything received; empty = none
+};
+
+struct RobotConfig {
+  std::string file;  // the INI path, for messages and relative paths
+  localize_tool::LocalizeConfig localize;
+  LoopParams loop;
+  ReplaySourceParams replay;
+  UdpOutParams udp_out;
+  OdometryInParams odometry_in;
+  OdometrySerialParams odometry_serial;
+  LaserSourceParams laser_source;
+  DynamixelParams dynamixel;
+  CameraParams camera;
+  UsbParams usb;
+  LastPoseParams last_pose;
+  OutputParams output;
+  HealthParams health;
+  ExplorationParams exploration;
+};
+
+// Throws io::ConfigError naming file, line, section, key and the allowed range.
+RobotConfig loadRobotConfig(const std::string& path);
+
+}  // namespace pm::robot

@@ -1,0 +1,42 @@
+#pragma once
+// The session record: everything pm-robot received (odometry, compass, laser scans), as
+// an MRPT rawlog (a stream of observations: CObservationOdometry, CObservationIMU with
+// the yaw, CObservation2DRangeScan), so a field problem is replayed with pm-localize or
+// MRPT's own tools. Written as it comes and flushed every cycle: after a crash the file
+// holds every whole observation before it; closed cleanly on exit.
+
+#include <memory>
+#include <string>
+
+#include "pm/common/pose.hpp"
+#include "pm/sensors/laser_scan.hpp"
+
+namespace pm::robot {
+
+class SessionRawlog {
+ public:
+  // Throws io::InputError naming the path when it cannot be created.
+  explicit SessionRawlog(const std::string& path);
+  ~SessionRawlog();
+  SessionRawlog(const SessionRawlog&) = delete;
+  SessionRawlog& operator=(const SessionRawlog&) = delete;
+
+  void addOdometry(double t, const Pose2D& odometry);
+  void addCompass(double t, double heading_rad);
+  // The beams keep their angles: MRPT's scans are symmetric about the sensor's x axis, so
+  // an asymmetric scan (CARMEN's -90..+89 degrees) is written with the sensor pose turned
+  // by the offset.
+  void addScan(const sensors::LaserScan& scan);
+  void flush();
+  void close();
+  std::size_t written() const { return written_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_;
+  std::size_t written_ = 0;
+};
+
+}  // namespace pm::robot

@@ -1,0 +1,140 @@
+#include "pm/robot/robot_core.hpp"
+
+#include <cstdio>
+
+namespace pm::robot {
+namespace {
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", s);
+  return buf;
+}
+
+}  // namespace
+
+RobotCore::RobotCore(const field::DistanceField& field, const field::OccupancyGrid2D& occupancy,
+                     CoreParams params, StartPose start, bool use_compass)
+    : params_(params),
+      start_(std::move(start)),
+      use_compass_(use_compass),
+      localizer_(field, occupancy, params.localizer) {
+  last_step_msg_.reason = "waiting for the first laser scan";
+}
+
+void RobotCore::addOdometry(double t, const Pose2D& odometry) {
+  localizer_.addOdometry(t, odometry);
+  odom_latest_ = odometry;
+  last_odom_t_ = t;
+}
+
+void RobotCore::addCompass(double t, double heading_rad) {
+  if (use_compass_) localizer_.addCompass(t, heading_rad);
+}
+
+PoseMessage RobotCore::addScan(double t, const sensors::LaserScan& scan) {
+  if (!started_) {
+    // Started at the first scan, after the odometry before it, as pm-localize does.
+    started_ = true;
+    if (start_.kind == StartPose::Kind::kPose) {
+      localizer_.startTracking(start_.pose, use_compass_);
+    } else {
+      localizer_.startGlobal({}, use_compass_);
+    }
+  }
+  const PointCloud points = sensors::laserScanToPoints(scan, params_.laser);
+  const global::LocalizerStep st = localizer_.addScan(t, points);
+  ++steps_;
+  last_scan_t_ = t;
+  odom_at_step_ = odom_latest_;
+  if (st.pose_valid) {
+    last_estimate_ = st.estimate;
+    last_estimate_t_ = t;
+  }
+  PoseMessage m = fromStep(st, points);
+  m.stamp_s = t;
+  m.pose_t_s = t;
+  last_step_msg_ = m;
+  return m;
+}
+
+PoseMessage RobotCore::fromStep(const global::LocalizerStep& st, const PointCloud& points) const {
+  PoseMessage m;
+  switch (st.state) {
+    case global::LocalizerState::kInitialising: m.state = RobotState::kInitialising; break;
+    case global::LocalizerState::kLost: m.state = RobotState::kLost; break;
+    case global::LocalizerState::kTracking:
+      m.state = st.tracking && st.tracking->step_state != localize::StepState::kTracking
+                    ? RobotState::kPredictOnly
+                    : RobotState::kTracking;
+      break;
+  }
+  m.pose_valid = st.pose_valid;
+  if (st.pose_valid) {
+    m.pose = st.estimate.pose;
+    m.covariance = st.estimate.covariance;
+  }
+  std::string reason = st.note;
+  if (st.tracking && !st.tracking->note.empty()) {
+    reason += (reason.empty() ? "" : "; ") + st.tracking->note;
+  }
+  if (reason.empty()) {
+    switch (m.state) {
+      case RobotState::kInitialising:
+        reason = std::string("global localisation") + (use_compass_ ? "" : " without compass");
+        if (st.global) reason += ", " + std::to_string(st.global->live) + " hypotheses";
+        break;
+      case RobotState::kTracking: reason = "scan matched"; break;
+      case RobotState::kPredictOnly: reason = "match not used"; break;
+      case RobotState::kLost: reason = "match bad for too long"; break;
+    }
+  }
+  m.reason = reason;
+  // METHOD §4: without a compass the robot explores while the hypotheses converge.
+  if (m.state == RobotState::kInitialising && !use_compass_ && params_.exploration.enabled) {
+    const VelocityCommand c = explorationCommand(points, params_.exploration);
+    m.command_valid = true;
+    m.command_v_mps = c.v_mps;
+    m.command_w_radps = c.w_rad_s;
+    m.reason += c.turning ? "; exploring: obstacle ahead, turning" : "; exploring: forward";
+  }
+  return m;
+}
+
+PoseMessage RobotCore::status(double now_s) const {
+  PoseMessage m = last_step_msg_;
+  m.stamp_s = now_s;
+  if (!last_scan_t_) {
+    m.state = RobotState::kInitialising;
+    m.pose_valid = false;
+    m.reason = "waiting for the first laser scan";
+    return m;
+  }
+  const double silent = now_s - *last_scan_t_;
+  if (silent >= params_.health.laser_lost_s) {
+    m.state = RobotState::kLost;
+    m.pose_valid = false;
+    m.predicted = false;
+    m.command_valid = false;
+    m.reason = "laser silent for " + seconds(silent) + " (LOST after " +
+               seconds(params_.health.laser_lost_s) + ")";
+    return m;
+  }
+  // Between scans, or with the laser silent: the last estimate moved on by the odometry
+  // that came since, marked as predicted with the odometry's time.
+  if (m.pose_valid && odom_latest_ && odom_at_step_ && last_odom_t_ && *last_odom_t_ > *last_scan_t_) {
+    m.pose = compose(m.pose, between(*odom_at_step_, *odom_latest_));
+    m.pose_t_s = *last_odom_t_;
+    m.predicted = true;
+  }
+  if (silent >= params_.health.laser_timeout_s) {
+    m.command_valid = false;
+    if (m.state == RobotState::kTracking || m.state == RobotState::kPredictOnly) {
+      m.state = RobotState::kPredictOnly;
+    }
+    m.reason = "no laser scan for " + seconds(silent);
+  }
+  return m;
+}
+
+}  // namespace pm::robot

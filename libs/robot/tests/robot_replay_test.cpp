@@ -1,0 +1,191 @@
+// pm-robot end to end on the replay source over loopback UDP, on real data (the first
+// scans of the Intel Radish log, map from its SLAM-corrected keyframes): the same
+// trajectory as pm-localize, the session rawlog replayable by pm-localize, and the faults
+// the issue names (a laser that stops for 2 s, one that never comes back, garbage on the
+// odometry port).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "pm/devices/udp.hpp"
+#include "pm/io/tum.hpp"
+#include "pm/localize_tool/tool.hpp"
+#include "pm/robot/input_message.hpp"
+#include "robot_test_util.hpp"
+
+namespace pm::robot {
+namespace {
+
+using test_util::data;
+using test_util::RobotRun;
+
+std::vector<io::TumPose> pmLocalize(const std::string& dir, const std::string& log) {
+  test::writeFile(dir + "/localize.ini", data().radish_ini);
+  const test::ToolRun r = test::runTool(
+      localize_tool::runLocalizeTool, "pm-localize",
+      {"--map", data().map, "--log", log, "--config", dir + "/localize.ini", "--init", "0,0,0",
+       "--out", dir + "/localize.tum", "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  return io::readTum(dir + "/localize.tum");
+}
+
+// Largest position difference between pm-robot's per-step poses and `ref` at the same
+// times; `matched` counts the steps found in ref.
+double maxDifference(const std::vector<PoseMessage>& msgs, const std::vector<io::TumPose>& ref,
+                     std::size_t* matched) {
+  std::map<long long, Pose2D> by_time;  // the TUM file's times have 6 decimals
+  for (const io::TumPose& p : ref) by_time[std::llround(p.t * 1e6)] = p.pose;
+  double worst = 0.0;
+  *matched = 0;
+  for (const PoseMessage& m : msgs) {
+    if (!m.pose_valid || m.predicted) continue;
+    const auto it = by_time.find(std::llround(m.pose_t_s * 1e6));
+    if (it == by_time.end()) continue;
+    ++*matched;
+    worst = std::max(worst, std::hypot(m.pose.x - it->second.x, m.pose.y - it->second.y));
+  }
+  return worst;
+}
+
+std::string replaySections(const std::string& log, double speed, double period_ms,
+                           const std::string& extra = "") {
+  return "[robot]\nmap = " + data().map + "\nsource = replay\nperiod_ms = " +
+         std::to_string(period_ms) + "\n[replay]\nlog = " + log + "\nspeed = " +
+         std::to_string(speed) + "\n" + extra;
+}
+
+TEST(RobotReplay, Intel300At10xGivesPmLocalizesTrajectoryOverUdp) {
+  const std::string dir = test::makeTempDir("robot_e2e");
+  const RobotRun run = test_util::runRobot(
+      dir,
+      replaySections(data().log300, 10.0, 100.0) + "[output]\njsonl = " + dir +
+          "/poses.jsonl\nsession_rawlog = " + dir + "/session.rawlog\n",
+      {"--init", "0,0,0"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(run.undecodable, 0u);
+  const std::vector<io::TumPose> ref = pmLocalize(dir, data().log300);
+  ASSERT_EQ(ref.size(), 300u);
+  std::size_t matched = 0;
+  const double worst = maxDifference(run.messages, ref, &matched);
+  EXPECT_EQ(matched, 300u);  // every step published, each at a time pm-localize has
+  EXPECT_LE(worst, 1e-3);    // the same code on the same inputs: the same trajectory
+  std::cout << "pm-robot vs pm-localize, Intel first 300 scans at 10x: " << matched
+            << " poses, max difference " << worst << " m\n";
+  // Sequence numbers count up from 0 without gaps (loopback loses nothing here).
+  for (std::size_t i = 0; i < run.messages.size(); ++i) EXPECT_EQ(run.messages[i].sequence, i);
+  // The JSON-lines log holds every message.
+  const std::string jsonl = test::readFile(dir + "/poses.jsonl");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(jsonl.begin(), jsonl.end(), '\n')), run.messages.size());
+
+  // The session rawlog, replayed by pm-localize: the same trajectory to a few mm. Not
+  // exact: MRPT stores a scan's aperture as a float and derives the beam spacing from it
+  // (1e-8 rad), and RPROP's iterations let such a difference grow to ~1.6 mm over 300
+  // scans here; 5 mm keeps that margin and still catches a wrong beam angle or mounting.
+  const std::vector<io::TumPose> again = pmLocalize(dir, dir + "/session.rawlog");
+  ASSERT_EQ(again.size(), 300u);
+  double worst_session = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    EXPECT_NEAR(again[i].t, ref[i].t, 1e-5);
+    worst_session = std::max(worst_session, std::hypot(again[i].pose.x - ref[i].pose.x,
+                                                       again[i].pose.y - ref[i].pose.y));
+  }
+  EXPECT_LE(worst_session, 5e-3);
+  std::cout << "session rawlog through pm-localize: max difference " << worst_session << " m\n";
+}
+
+TEST(RobotReplay, LaserStoppingFor2sIsPredictOnlyThenTrackingAgain) {
+  const std::string dir = test::makeTempDir("robot_gap");
+  // Gap from 8 s to 10 s of the log; 20 ms cycles at 10x = 0.2 s of log per cycle.
+  const RobotRun run = test_util::runRobot(
+      dir,
+      replaySections(data().log100, 10.0, 20.0,
+                     "laser_gap_start_s = 8\nlaser_gap_duration_s = 2\n") +
+          "[health]\nlaser_timeout_s = 0.5\nlaser_lost_s = 5\n",
+      {"--init", "0,0,0"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  ASSERT_FALSE(run.messages.empty());
+  const double t0 = run.messages.front().pose_t_s;
+  std::size_t predicted_in_gap = 0, tracking_after = 0;
+  double last_scan_t = 0.0;
+  for (const PoseMessage& m : run.messages) {
+    const double rel = m.stamp_s - t0;
+    if (!m.predicted && m.pose_valid) last_scan_t = std::max(last_scan_t, m.pose_t_s);
+    if (rel > 8.6 && rel < 10.0) {
+      // Inside the gap, after the timeout: never a fresh pose.
+      EXPECT_EQ(m.state, RobotState::kPredictOnly) << "at " << rel << " s: " << m.reason;
+      EXPECT_TRUE(m.predicted) << "at " << rel << " s";
+      EXPECT_LT(m.pose_t_s - t0, 8.0 + 2.0) << "a pose from a scan inside the gap?";
+      EXPECT_NE(m.reason.find("no laser scan for"), std::string::npos) << m.reason;
+      ++predicted_in_gap;
+    }
+    if (rel > 11.0 && m.state == RobotState::kTracking && !m.predicted) ++tracking_after;
+  }
+  EXPECT_GE(predicted_in_gap, 3u);
+  EXPECT_GE(tracking_after, 10u);
+  EXPECT_EQ(run.messages.back().state, RobotState::kTracking) << run.messages.back().reason;
+}
+
+TEST(RobotReplay, LaserGoneForGoodIsLostAndKeepsPublishing) {
+  const std::string dir = test::makeTempDir("robot_gone");
+  const RobotRun run = test_util::runRobot(
+      dir,
+      replaySections(data().log100, 10.0, 20.0,
+                     "laser_gap_start_s = 5\nlaser_gap_duration_s = -1\n") +
+          "[health]\nlaser_timeout_s = 0.5\nlaser_lost_s = 3\n",
+      {"--init", "0,0,0"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  ASSERT_FALSE(run.messages.empty());
+  const double t0 = run.messages.front().pose_t_s;
+  std::size_t lost = 0;
+  for (const PoseMessage& m : run.messages) {
+    const double rel = m.stamp_s - t0;
+    if (rel > 8.2) {  // 3 s after the last scan (and a cycle)
+      EXPECT_EQ(m.state, RobotState::kLost) << "at " << rel << " s";
+      EXPECT_FALSE(m.pose_valid);
+      EXPECT_NE(m.reason.find("laser silent for"), std::string::npos) << m.reason;
+      ++lost;
+    }
+  }
+  // The log's odometry runs to ~19 s: about 10 s of log = 1 s of wall time, 50 cycles.
+  EXPECT_GE(lost, 30u);
+  EXPECT_NE(run.err.find("the laser has stopped"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("cycle time p50"), std::string::npos) << run.err;
+}
+
+TEST(RobotReplay, GarbageOnTheOdometryPortIsCountedAndDropped) {
+  const std::string dir = test::makeTempDir("robot_garbage");
+  const int port = devices::UdpReceiver("127.0.0.1", 0).port();  // free now, pm-robot's input
+  const RobotRun run = test_util::runRobot(
+      dir,
+      replaySections(data().log100, 10.0, 100.0) + "[odometry_in]\nenabled = true\naddress = 127.0.0.1\nport = " +
+          std::to_string(port) + "\n",
+      {"--init", "0,0,0"}, [&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        devices::UdpSender tx("127.0.0.1", static_cast<std::uint16_t>(port));
+        std::string junk(64, '\0');
+        for (int i = 0; i < 64; ++i) junk[i] = static_cast<char>(i * 37 + 5);
+        tx.send(junk);                                // garbage
+        tx.send("hello robot");                       // garbage
+        tx.send("PMO1 1 1 nan 0 0");                  // malformed
+        tx.send("PMO1 1 1 0 0");                      // malformed
+        tx.send(std::string(5000, 'P'));              // oversized
+        tx.send("PMC1 5 1 0.25");                     // valid (a compass heading)
+        tx.send("PMC1 5 1 0.25");                     // replayed
+        tx.send("PMC1 4 1 0.25");                     // replayed
+      });
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.err.find("UDP odometry/compass input: received 8, accepted 1, dropped 7 "
+                         "(garbage 2, malformed 2, oversized 1, replayed 2)"),
+            std::string::npos)
+      << run.err;
+  // The run went on as without them: pm-localize's trajectory.
+  const std::vector<io::TumPose> ref = pmLocalize(dir, data().log100);
+  std::size_t matched = 0;
+  EXPECT_LE(maxDifference(run.messages, ref, &matched), 1e-3);
+  EXPECT_EQ(matched, 100u);
+}
+
+}  // namespace
+}  // namespace pm::robot
