@@ -41,7 +41,7 @@ class Reader {
   }
   [[noreturn]] void fail(const std::string& s, const std::string& k, const std::string& what) {
     const io::IniDocument::Entry* e = r_.document().find(s, k);
-    throw io::ConfigError(r_.document().name(), e ? "line " + std::to_string(e->line) : "",
+    throw io::ConfigError(r_.document().name(), e ? std::to_string(e->line) : "",
                           "[" + s + "] " + k + ": " + what);
   }
 

@@ -9,7 +9,7 @@ pm_add_test(robot_unit_test
 # pm-robot end to end on the replay source over loopback UDP: the first 100/300 scans of
 # the Intel log (a few seconds each at 10x), compared with pm-localize; the faults.
 pm_add_test(robot_replay_test
-  SOURCES robot_replay_test.cpp
+  SOURCES robot_replay_test.cpp robot_tool_test.cpp
   DEPS pm::robot pm::devices pm::localize_tool pm::mapbuild pm::io
   LABELS dataset
   TIMEOUT 300)

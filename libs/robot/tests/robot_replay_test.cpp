@@ -187,5 +187,45 @@ TEST(RobotReplay, GarbageOnTheOdometryPortIsCountedAndDropped) {
   EXPECT_EQ(matched, 100u);
 }
 
+TEST(RobotReplay, KidnappedRobotIsLostThenBackOnTheRightPose) {
+  const std::string dir = test::makeTempDir("robot_kidnap");
+  // At 15 s (the robot near the start) the log jumps 100 s ahead, to a place ~13 m away;
+  // the odometry carries on smoothly, so only the scans tell.
+  const RobotRun run = test_util::runRobot(
+      dir, replaySections(data().log900, 10.0, 100.0, "kidnap_at_s = 15\nkidnap_skip_s = 100\n"),
+      {"--init", "0,0,0"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  // Reference: pm-localize tracking the same log without the jump.
+  const std::vector<io::TumPose> ref = pmLocalize(dir, data().log900);
+  std::map<long long, Pose2D> by_time;
+  for (const io::TumPose& p : ref) by_time[std::llround(p.t * 1e6)] = p.pose;
+  enum { kBefore, kLost, kInitialising, kBack } phase = kBefore;
+  std::size_t back = 0, compared = 0;
+  double worst = 0.0;
+  for (const PoseMessage& m : run.messages) {
+    if (phase == kBefore && m.state == RobotState::kLost) phase = kLost;
+    if (phase == kLost && m.state == RobotState::kInitialising) phase = kInitialising;
+    if (phase == kInitialising && m.state == RobotState::kTracking) phase = kBack;
+    if (m.state == RobotState::kLost || m.state == RobotState::kInitialising) {
+      EXPECT_FALSE(m.pose_valid) << "no pose is given while lost or initialising";
+    }
+    if (phase != kBack || !m.pose_valid || m.predicted) continue;
+    ++back;
+    // The scans after the jump are the log's own at t + 100 s.
+    const auto it = by_time.find(std::llround((m.pose_t_s + 100.0) * 1e6));
+    if (it == by_time.end()) continue;
+    ++compared;
+    worst = std::max(worst, std::hypot(m.pose.x - it->second.x, m.pose.y - it->second.y));
+  }
+  ASSERT_EQ(phase, kBack) << run.err;
+  EXPECT_GE(back, 100u);
+  EXPECT_EQ(compared, back);
+  // Back on pm-localize's track: 0.3 m is the tracking targets' maximum error (the
+  // dataset tests); a lock on a wrong place is metres off.
+  EXPECT_LE(worst, 0.3);
+  std::cout << "kidnapping: " << back << " poses after relocalisation, max " << worst
+            << " m from pm-localize without the jump\n";
+}
+
 }  // namespace
 }  // namespace pm::robot

@@ -35,11 +35,11 @@ inline std::string cutCarmen(const std::string& text, int scans) {
 }
 
 struct Data {
-  std::string dir, map, log300, log100, radish_ini;
+  std::string dir, map, log900, log300, log100, log15, radish_ini;
 };
 
 // Built once per test program: the map from the SLAM-corrected keyframes (as the
-// dataset tests build it) and the first 300 / 100 scans of the raw log.
+// dataset tests build it) and the first 900 / 300 / 100 scans of the raw log.
 inline const Data& data() {
   static const Data d = [] {
     Data x;
@@ -52,8 +52,12 @@ inline const Data& data() {
     const std::string raw = io::readWholeFile(kRadish + "intel.clf.bz2");
     x.log300 = x.dir + "/intel300.clf";
     x.log100 = x.dir + "/intel100.clf";
+    x.log900 = x.dir + "/intel900.clf";
+    test::writeFile(x.log900, cutCarmen(raw, 900));
     test::writeFile(x.log300, cutCarmen(raw, 300));
     test::writeFile(x.log100, cutCarmen(raw, 100));
+    x.log15 = x.dir + "/intel15.clf";
+    test::writeFile(x.log15, cutCarmen(raw, 15));
     x.radish_ini = test::readFile(std::string(PM_SOURCE_DIR) + "/configs/radish.ini");
     EXPECT_FALSE(x.radish_ini.empty());
     return x;
