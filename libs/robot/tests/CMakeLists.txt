@@ -2,8 +2,8 @@
 # statistics against a brute-force percentile, the exploration rule, the saved pose.
 pm_add_test(robot_unit_test
   SOURCES pose_message_test.cpp input_message_test.cpp cycle_stats_test.cpp
-          exploration_test.cpp last_pose_test.cpp
-  DEPS pm::robot pm::io
+          exploration_test.cpp last_pose_test.cpp robot_config_test.cpp
+  DEPS pm::robot pm::devices pm::io
   LABELS unit)
 
 # pm-robot end to end on the replay source over loopback UDP: the first 100/300 scans of
