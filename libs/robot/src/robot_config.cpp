@@ -60,7 +60,7 @@ RobotConfig loadRobotConfig(const std::string& path) {
   RobotConfig c;
   c.file = path;
   io::ConfigReader reader(io::IniDocument::load(path));
-  localize_tool::readConfig(reader, c.localize);
+  config::readConfig(reader, c.localize);
   Reader r(reader);
 
   r.path("robot", "map", c.loop.map);

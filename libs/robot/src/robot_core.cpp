@@ -43,7 +43,7 @@ PoseMessage RobotCore::addScan(double t, const sensors::LaserScan& scan) {
     }
   }
   const PointCloud points = sensors::laserScanToPoints(scan, params_.laser);
-  const global::LocalizerStep st = localizer_.addScan(t, points);
+  const localize::LocalizerStep st = localizer_.addScan(t, points);
   ++steps_;
   last_scan_t_ = t;
   odom_at_step_ = odom_latest_;
@@ -58,13 +58,13 @@ PoseMessage RobotCore::addScan(double t, const sensors::LaserScan& scan) {
   return m;
 }
 
-PoseMessage RobotCore::fromStep(const global::LocalizerStep& st, const PointCloud& points) const {
+PoseMessage RobotCore::fromStep(const localize::LocalizerStep& st, const PointCloud& points) const {
   PoseMessage m;
   switch (st.state) {
-    case global::LocalizerState::kInitialising: m.state = RobotState::kInitialising; break;
-    case global::LocalizerState::kLost: m.state = RobotState::kLost; break;
-    case global::LocalizerState::kTracking:
-      m.state = st.tracking && st.tracking->step_state != localize::StepState::kTracking
+    case localize::LocalizerState::kInitialising: m.state = RobotState::kInitialising; break;
+    case localize::LocalizerState::kLost: m.state = RobotState::kLost; break;
+    case localize::LocalizerState::kTracking:
+      m.state = st.tracking && st.tracking->step_state != track::StepState::kTracking
                     ? RobotState::kPredictOnly
                     : RobotState::kTracking;
       break;

@@ -117,7 +117,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
 
   // --- everything that can fail at start fails here, before the loop ---
   const mapfile::MapData map = mapfile::readPmMap(cfg.loop.map);
-  if (map.field.dMax() + 1e-6 < cfg.localize.localizer.match.lc_m) {
+  if (map.field.dMax() + 1e-6 < cfg.localize.localizer.tracking.match.lc_m) {
     throw io::ConfigError(cfg.file, "[match] lc_m",
                           "exceeds the map's d_max (" + cfg.loop.map + "); rebuild the map with --d-max >= Lc");
   }
@@ -134,7 +134,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
   std::unique_ptr<ReplaySource> replay_source;
   bool use_compass = false;
   if (replay) {
-    ReplayLog log = localize_tool::loadReplayLog(cfg.replay.log, cfg.localize.replay,
+    ReplayLog log = replay::loadReplayLog(cfg.replay.log, cfg.localize.replay,
                                                  {true, cfg.localize.replay.compass_label});
     if (!log.error.empty()) err << "pm-robot: warning: " << log.error << " (replaying what came before)\n";
     use_compass = log.has_compass;
@@ -185,8 +185,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
     if (!jsonl) throw io::InputError(cfg.output.jsonl, "", "cannot create the JSON-lines log");
   }
 
-  CoreParams core_params{{cfg.localize.localizer, cfg.localize.global, cfg.localize.lost},
-                         cfg.localize.laser, cfg.health, cfg.exploration};
+  CoreParams core_params{cfg.localize.localizer, cfg.localize.laser, cfg.health, cfg.exploration};
   RobotCore core(map.field, map.occupancy, core_params, start, use_compass);
   Sink sink{core, rawlog.get()};
   err << "pm-robot: starting from " << start.origin << "; " << cfg.loop.period_ms

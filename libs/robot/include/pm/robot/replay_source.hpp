@@ -9,12 +9,12 @@
 #include <cstddef>
 #include <vector>
 
-#include "pm/localize_tool/replay.hpp"
+#include "pm/replay/replay.hpp"
 
 namespace pm::robot {
 
-using ReplayEvent = localize_tool::ReplayEvent;
-using ReplayLog = localize_tool::ReplayLog;
+using ReplayEvent = replay::ReplayEvent;
+using ReplayLog = replay::ReplayLog;
 
 // [replay] section.
 struct ReplaySourceParams {

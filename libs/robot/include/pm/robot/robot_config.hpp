@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "pm/localize_tool/config.hpp"
+#include "pm/config/config.hpp"
 #include "pm/robot/exploration.hpp"
 #include "pm/robot/replay_source.hpp"
 #include "pm/robot/robot_core.hpp"
@@ -85,7 +85,7 @@ struct OutputParams {
 
 struct RobotConfig {
   std::string file;  // the INI path, for messages and relative paths
-  localize_tool::LocalizeConfig localize;
+  config::LocalizeConfig localize;
   LoopParams loop;
   ReplaySourceParams replay;
   UdpOutParams udp_out;

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "pm/field/grid2d.hpp"
-#include "pm/global/localizer.hpp"
+#include "pm/localize/localizer.hpp"
 #include "pm/robot/exploration.hpp"
 #include "pm/robot/pose_message.hpp"
 #include "pm/sensors/laser_scan.hpp"
@@ -24,7 +24,7 @@ struct HealthParams {
 };
 
 struct CoreParams {
-  global::FullLocalizerParams localizer;
+  localize::LocalizerParams localizer;
   sensors::LaserToPointsParams laser;
   HealthParams health;
   ExplorationParams exploration;
@@ -50,19 +50,19 @@ class RobotCore {
   // The message for "now" on the source clock when no scan came this cycle.
   PoseMessage status(double now_s) const;
 
-  const global::Localizer& localizer() const { return localizer_; }
+  const localize::Localizer& localizer() const { return localizer_; }
   std::size_t steps() const { return steps_; }
   // The last valid estimate (for the saved pose), if any.
   const std::optional<track::EkfState>& lastEstimate() const { return last_estimate_; }
   double lastEstimateTime() const { return last_estimate_t_; }
 
  private:
-  PoseMessage fromStep(const global::LocalizerStep& st, const PointCloud& points) const;
+  PoseMessage fromStep(const localize::LocalizerStep& st, const PointCloud& points) const;
 
   CoreParams params_;
   StartPose start_;
   bool use_compass_;
-  global::Localizer localizer_;
+  localize::Localizer localizer_;
   bool started_ = false;
   std::size_t steps_ = 0;
   std::optional<double> last_scan_t_;
