@@ -1,6 +1,7 @@
 #include "pm/devices/serial.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -61,6 +62,10 @@ SerialPort::~SerialPort() {
 std::string SerialPort::readAvailable() {
   std::string out;
   char buf[512];
+  // A hang-up (an unplugged USB adapter, a closed pseudo-terminal) shows in poll; read
+  // alone may just return 0 bytes for it.
+  pollfd p{fd_, POLLIN, 0};
+  const bool hung_up = ::poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL));
   while (true) {
     const ssize_t n = ::read(fd_, buf, sizeof buf);
     if (n > 0) {
@@ -71,6 +76,7 @@ std::string SerialPort::readAvailable() {
     if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) failed_ = true;
     break;
   }
+  if (hung_up) failed_ = true;  // after reading what was still buffered
   return out;
 }
 

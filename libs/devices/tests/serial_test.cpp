@@ -34,8 +34,10 @@ TEST(Serial, LinesThroughAPty) {
   EXPECT_EQ(got[3].size(), 201u);
   EXPECT_EQ(got[4], "PMC1 3 10.2 0.5");
   EXPECT_FALSE(port.failed());
-  ::close(master);
   ::close(slave);
+  ::close(master);  // the other end goes away, as an unplugged adapter
+  port.readAvailable();
+  EXPECT_TRUE(port.failed());
 }
 
 TEST(Serial, ErrorsNameTheDevice) {

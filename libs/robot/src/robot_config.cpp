@@ -86,6 +86,7 @@ RobotConfig loadRobotConfig(const std::string& path) {
   r.flag("odometry_serial", "enabled", c.odometry_serial.enabled);
   r.text("odometry_serial", "device", c.odometry_serial.device);
   r.num("odometry_serial", "baud", c.odometry_serial.baud, 9600, 1000000);
+  r.num("odometry_serial", "reopen_interval_s", c.odometry_serial.reopen_interval_s, 0.1, 3600.0);
 
   r.text("laser_source", "section", c.laser_source.section);
   r.num("laser_source", "reopen_interval_s", c.laser_source.reopen_interval_s, 0.1, 3600.0);

@@ -138,9 +138,11 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
                                                  {true, cfg.localize.replay.compass_label});
     if (!log.error.empty()) err << "pm-robot: warning: " << log.error << " (replaying what came before)\n";
     use_compass = log.has_compass;
-    replay_source = std::make_unique<ReplaySource>(injectFaults(log.events, cfg.replay), cfg.replay.speed);
     err << "pm-robot: replaying " << cfg.replay.log << " (" << log.format << ", "
-        << replay_source->size() << " events) at " << cfg.replay.speed << "x\n";
+        << log.events.size() << " events) at " << cfg.replay.speed << "x\n";
+    replay_source = std::make_unique<ReplaySource>(
+        std::make_unique<FaultInjectingSource>(std::make_unique<OwnedLogSource>(std::move(log)), cfg.replay),
+        cfg.replay.speed);
   }
   std::unique_ptr<devices::UdpReceiver> odom_udp;
   if (cfg.odometry_in.enabled) {
@@ -151,10 +153,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
   }
   std::unique_ptr<devices::SerialPort> odom_serial;
   devices::LineSplitter serial_lines(kMaxInputBytes);
-  if (cfg.odometry_serial.enabled) {
-    odom_serial = std::make_unique<devices::SerialPort>(cfg.odometry_serial.device, cfg.odometry_serial.baud);
-    use_compass = true;
-  }
+  if (cfg.odometry_serial.enabled) use_compass = true;  // opened (and reopened) in the loop
   std::unique_ptr<devices::MrptLaser> laser;
   if (!replay && !cfg.laser_source.section.empty()) {
     laser = std::make_unique<devices::MrptLaser>(cfg.file, cfg.laser_source.section);
@@ -202,6 +201,8 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
   const auto t_start = std::chrono::steady_clock::now();
   auto last_save = t_start;
   auto last_reopen = t_start - std::chrono::hours(1);
+  auto last_serial_try = t_start - std::chrono::hours(1);
+  bool serial_reported = false;
   RobotState last_state = RobotState::kInitialising;
   std::string lost_message_for;
 
@@ -230,7 +231,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
     if (pose_out.failures()) err << " (" << pose_out.failures() << " refused)";
     err << "\n";
     if (odom_udp) err << "pm-robot: UDP odometry/compass input: " << countersText(udp_filter.counters()) << "\n";
-    if (odom_serial) err << "pm-robot: serial odometry/compass input: " << countersText(serial_filter.counters()) << "\n";
+    if (cfg.odometry_serial.enabled) err << "pm-robot: serial odometry/compass input: " << countersText(serial_filter.counters()) << "\n";
     if (camera) err << "pm-robot: camera frames " << camera_frames << "\n";
   };
 
@@ -255,6 +256,26 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
           drops.note("UDP", why);
         }
       }
+    }
+    if (cfg.odometry_serial.enabled && !odom_serial &&
+        now - last_serial_try >= std::chrono::duration<double>(cfg.odometry_serial.reopen_interval_s)) {
+      last_serial_try = now;
+      try {
+        odom_serial = std::make_unique<devices::SerialPort>(cfg.odometry_serial.device, cfg.odometry_serial.baud);
+        serial_lines = devices::LineSplitter(kMaxInputBytes);
+        err << "pm-robot: " << cfg.odometry_serial.device << " open\n";
+        serial_reported = false;
+      } catch (const std::exception& e) {
+        if (!serial_reported) err << "pm-robot: " << e.what() << " (retrying every "
+                                  << cfg.odometry_serial.reopen_interval_s << " s)\n";
+        serial_reported = true;
+      }
+    }
+    if (odom_serial && odom_serial->failed()) {
+      err << "pm-robot: " << cfg.odometry_serial.device << " failed (unplugged?); reopening every "
+          << cfg.odometry_serial.reopen_interval_s << " s\n";
+      odom_serial.reset();
+      last_serial_try = now;
     }
     if (odom_serial) {
       serial_lines.feed(odom_serial->readAvailable());

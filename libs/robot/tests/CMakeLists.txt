@@ -1,10 +1,12 @@
 # The pure pieces of pm-robot: datagram and input codecs (with fuzz-like inputs), cycle
 # statistics against a brute-force percentile, the exploration rule, the saved pose, the
-# example configs.
+# example configs; RobotCore in the simulated rooms world (tracking, health, exploration)
+# and the replay source's pacing and fault injection on hand-made events.
 pm_add_test(robot_unit_test
   SOURCES pose_message_test.cpp input_message_test.cpp cycle_stats_test.cpp
-          exploration_test.cpp last_pose_test.cpp robot_config_test.cpp
-  DEPS pm::robot pm::devices pm::io
+          exploration_test.cpp last_pose_test.cpp robot_config_test.cpp robot_core_test.cpp
+          replay_source_test.cpp
+  DEPS pm::robot pm::devices pm::sim pm::field pm::io
   LABELS unit)
 
 # pm-robot end to end on the replay source over loopback UDP, on the first 15/100/300/900

@@ -5,6 +5,12 @@
 
 #include <algorithm>
 
+#include <pty.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include "pm/robot/last_pose.hpp"
 #include "robot_test_util.hpp"
 
@@ -59,6 +65,30 @@ TEST(RobotTool, GlobalWithoutCompassPublishesTheExplorationCommand) {
       dir, replay(data().log15, "[exploration]\nenabled = false\n"), {"--global"});
   ASSERT_EQ(off.code, 0) << off.err;
   for (const PoseMessage& m : off.messages) EXPECT_FALSE(m.command_valid);
+}
+
+TEST(RobotTool, SerialLineGarbageIsCountedAndAnUnpluggedPortIsReported) {
+  int master = -1, slave = -1;
+  char name[256];
+  ASSERT_EQ(openpty(&master, &slave, name, nullptr, nullptr), 0);
+  const std::string dir = test::makeTempDir("robot_serial");
+  const RobotRun run = test_util::runRobot(
+      dir, replay(data().log100, std::string("[odometry_serial]\nenabled = true\ndevice = ") + name + "\n"),
+      {"--init", "0,0,0"}, [&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(400));
+        const std::string text = "PMC1 1 1 0.5\n\x07\x08 noise\nPMC1 1 1 0.5\nPMC1 x 1 0.5\n" +
+                                 std::string(300, 'z') + "\n";
+        ASSERT_EQ(::write(master, text.data(), text.size()), static_cast<ssize_t>(text.size()));
+        std::this_thread::sleep_for(std::chrono::milliseconds(400));
+        ::close(slave);
+        ::close(master);  // the adapter is pulled out
+      });
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.err.find("serial odometry/compass input: received 5, accepted 1, dropped 4 "
+                         "(garbage 1, malformed 1, oversized 1, replayed 1)"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find(std::string(name) + " failed (unplugged?)"), std::string::npos) << run.err;
 }
 
 TEST(RobotTool, BadConfigsAreNamed) {

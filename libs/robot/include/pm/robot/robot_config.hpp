@@ -41,6 +41,7 @@ struct OdometrySerialParams {
   bool enabled = false;
   std::string device = "/dev/ttyUSB0";
   int baud = 115200;
+  double reopen_interval_s = 2.0;  // a port that failed (unplugged) is reopened this often
 };
 
 // [laser_source] section (source = live): which MRPT grabber section is the laser.

@@ -1,0 +1,102 @@
+// RobotCore without any I/O, in the simulated rooms world (ground truth from the
+// simulator): tracking, the health states on a silent laser, the exploration command.
+#include <gtest/gtest.h>
+
+#include "pm/robot/robot_core.hpp"
+#include "pm/sim/world.hpp"
+#include "sim_drive.hpp"
+
+namespace pm::robot {
+namespace {
+
+sensors::LaserScan scanAt(const Pose2D& truth, double t, std::uint32_t seed) {
+  const sim::ScanParams sp = test::scanParams(seed);
+  const std::vector<double> r = sim::simulateRanges(test::rooms().world, truth, sp);
+  sensors::LaserScan s;
+  s.t = t;
+  s.angle_start_rad = -0.5 * sp.fov_rad;
+  s.angle_step_rad = sp.fov_rad / (sp.beams - 1);
+  s.range_max_m = sp.range_max_m;
+  for (const double x : r) s.ranges.push_back(std::isfinite(x) ? static_cast<float>(x) : 0.0f);
+  return s;
+}
+
+CoreParams params() {
+  CoreParams p;
+  p.health.laser_timeout_s = 0.5;
+  p.health.laser_lost_s = 5.0;
+  return p;
+}
+
+TEST(RobotCore, TracksThenPredictsThenLosesASilentLaser) {
+  const auto& path = test::path();
+  RobotCore core(test::rooms().field, test::rooms().occ, params(),
+                 {StartPose::Kind::kPose, path[0].truth, "test"}, false);
+  EXPECT_EQ(core.status(0.0).state, RobotState::kInitialising);
+  EXPECT_EQ(core.status(0.0).reason, "waiting for the first laser scan");
+  std::size_t k = 0;
+  for (; k < 300; ++k) {
+    core.addOdometry(path[k].t, path[k].odometry);
+    const PoseMessage m = core.addScan(path[k].t, scanAt(path[k].truth, path[k].t, 7 + k));
+    ASSERT_TRUE(m.pose_valid);
+    EXPECT_LT(test::positionError(m.pose, path[k].truth), 0.1) << "step " << k;
+    EXPECT_EQ(m.pose_t_s, path[k].t);
+    EXPECT_FALSE(m.predicted);
+  }
+  const double last_scan_t = path[k - 1].t;
+  // The laser stops; odometry goes on for 1 s (10 steps).
+  for (std::size_t j = k; j < k + 10; ++j) core.addOdometry(path[j].t, path[j].odometry);
+  const Pose2D truth_now = path[k + 9].truth;
+  const PoseMessage soon = core.status(last_scan_t + 0.3);  // within the timeout
+  EXPECT_EQ(soon.state, RobotState::kTracking);
+  EXPECT_TRUE(soon.predicted);  // moved on by the odometry since the scan
+  const PoseMessage stale = core.status(last_scan_t + 1.0);
+  EXPECT_EQ(stale.state, RobotState::kPredictOnly);
+  EXPECT_TRUE(stale.pose_valid && stale.predicted);
+  EXPECT_EQ(stale.pose_t_s, path[k + 9].t);  // the odometry's time, not the sending time
+  EXPECT_EQ(stale.stamp_s, last_scan_t + 1.0);
+  EXPECT_LT(test::positionError(stale.pose, truth_now), 0.1);  // 2 % odometry over < 0.5 m
+  EXPECT_EQ(stale.reason, "no laser scan for 1.0 s");
+  const PoseMessage lost = core.status(last_scan_t + 5.5);
+  EXPECT_EQ(lost.state, RobotState::kLost);
+  EXPECT_FALSE(lost.pose_valid);
+  EXPECT_EQ(lost.reason, "laser silent for 5.5 s (LOST after 5.0 s)");
+  // The laser comes back: tracking again, on the true pose.
+  const std::size_t b = k + 10;
+  core.addOdometry(path[b].t, path[b].odometry);
+  const PoseMessage again = core.addScan(path[b].t, scanAt(path[b].truth, path[b].t, 99));
+  EXPECT_EQ(again.state, RobotState::kTracking);
+  EXPECT_LT(test::positionError(again.pose, path[b].truth), 0.1);
+}
+
+TEST(RobotCore, ExplorationCommandWhileInitialisingWithoutCompass) {
+  // Facing the outer wall at x = 0 from 0.5 m: turn. Facing 11 m of room: forward.
+  const Pose2D at_wall{0.5, 2.0, kPi};
+  const Pose2D open{0.5, 2.0, 0.0};
+  for (const bool enabled : {true, false}) {
+    CoreParams p = params();
+    p.exploration.enabled = enabled;
+    RobotCore core(test::rooms().field, test::rooms().occ, p, {StartPose::Kind::kGlobal, {}, "test"}, false);
+    const PoseMessage turn = core.addScan(0.0, scanAt(at_wall, 0.0, 1));
+    EXPECT_EQ(turn.state, RobotState::kInitialising);
+    EXPECT_EQ(turn.command_valid, enabled);
+    if (enabled) {
+      EXPECT_EQ(turn.command_v_mps, 0.0);
+      EXPECT_GT(turn.command_w_radps, 0.0);
+    }
+    const PoseMessage fwd = core.addScan(0.1, scanAt(open, 0.1, 2));
+    EXPECT_EQ(fwd.command_valid, enabled);
+    if (enabled) {
+      EXPECT_GT(fwd.command_v_mps, 0.0);
+      EXPECT_EQ(fwd.command_w_radps, 0.0);
+    }
+  }
+  // With a compass there is no exploration (METHOD §4: the compass narrows the headings).
+  RobotCore with_compass(test::rooms().field, test::rooms().occ, params(),
+                         {StartPose::Kind::kGlobal, {}, "test"}, true);
+  with_compass.addCompass(0.0, 0.0);
+  EXPECT_FALSE(with_compass.addScan(0.0, scanAt(open, 0.0, 3)).command_valid);
+}
+
+}  // namespace
+}  // namespace pm::robot
