@@ -1,6 +1,7 @@
 // pm-robot end to end on the replay source over loopback UDP, on real data (the first
 // scans of the Intel Radish log, map from its SLAM-corrected keyframes): the same
-// trajectory as pm-localize, the session rawlog replayable by pm-localize, and the faults
+// trajectory as pm-localize from a CARMEN log and from an MRPT rawlog, the session
+// rawlog replayable by pm-localize, and the faults
 // the issue names (a laser that stops for 2 s, one that never comes back, garbage on the
 // odometry port).
 #include <gtest/gtest.h>
@@ -93,6 +94,17 @@ TEST(RobotReplay, Intel300At10xGivesPmLocalizesTrajectoryOverUdp) {
   }
   EXPECT_LE(worst_session, 5e-3);
   std::cout << "session rawlog through pm-localize: max difference " << worst_session << " m\n";
+
+  // An MRPT rawlog as the replay source: the session rawlog through pm-robot (at 20x)
+  // gives what pm-localize gives on it.
+  const std::string dir2 = test::makeTempDir("robot_e2e_rawlog");
+  const RobotRun from_rawlog = test_util::runRobot(
+      dir2, replaySections(dir + "/session.rawlog", 20.0, 100.0), {"--init", "0,0,0"});
+  ASSERT_EQ(from_rawlog.code, 0) << from_rawlog.err;
+  EXPECT_NE(from_rawlog.err.find("(MRPT rawlog, 600 events)"), std::string::npos) << from_rawlog.err;
+  std::size_t matched_rawlog = 0;
+  EXPECT_LE(maxDifference(from_rawlog.messages, again, &matched_rawlog), 1e-3);
+  EXPECT_EQ(matched_rawlog, 300u);
 }
 
 TEST(RobotReplay, LaserStoppingFor2sIsPredictOnlyThenTrackingAgain) {
