@@ -23,6 +23,8 @@ set(PM_LIBS
   config      # the localiser's INI file -> every stage's params
   report      # pm-localize's pictures
   localize_tool # pm-localize: load inputs, replay loop, evaluate, write outputs
+  devices     # pm-robot's sources and hardware: UDP, serial, USB, Dynamixel, MRPT lasers, cameras
+  robot       # pm-robot: datagrams, the fixed-period loop over the Localizer, outputs
 )
 foreach(lib IN LISTS PM_LIBS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)

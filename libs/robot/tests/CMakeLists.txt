@@ -1,0 +1,21 @@
+# The pure pieces of pm-robot: datagram and input codecs (with fuzz-like inputs), cycle
+# statistics against a brute-force percentile, the exploration rule, the saved pose, the
+# example configs; RobotCore in the simulated rooms world (tracking, health, exploration)
+# and the replay source's pacing and fault injection on hand-made events.
+pm_add_test(robot_unit_test
+  SOURCES pose_message_test.cpp input_message_test.cpp cycle_stats_test.cpp
+          exploration_test.cpp last_pose_test.cpp robot_config_test.cpp robot_core_test.cpp
+          replay_source_test.cpp
+  DEPS pm::robot pm::devices pm::sim pm::field pm::io
+  LABELS unit)
+
+# pm-robot end to end on the replay source over loopback UDP, on the first 15/100/300/900
+# scans of the Intel log (a few seconds each at 10x): compared with pm-localize, the
+# faults, the start pose, bad configs; and the executable under SIGUSR1/SIGTERM/SIGINT.
+pm_add_test(robot_dataset_test
+  SOURCES robot_replay_test.cpp robot_tool_test.cpp robot_signal_test.cpp
+  DEPS pm::robot pm::devices pm::localize_tool pm::mapbuild pm::mrpt_io pm::io
+  LABELS dataset
+  TIMEOUT 300)
+target_compile_definitions(robot_dataset_test PRIVATE PM_ROBOT_EXE="$<TARGET_FILE:pm-robot>")
+add_dependencies(robot_dataset_test pm-robot)
