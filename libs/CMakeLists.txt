@@ -12,6 +12,7 @@ set(PM_LIBS
   io          # files: CARMEN logs, INI config, TUM, atomic output, progress bar
   mapfile     # the .pmmap format
   plot        # PNG pictures: the map with overlays, line and bar charts (OpenCV)
+  vision      # MSL omnidirectional vision: colour LUT, scan lines, mirror model (OpenCV)
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
   localize_tool # pm-localize: config, log replay, evaluation, the tool function

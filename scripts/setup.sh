@@ -12,6 +12,7 @@ PACKAGES=(
   libopencv-dev liboctomap-dev libusb-1.0-0-dev
   libgtest-dev libbenchmark-dev
   zlib1g-dev libbz2-dev
+  nlohmann-json3-dev
 )
 
 missing=()
