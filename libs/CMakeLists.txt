@@ -13,7 +13,9 @@ set(PM_LIBS
   mapfile     # the .pmmap format
   plot        # PNG pictures: the map with overlays, line and bar charts (OpenCV)
   vision      # MSL omnidirectional vision: colour LUT, scan lines, mirror model (OpenCV)
+  msl         # MSL files and tools: LUT files, camera stage (image -> points), pm-lut
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
+  sim_msl     # MSL simulator: omnidirectional images, odometry, compass -> rawlog (pm-simulate msl)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
   localize_tool # pm-localize: config, log replay, evaluation, the tool function
 )

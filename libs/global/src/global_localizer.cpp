@@ -362,7 +362,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   // METHOD §3 odometry increment since the previous cycle.
   track::OdometryIncrement inc;
   if (odom_latest_ && odom_last_cycle_)
-    inc = track::incrementBetween(*odom_last_cycle_, *odom_latest_);
+    inc = track::incrementBetween(*odom_last_cycle_, *odom_latest_, odometry_params_.omnidirectional);
   odom_last_cycle_ = odom_latest_;
 
   if (!laid_) {

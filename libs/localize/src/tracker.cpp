@@ -39,7 +39,7 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
   out.t = t;
   // METHOD §3 prediction.
   if (odom_latest_ && odom_last_step_) {
-    track::predict(state_, track::incrementBetween(*odom_last_step_, *odom_latest_),
+    track::predict(state_, track::incrementBetween(*odom_last_step_, *odom_latest_, params_.odometry.omnidirectional),
                    params_.odometry);
     odom_last_step_ = odom_latest_;
   } else {

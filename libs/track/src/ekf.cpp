@@ -5,19 +5,24 @@
 
 namespace pm::track {
 
-OdometryIncrement incrementBetween(const Pose2D& from, const Pose2D& to) {
+OdometryIncrement incrementBetween(const Pose2D& from, const Pose2D& to, bool omnidirectional) {
   const double dx = to.x - from.x, dy = to.y - from.y;
   OdometryIncrement inc;
   inc.dtheta = wrapAngle(to.theta - from.theta);
   const double dist = std::hypot(dx, dy);
   // Sign from the direction of travel against the mid-way heading of the odometry frame.
   const double mid = from.theta + inc.dtheta / 2;
-  inc.d = (dx * std::cos(mid) + dy * std::sin(mid)) >= 0 ? dist : -dist;
+  const double forward = dx * std::cos(mid) + dy * std::sin(mid);
+  inc.d = forward >= 0 ? dist : -dist;
+  if (omnidirectional && dist > 0) {
+    const double lateral = -dx * std::sin(mid) + dy * std::cos(mid);
+    inc.direction = std::atan2(inc.d >= 0 ? lateral : -lateral, std::abs(forward));
+  }
   return inc;
 }
 
 void predict(EkfState& s, const OdometryIncrement& inc, const OdometryModelParams& p) {
-  const double a = s.pose.theta + inc.dtheta / 2;
+  const double a = s.pose.theta + inc.dtheta / 2 + inc.direction;
   const double c = std::cos(a), sn = std::sin(a);
   const double d = inc.d;
   s.pose.x += d * c;

@@ -17,6 +17,10 @@ struct OdometryModelParams {
   // allows it); variances per step.
   double q_floor_xy_m2 = 1e-6;
   double q_floor_theta_rad2 = 1e-6;
+  // An omnidirectional base (the paper's MSL robot) moves sideways too: the increment's
+  // travel direction relative to the heading (OdometryIncrement::direction) is kept. false
+  // = METHOD §3 exactly (travel along the heading, forwards or backwards).
+  bool omnidirectional = false;
 };
 
 struct EkfState {
@@ -26,11 +30,16 @@ struct EkfState {
 
 // Odometry increment between two cumulative odometry poses: d along the heading (negative
 // when driving backwards) and the wrapped rotation.
+// With omnidirectional, `direction` is the angle of travel from the mid-way heading in
+// (-pi/2, pi/2] (d < 0 for the opposite half), and the prediction moves along
+// theta + dtheta/2 + direction: METHOD §3 with the heading replaced by the direction of
+// travel. 0 for a differential drive.
 struct OdometryIncrement {
   double d = 0.0;
   double dtheta = 0.0;
+  double direction = 0.0;
 };
-OdometryIncrement incrementBetween(const Pose2D& from, const Pose2D& to);
+OdometryIncrement incrementBetween(const Pose2D& from, const Pose2D& to, bool omnidirectional = false);
 
 // METHOD §3 prediction: X' = f(X, d, dtheta), P' = F P F^T + Q.
 void predict(EkfState& state, const OdometryIncrement& inc, const OdometryModelParams& params);

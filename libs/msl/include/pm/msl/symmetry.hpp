@@ -1,0 +1,26 @@
+#pragma once
+// The MSL field is symmetric under a half turn about the centre spot: line points alone
+// fit a pose and its twin equally well. The check pm-localize makes when it decides
+// without a compass (docs/msl.md, "Field symmetry").
+#include "pm/common/pose.hpp"
+#include "pm/field/distance_field.hpp"
+#include "pm/match/perfect_match.hpp"
+
+namespace pm::msl {
+
+// The pose turned by 180 degrees about the field centre (the world origin).
+inline Pose2D twinPose(const Pose2D& p) { return {-p.x, -p.y, wrapAngle(p.theta + kPi)}; }
+
+struct SymmetryCheck {
+  double cost = 0.0;       // METHOD §2 E at the pose
+  double twin_cost = 0.0;  // at the twin, after its own Perfect Match
+  // The pose is not told from its twin: the twin's cost is not above cost / score_ratio
+  // (METHOD §4.2.5's margin for choosing one hypothesis over another).
+  bool ambiguous = true;
+};
+
+SymmetryCheck checkSymmetry(const field::DistanceField& field, const PointCloud& points,
+                            const Pose2D& pose, double score_ratio = 0.5,
+                            const match::MatchParams& params = {});
+
+}  // namespace pm::msl
