@@ -15,7 +15,10 @@ set(PM_LIBS
   cli         # the one command-line parser of the tools
   mapfile     # the .pmmap format
   plot        # PNG pictures: the map with overlays, line and bar charts (OpenCV)
+  vision      # MSL omnidirectional vision: colour LUT, scan lines, mirror model (OpenCV)
+  msl         # MSL files and tools: LUT files, camera stage (image -> points), pm-lut
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
+  sim_msl     # MSL simulator: omnidirectional images, odometry, compass -> rawlog (pm-simulate msl)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
   rosbag      # ROS 1 / ROS 2 bags -> odometry/scan/compass events
   replay      # log sources: CARMEN logs, rawlogs and ROS bags -> events, one at a time

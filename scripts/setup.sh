@@ -13,6 +13,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   zlib1g-dev libbz2-dev
   libsqlite3-dev libzstd-dev liblz4-dev python3-venv
+  nlohmann-json3-dev
 )
 
 missing=()
