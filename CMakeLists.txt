@@ -9,9 +9,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PM_BUILD_TESTS "Build the ctest suite" ON)
 option(PM_BUILD_BENCHMARKS "Build the Google Benchmark programs (never run by ctest)" ON)
+# Sanitizers for every target (docs/testing.md): e.g. -DPM_SANITIZE=address,undefined.
+# Any report fails the run (no recovery), so ctest under this build is a zero-report check.
+set(PM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+# libFuzzer targets under fuzz/ (clang only; scripts/fuzz.sh). Without it, the same
+# targets are built as plain programs that replay their corpora in ctest.
+option(PM_FUZZ "Build the fuzz/ targets as libFuzzer programs (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(PmLibrary)
+include(PmSanitize)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
@@ -36,6 +43,9 @@ add_subdirectory(libs)
 add_subdirectory(apps)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(PM_BUILD_TESTS OR PM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(PM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -31,7 +31,11 @@ fi
 BUILD_DIR=${PM_BUILD_DIR:-build}
 BUILD_TYPE=${PM_BUILD_TYPE:-Release}
 JOBS=${PM_JOBS:-2}
+# PM_CMAKE_ARGS: extra configure options (scripts/test.sh --sanitize, scripts/fuzz.sh).
+# shellcheck disable=SC2086
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE"
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" ${PM_CMAKE_ARGS:-}
+elif [ -n "${PM_CMAKE_ARGS:-}" ]; then
+  cmake "$BUILD_DIR" ${PM_CMAKE_ARGS}
 fi
 cmake --build "$BUILD_DIR" --parallel "$JOBS"

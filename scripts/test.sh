@@ -1,7 +1,34 @@
 #!/usr/bin/env bash
 # The project's test command: set up (packages + build), then the whole ctest suite.
+#   scripts/test.sh [ctest args]              Release build in build/
+#   scripts/test.sh --sanitize [ctest args]   AddressSanitizer + UndefinedBehaviorSanitizer
+#       build in build-asan/ (or PM_SANITIZE=address,undefined scripts/test.sh); any
+#       sanitizer report fails the test that caused it (docs/testing.md).
+#   scripts/test.sh --tidy                    clang-tidy over the code base (scripts/tidy.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+SANITIZE=${PM_SANITIZE:-}
+if [ "${1:-}" = "--sanitize" ]; then
+  SANITIZE=${SANITIZE:-address,undefined}
+  shift
+elif [ "${1:-}" = "--tidy" ]; then
+  shift
+  exec scripts/tidy.sh "$@"
+fi
+
+if [ -n "$SANITIZE" ]; then
+  export PM_BUILD_DIR=${PM_BUILD_DIR:-build-asan}
+  # -O1 keeps the sanitized suite fast enough; -g for readable reports. Benchmarks are
+  # not run by ctest, so they are not built here.
+  export PM_BUILD_TYPE=${PM_BUILD_TYPE:-RelWithDebInfo}
+  export PM_CMAKE_ARGS="-DPM_SANITIZE=$SANITIZE -DPM_BUILD_BENCHMARKS=OFF ${PM_CMAKE_ARGS:-}"
+  # abort_on_error: a report is a failed test; detect_leaks stays on (LeakSanitizer).
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
+fi
+
 scripts/setup.sh
 cd "${PM_BUILD_DIR:-build}"
 ctest --output-on-failure --parallel "${PM_JOBS:-2}" "$@"
