@@ -200,6 +200,16 @@ TEST(Carmen, WrongBeamCountIsAnError) {
       parseCarmenLog("ROBOTLASER1 0 0 1 1 1 0 0 18446744073709551610 1 2\n", "hr.log");
   EXPECT_EQ(huge_robot.error.rfind("hr.log:1: ROBOTLASER1: too few fields", 0), 0u)
       << huge_robot.error;
+  // 2^64 - 1: a check of "n + 1 more fields" wraps to 0 and would pass (issue 13).
+  for (const char* type : {"ROBOTLASER1", "RAWLASER1"}) {
+    const CarmenLog max_robot = parseCarmenLog(
+        std::string(type) + " 0 0 1 1 1 0 0 18446744073709551615 1 2\n", "max.log");
+    EXPECT_EQ(max_robot.error.rfind("max.log:1: " + std::string(type) + ": too few fields", 0),
+              0u)
+        << max_robot.error;
+  }
+  const CarmenLog max_flaser = parseCarmenLog("FLASER 18446744073709551615 1 2 3\n", "mf.log");
+  EXPECT_EQ(max_flaser.error.rfind("mf.log:1: FLASER: too few fields", 0), 0u) << max_flaser.error;
   const CarmenLog extra = parseCarmenLog("ODOM 1 2 3 4 5 6 7 host 8 9\n", "x.log");
   EXPECT_EQ(extra.error.rfind("x.log:1: ODOM: expected 10 fields", 0), 0u) << extra.error;
 }

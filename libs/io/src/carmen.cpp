@@ -164,7 +164,8 @@ CarmenLaser parseLaserWithConfig(const Tokens& tok, bool robot) {
   laser.angle_step_rad = p.number(4, "angular_resolution");
   laser.range_max_m = p.number(5, "maximum_range");
   const std::size_t n = p.count(8, "number of readings");
-  p.need(9, n + 1, head);
+  p.need(9, n, head);  // then the remission count; n + 1 would wrap for n = 2^64 - 1
+  p.need(9 + n, 1, head);
   laser.ranges = p.ranges(9, n);
   const std::size_t m = p.count(9 + n, "number of remissions");
   p.need(10 + n, m, head);

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "pm/common/numeric.hpp"
 #include "pm/io/error.hpp"
 
 namespace pm::mapbuild {
@@ -190,8 +191,8 @@ pm::field::GridGeometry2D placedGeometry(int width, int height, double res,
   if (o.theta == 0.0) {
     g.origin_x = o.x;
     g.origin_y = o.y;
-    g.width = static_cast<int>(std::ceil(width * res / target_res - 1e-9));
-    g.height = static_cast<int>(std::ceil(height * res / target_res - 1e-9));
+    g.width = pm::saturatingCeil<int>(width * res / target_res - 1e-9);
+    g.height = pm::saturatingCeil<int>(height * res / target_res - 1e-9);
     return g;
   }
   const double c = std::cos(o.theta), s = std::sin(o.theta);
@@ -207,8 +208,8 @@ pm::field::GridGeometry2D placedGeometry(int width, int height, double res,
   }
   g.origin_x = x_min;
   g.origin_y = y_min;
-  g.width = static_cast<int>(std::ceil((x_max - x_min) / target_res - 1e-9));
-  g.height = static_cast<int>(std::ceil((y_max - y_min) / target_res - 1e-9));
+  g.width = pm::saturatingCeil<int>((x_max - x_min) / target_res - 1e-9);
+  g.height = pm::saturatingCeil<int>((y_max - y_min) / target_res - 1e-9);
   return g;
 }
 
@@ -226,8 +227,8 @@ pm::field::OccupancyGrid2D placeLocalGrid(const std::vector<std::uint8_t>& local
     for (int ix = 0; ix < g.width; ++ix) {
       const double dx = g.cellCenterX(ix) - o.x, dy = g.cellCenterY(iy) - o.y;
       const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
-      const long i = static_cast<long>(std::floor(lx / res));
-      const long j = static_cast<long>(std::floor(ly / res));
+      const long i = pm::saturatingFloor<long>(lx / res);
+      const long j = pm::saturatingFloor<long>(ly / res);
       if (i < 0 || j < 0 || i >= width || j >= height) continue;
       out.state[g.index(ix, iy)] = local[std::size_t(j) * width + i];
     }
@@ -237,8 +238,8 @@ pm::field::OccupancyGrid2D placeLocalGrid(const std::vector<std::uint8_t>& local
       if (local[std::size_t(j) * width + i] != pm::field::kOccupied) continue;
       const double lx = (i + 0.5) * res, ly = (j + 0.5) * res;
       const double wx = o.x + c * lx - s * ly, wy = o.y + s * lx + c * ly;
-      const long ix = static_cast<long>(std::floor((wx - g.origin_x) / target_res));
-      const long iy = static_cast<long>(std::floor((wy - g.origin_y) / target_res));
+      const long ix = pm::saturatingFloor<long>((wx - g.origin_x) / target_res);
+      const long iy = pm::saturatingFloor<long>((wy - g.origin_y) / target_res);
       if (ix < 0 || iy < 0 || ix >= g.width || iy >= g.height) continue;
       out.state[g.index(int(ix), int(iy))] = pm::field::kOccupied;
     }

@@ -1,4 +1,5 @@
 #include "pm/mapbuild/msl_field.hpp"
+#include "pm/common/numeric.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -126,8 +127,8 @@ GridGeometry2D mslFieldGeometry(const MslFieldSpec& f, double resolution) {
   if (!(resolution > 0)) throw std::invalid_argument("MSL field: resolution must be > 0");
   GridGeometry2D g;
   g.resolution = resolution;
-  g.width = static_cast<int>(std::ceil((f.length_m + 2 * f.border_m) / resolution - 1e-9));
-  g.height = static_cast<int>(std::ceil((f.width_m + 2 * f.border_m) / resolution - 1e-9));
+  g.width = pm::saturatingCeil<int>((f.length_m + 2 * f.border_m) / resolution - 1e-9);
+  g.height = pm::saturatingCeil<int>((f.width_m + 2 * f.border_m) / resolution - 1e-9);
   // Centred, so the centre spot is a cell corner and the field is symmetric in the grid.
   g.origin_x = -0.5 * g.width * resolution;
   g.origin_y = -0.5 * g.height * resolution;

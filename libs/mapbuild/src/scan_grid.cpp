@@ -1,4 +1,5 @@
 #include "pm/mapbuild/scan_grid.hpp"
+#include "pm/common/numeric.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,8 +58,8 @@ pm::field::GridGeometry2D scanGridGeometry(const std::vector<RangeScan>& scans,
   if (scans.empty()) return g;
   g.origin_x = std::floor((x_min - params.margin_m) / resolution) * resolution;
   g.origin_y = std::floor((y_min - params.margin_m) / resolution) * resolution;
-  g.width = static_cast<int>(std::ceil((x_max + params.margin_m - g.origin_x) / resolution));
-  g.height = static_cast<int>(std::ceil((y_max + params.margin_m - g.origin_y) / resolution));
+  g.width = pm::saturatingCeil<int>((x_max + params.margin_m - g.origin_x) / resolution);
+  g.height = pm::saturatingCeil<int>((y_max + params.margin_m - g.origin_y) / resolution);
   return g;
 }
 
@@ -75,8 +76,8 @@ pm::field::OccupancyGrid2D occupancyFromScans(
   auto castRay = [&](double x0, double y0, double x1, double y1, bool hit) {
     const double fx0 = (x0 - g.origin_x) * inv, fy0 = (y0 - g.origin_y) * inv;
     const double fx1 = (x1 - g.origin_x) * inv, fy1 = (y1 - g.origin_y) * inv;
-    long ix = static_cast<long>(std::floor(fx0)), iy = static_cast<long>(std::floor(fy0));
-    const long ex = static_cast<long>(std::floor(fx1)), ey = static_cast<long>(std::floor(fy1));
+    long ix = pm::saturatingFloor<long>(fx0), iy = pm::saturatingFloor<long>(fy0);
+    const long ex = pm::saturatingFloor<long>(fx1), ey = pm::saturatingFloor<long>(fy1);
     const double dx = fx1 - fx0, dy = fy1 - fy0;
     const long sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
     const double inf = std::numeric_limits<double>::infinity();
