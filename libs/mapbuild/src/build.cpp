@@ -257,7 +257,10 @@ SourceGrid loadSourceGrid(const std::string& path, const BuildParams& p,
       out = loadMsl(path, p);
       break;
     case SourceKind::kMrptGridMap: {
-      auto grid = loadMrptGridMap(path, thresholds(p));
+      auto grid = loadMrptGridMap(path, thresholds(p),
+                                  [&](const pm::field::GridGeometry2D& g, double mrpt_bytes) {
+                                    checkMemory(g, p, path, mrpt_bytes);
+                                  });
       checkMemory(grid.geometry, p, path);
       const double native = grid.geometry.resolution;
       out.occupancy = maybeResample(std::move(grid), p, path);
@@ -269,7 +272,11 @@ SourceGrid loadSourceGrid(const std::string& path, const BuildParams& p,
     case SourceKind::kMrptSimpleMap: {
       std::size_t keyframes = 0;
       const double res = p.resolution_m > 0 ? p.resolution_m : kDefaultResolution;
-      out.occupancy = loadMrptSimpleMap(path, res, thresholds(p), &keyframes);
+      out.occupancy = loadMrptSimpleMap(
+          path, res, thresholds(p), &keyframes,
+          [&](const pm::field::GridGeometry2D& g, double mrpt_bytes) {
+            checkMemory(g, p, path, mrpt_bytes);
+          });
       checkMemory(out.occupancy.geometry, p, path);
       out.description = "MRPT simplemap " + fileName(path) + ": " + std::to_string(keyframes) +
                         " keyframes inserted into a COccupancyGridMap2D";

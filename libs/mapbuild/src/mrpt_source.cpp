@@ -1,10 +1,21 @@
 #include "mrpt_source.hpp"
 
-#include <filesystem>
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/maps/CSimpleMap.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/poses/CPose3DPDF.h>
 #include <mrpt/serialization/CArchive.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "pm/common/numeric.hpp"
 
 #include "pm/io/error.hpp"
 
@@ -54,11 +65,67 @@ pm::field::OccupancyGrid2D convert(const mrpt::maps::COccupancyGridMap2D& m,
   return out;
 }
 
+template <typename T>
+T readLE(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));  // MRPT archives are little endian; so is every target here
+  return v;
+}
+
 }  // namespace
 
+bool peekMrptGridGeometry(const std::string& path, pm::field::GridGeometry2D* out,
+                          double* bytes_per_cell) {
+  // CArchive object header: (0x80 | name length), the class name, a version byte; then
+  // COccupancyGridMap2D's fields: [bits per cell (version >= 3)], size_x, size_y
+  // (uint32), x_min, x_max, y_min, y_max, resolution (float).
+  static const std::string kName = "COccupancyGridMap2D";
+  unsigned char buf[64] = {};
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return false;
+  const int n = gzread(f, buf, sizeof buf);
+  gzclose(f);
+  const std::size_t head = 1 + kName.size() + 1;
+  if (n < static_cast<int>(head + 1 + 8 + 20)) return false;
+  if (buf[0] != (0x80 | kName.size()) || std::memcmp(buf + 1, kName.data(), kName.size()) != 0) {
+    return false;
+  }
+  const unsigned version = buf[head - 1];
+  for (const bool with_bits : {version >= 3, version < 3}) {
+    const unsigned char* p = buf + head + (with_bits ? 1 : 0);
+    const unsigned bits = with_bits ? buf[head] : 8;
+    const auto sx = readLE<std::uint32_t>(p), sy = readLE<std::uint32_t>(p + 4);
+    const float x0 = readLE<float>(p + 8), x1 = readLE<float>(p + 12);
+    const float y0 = readLE<float>(p + 16), y1 = readLE<float>(p + 20);
+    const float res = readLE<float>(p + 24);
+    const bool sane = (bits == 8 || bits == 16) && std::isfinite(x0) && std::isfinite(x1) &&
+                      std::isfinite(y0) && std::isfinite(y1) && res > 0 && std::isfinite(res);
+    if (!sane) continue;
+    // Self-consistent only: cells x resolution must span the stored extent (2 cells of
+    // slack for MRPT's rounding). Otherwise the layout was not what we think.
+    if (std::abs(double(sx) * res - (double(x1) - x0)) > 2.0 * res ||
+        std::abs(double(sy) * res - (double(y1) - y0)) > 2.0 * res) {
+      continue;
+    }
+    out->width = pm::saturatingCeil<int>(double(sx));
+    out->height = pm::saturatingCeil<int>(double(sy));
+    out->resolution = res;
+    out->origin_x = x0;
+    out->origin_y = y0;
+    *bytes_per_cell = bits / 8.0;
+    return true;
+  }
+  return false;
+}
+
 pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
-                                           const ProbabilityThresholds& t) {
+                                           const ProbabilityThresholds& t,
+                                           const GridCheck& check) {
   requireFile(path);
+  pm::field::GridGeometry2D peeked;
+  double mrpt_bytes = 0.0;
+  // A header we cannot read is left to MRPT, which then reports the file as corrupt.
+  if (check && peekMrptGridGeometry(path, &peeked, &mrpt_bytes)) check(peeked, mrpt_bytes);
   mrpt::maps::COccupancyGridMap2D grid;
   try {
     mrpt::io::CFileGZInputStream f;
@@ -77,7 +144,7 @@ pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
 
 pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double resolution,
                                              const ProbabilityThresholds& t,
-                                             std::size_t* keyframes) {
+                                             std::size_t* keyframes, const GridCheck& check) {
   requireFile(path);
   mrpt::maps::CSimpleMap sm;
   try {
@@ -94,6 +161,40 @@ pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double res
   }
   if (sm.empty()) throw pm::io::InputError(path, "", "the simplemap holds no keyframe");
   if (keyframes) *keyframes = sm.size();
+  if (check) {
+    // The grid MRPT will grow to: every keyframe pose, widened by the farthest valid
+    // range of its scans (sensor offset included), before any cell is allocated.
+    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+    for (std::size_t i = 0; i < sm.size(); ++i) {
+      const auto pair = sm.getAsPair(i);
+      if (!pair.pose || !pair.sf) continue;
+      const mrpt::poses::CPose3D p = pair.pose->getMeanVal();
+      double reach = 0.0;
+      for (const auto& obs : *pair.sf) {
+        const auto* scan = dynamic_cast<const mrpt::obs::CObservation2DRangeScan*>(obs.get());
+        if (!scan) continue;
+        const double off = std::hypot(scan->sensorPose.x(), scan->sensorPose.y());
+        for (std::size_t k = 0; k < scan->getScanSize(); ++k) {
+          if (scan->getScanRangeValidity(k)) {
+            reach = std::max(reach, off + std::min<double>(scan->getScanRange(k), scan->maxRange));
+          }
+        }
+      }
+      x0 = std::min(x0, p.x() - reach);
+      x1 = std::max(x1, p.x() + reach);
+      y0 = std::min(y0, p.y() - reach);
+      y1 = std::max(y1, p.y() + reach);
+    }
+    if (x1 >= x0 && y1 >= y0) {
+      pm::field::GridGeometry2D g;
+      g.resolution = resolution;
+      g.origin_x = x0;
+      g.origin_y = y0;
+      g.width = pm::saturatingCeil<int>((x1 - x0) / resolution + 1.0);
+      g.height = pm::saturatingCeil<int>((y1 - y0) / resolution + 1.0);
+      check(g, 1.0);  // MRPT's cells are one byte (8-bit cellType)
+    }
+  }
   const float r = static_cast<float>(resolution);
   mrpt::maps::COccupancyGridMap2D grid(-r, r, -r, r, r);  // grows as scans are inserted
   try {

@@ -1,6 +1,7 @@
 #pragma once
 // MRPT map files -> OccupancyGrid2D. MRPT stays inside this file pair.
 
+#include <functional>
 #include <string>
 
 #include "pm/field/grid2d.hpp"
@@ -12,14 +13,28 @@ struct ProbabilityThresholds {
   double free = 0.196;     // below: free; between: unknown
 };
 
-// .gridmap(.gz): a serialized COccupancyGridMap2D.
+// Called with the grid MRPT is about to allocate, before it does (it throws to refuse:
+// build.cpp's checkMemory). bytes_per_cell is MRPT's own cell storage.
+using GridCheck =
+    std::function<void(const pm::field::GridGeometry2D& g, double mrpt_bytes_per_cell)>;
+
+// .gridmap(.gz): a serialized COccupancyGridMap2D. The grid size is read from the
+// object's header and checked before MRPT deserialises (and allocates) the cells.
 pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
-                                           const ProbabilityThresholds& thresholds);
+                                           const ProbabilityThresholds& thresholds,
+                                           const GridCheck& check = {});
 
 // .simplemap(.gz): keyframes (pose + sensory frame) inserted into a fresh
-// COccupancyGridMap2D at `resolution`. keyframes is set to the keyframe count.
+// COccupancyGridMap2D at `resolution`. keyframes is set to the keyframe count. The grid
+// the keyframes' poses and ranges will need is checked before MRPT builds it.
 pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double resolution,
                                              const ProbabilityThresholds& thresholds,
-                                             std::size_t* keyframes);
+                                             std::size_t* keyframes,
+                                             const GridCheck& check = {});
+
+// The size in the header of a serialized COccupancyGridMap2D (plain or gzip), if it
+// can be read and is self-consistent (cells x resolution = the stored extent).
+bool peekMrptGridGeometry(const std::string& path, pm::field::GridGeometry2D* g,
+                          double* bytes_per_cell);
 
 }  // namespace pm::mapbuild
