@@ -2,3 +2,6 @@
 pm_add_library(match
   SOURCES src/perfect_match.cpp
   PUBLIC_DEPS pm::field pm::common Eigen3::Eigen)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

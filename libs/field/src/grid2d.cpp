@@ -67,8 +67,8 @@ GridField2D GridField2D::build(const OccupancyGrid2D& occ, const FieldParams& pa
 [[gnu::always_inline]] inline bool GridField2D::lookup(float x, float y, Sample* out) const {
   const int w = geometry_.width, h = geometry_.height;
   // Continuous cell coordinates with cell centres at integers.
-  float fx = (x - ox_) * inv_res_ - 0.5f;
-  float fy = (y - oy_) * inv_res_ - 0.5f;
+  float fx = x * inv_res_ - 0.5f;
+  float fy = y * inv_res_ - 0.5f;
   // Inside = within the grid's outer boundary (NaN fails too); between the border cell
   // centres and the boundary the border value is held (clamped bilinear).
   if (!(fx >= -0.5f && fy >= -0.5f && fx < w - 0.5f && fy < h - 0.5f)) {
@@ -91,7 +91,14 @@ GridField2D GridField2D::build(const OccupancyGrid2D& occ, const FieldParams& pa
   return true;
 }
 
-bool GridField2D::sampleAt(float x, float y, Sample* out) const { return lookup(x, y, out); }
+bool GridField2D::sampleAt(float x, float y, Sample* out) const {
+  return lookup(x - ox_, y - oy_, out);
+}
+
+bool GridField2D::sampleAtWorld(double x, double y, Sample* out) const {
+  return lookup(static_cast<float>(x - geometry_.origin_x),
+                static_cast<float>(y - geometry_.origin_y), out);
+}
 
 void GridField2D::sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample* out,
                          std::size_t* inside) const {
@@ -100,7 +107,21 @@ void GridField2D::sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample
   if (empty()) {
     for (Eigen::Index i = 0; i < n; ++i) out[i] = {d_max_, 0.0f, 0.0f};
   } else {
-    for (Eigen::Index i = 0; i < n; ++i) count += lookup(world(0, i), world(1, i), &out[i]);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      count += lookup(world(0, i) - ox_, world(1, i) - oy_, &out[i]);
+    }
+  }
+  if (inside) *inside = count;
+}
+
+void GridField2D::sampleLocal(const Eigen::Ref<const Eigen::Matrix3Xf>& local, Sample* out,
+                              std::size_t* inside) const {
+  std::size_t count = 0;
+  const Eigen::Index n = local.cols();
+  if (empty()) {
+    for (Eigen::Index i = 0; i < n; ++i) out[i] = {d_max_, 0.0f, 0.0f};
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) count += lookup(local(0, i), local(1, i), &out[i]);
   }
   if (inside) *inside = count;
 }

@@ -59,13 +59,15 @@ std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& 
   std::vector<Eigen::Vector2d> out;
   if (candidates.empty()) return out;
   // Clearance of every candidate in one batch lookup.
-  Eigen::Matrix3Xf world(3, static_cast<Eigen::Index>(candidates.size()));
+  // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
+  const Eigen::Vector2d o = field.localOrigin();
+  Eigen::Matrix3Xf local(3, static_cast<Eigen::Index>(candidates.size()));
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    world.col(static_cast<Eigen::Index>(i)) << static_cast<float>(candidates[i].x()),
-        static_cast<float>(candidates[i].y()), 0.0f;
+    local.col(static_cast<Eigen::Index>(i)) << static_cast<float>(candidates[i].x() - o.x()),
+        static_cast<float>(candidates[i].y() - o.y()), 0.0f;
   }
   std::vector<field::Sample> samples(candidates.size());
-  field.sample(world, samples.data());
+  field.sampleLocal(local, samples.data());
   // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
   // depend on how the map was cropped.
   const double s = params.grid_spacing_m;

@@ -32,10 +32,13 @@ CostAndGradient PerfectMatcher::evaluate(const field::DistanceField& field,
   CostAndGradient out;
   const Eigen::Index n = points.cols();
   if (n == 0) return out;
-  // METHOD §2: world point of each vehicle-frame point.
+  // METHOD §2: world point of each vehicle-frame point, relative to the field's own
+  // origin (subtracted in double, CONVENTIONS §14), so a map 5e6 m from zero matches
+  // as well as one at zero.
   const float c = static_cast<float>(std::cos(pose.theta));
   const float s = static_cast<float>(std::sin(pose.theta));
-  const float px = static_cast<float>(pose.x), py = static_cast<float>(pose.y);
+  const Eigen::Vector2d o = field.localOrigin();
+  const float px = static_cast<float>(pose.x - o.x()), py = static_cast<float>(pose.y - o.y());
   world_.resize(3, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const float u = points(0, i), v = points(1, i);
@@ -44,7 +47,7 @@ CostAndGradient PerfectMatcher::evaluate(const field::DistanceField& field,
     world_(2, i) = points(2, i);
   }
   samples_.resize(static_cast<std::size_t>(n));
-  field.sample(world_, samples_.data(), &out.inside);
+  field.sampleLocal(world_, samples_.data(), &out.inside);
 
   // Per-point arithmetic in float, sums in double.
   const float lc2 = static_cast<float>(params_.lc_m * params_.lc_m);

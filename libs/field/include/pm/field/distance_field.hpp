@@ -35,6 +35,17 @@ class DistanceField {
   // per-point loop free of dispatch.
   virtual void sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample* out,
                       std::size_t* inside = nullptr) const = 0;
+
+  // CONVENTIONS §14: a map far from zero (a ROS map in UTM, 5e6 m) cannot be sampled
+  // in float world coordinates (a float step there is 0.5 m). sampleLocal() takes points
+  // relative to localOrigin(), a world point kept in double; callers subtract it in
+  // double before going to float, so the result does not depend on where the map is.
+  // The defaults suit a field whose frame is the world's.
+  virtual Eigen::Vector2d localOrigin() const { return Eigen::Vector2d::Zero(); }
+  virtual void sampleLocal(const Eigen::Ref<const Eigen::Matrix3Xf>& local, Sample* out,
+                           std::size_t* inside = nullptr) const {
+    sample(local, out, inside);
+  }
 };
 
 }  // namespace pm::field

@@ -72,8 +72,17 @@ class GridField2D final : public DistanceField {
   void sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample* out,
               std::size_t* inside = nullptr) const override;
 
+  // Relative to the lower-left corner of the grid (origin_x, origin_y), in double.
+  Eigen::Vector2d localOrigin() const override {
+    return {geometry_.origin_x, geometry_.origin_y};
+  }
+  void sampleLocal(const Eigen::Ref<const Eigen::Matrix3Xf>& local, Sample* out,
+                   std::size_t* inside = nullptr) const override;
+
   // Single-point bilinear lookup (same rules as sample()). Returns false outside.
   bool sampleAt(float x, float y, Sample* out) const;
+  // The same at a world point given in double (exact far from zero).
+  bool sampleAtWorld(double x, double y, Sample* out) const;
 
   const GridGeometry2D& geometry() const { return geometry_; }
   const std::vector<FieldCell>& cells() const { return cells_; }
@@ -81,6 +90,7 @@ class GridField2D final : public DistanceField {
   bool empty() const { return geometry_.width <= 0 || geometry_.height <= 0; }
 
  private:
+  // (x, y) relative to the grid's corner.
   bool lookup(float x, float y, Sample* out) const;
   GridGeometry2D geometry_;
   float d_max_ = 2.0f;
