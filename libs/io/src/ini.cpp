@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "parse_util.hpp"
 #include "pm/common/pose.hpp"
@@ -199,6 +203,69 @@ void ConfigReader::getDegrees(const std::string& section, const std::string& key
   double deg = 0.0;
   if (!detail::parseFinite(e->value, deg)) fail(section, key, *e, "a finite angle in degrees");
   radians = pm::deg2rad(deg);
+}
+
+namespace {
+
+std::string bound(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
+template <typename T>
+std::string rangeText(T lo, T hi) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return "a value in [" + bound(lo) + ", " + bound(hi) + "]";
+  } else {
+    if (hi == std::numeric_limits<T>::max()) return "an integer >= " + std::to_string(lo);
+    return "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  }
+}
+
+}  // namespace
+
+void ConfigReader::getInRange(const std::string& section, const std::string& key,
+                              double& value, double lo, double hi) {
+  double v = value;
+  get(section, key, v);
+  const auto* e = doc_.find(section, key);
+  if (e != nullptr && !(v >= lo && v <= hi)) fail(section, key, *e, rangeText(lo, hi));
+  value = v;
+}
+
+void ConfigReader::getInRange(const std::string& section, const std::string& key, int& value,
+                              int lo, int hi) {
+  int v = value;
+  get(section, key, v);
+  const auto* e = doc_.find(section, key);
+  if (e != nullptr && !(v >= lo && v <= hi)) fail(section, key, *e, rangeText(lo, hi));
+  value = v;
+}
+
+void ConfigReader::getInRange(const std::string& section, const std::string& key,
+                              std::size_t& value, std::size_t lo, std::size_t hi) {
+  std::size_t v = value;
+  get(section, key, v);
+  const auto* e = doc_.find(section, key);
+  if (e != nullptr && !(v >= lo && v <= hi)) fail(section, key, *e, rangeText(lo, hi));
+  value = v;
+}
+
+void ConfigReader::getDegreesInRange(const std::string& section, const std::string& key,
+                                     double& radians, double lo_deg, double hi_deg) {
+  double r = radians;
+  getDegrees(section, key, r);
+  const auto* e = doc_.find(section, key);
+  const double deg = pm::rad2deg(r);
+  // Compare in the file's unit, with the conversion's rounding allowed for.
+  const double tol = 1e-9 * std::max(1.0, std::abs(deg));
+  if (e != nullptr && !(deg >= lo_deg - tol && deg <= hi_deg + tol)) {
+    fail(section, key, *e, rangeText(lo_deg, hi_deg) + " degrees");
+  }
+  radians = r;
 }
 
 void ConfigReader::allowSection(const std::string& section) {

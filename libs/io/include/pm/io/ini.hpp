@@ -58,6 +58,19 @@ class ConfigReader {
   // Key ends in "_deg": the file holds degrees, radians is set.
   void getDegrees(const std::string& section, const std::string& key, double& radians);
 
+  // As get, and the value must lie in [lo, hi] (CONVENTIONS §11): otherwise ConfigError
+  // "FILE:LINE: [s] k = 'v': expected a value in [lo, hi]". Use a bound of +-infinity
+  // (or the type's max) for a one-sided range.
+  void getInRange(const std::string& section, const std::string& key, double& value,
+                  double lo, double hi);
+  void getInRange(const std::string& section, const std::string& key, int& value, int lo,
+                  int hi);
+  void getInRange(const std::string& section, const std::string& key, std::size_t& value,
+                  std::size_t lo, std::size_t hi);
+  // Degrees in the file, range in degrees, radians set.
+  void getDegreesInRange(const std::string& section, const std::string& key, double& radians,
+                         double lo_deg, double hi_deg);
+
   // Marks a whole section as known (e.g. one an other loader reads).
   void allowSection(const std::string& section);
 

@@ -1,0 +1,8 @@
+---
+image: 'warehouse.pgm'
+mode: trinary
+resolution: 0.05
+origin: [-10.5, -7.25, 0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.25  # default
