@@ -1,5 +1,6 @@
 #include "pm/localize/tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pm::localize {
@@ -29,18 +30,38 @@ void Tracker::reset(const track::EkfState& state) {
   odom_last_step_ = odom_latest_;
 }
 
-void Tracker::addOdometry(double /*t*/, const Pose2D& odometry) {
+void Tracker::addOdometry(double t, const Pose2D& odometry) {
+  // Cumulative poses: a sample out of time order still carries the motion up to it, so
+  // it is kept, but the step it feeds is checked against the scan (odometry-faults.md).
+  if (odom_latest_t_ && t < *odom_latest_t_) {
+    odom_time_fault_ = track::OdometryFault::kTimeBackward;
+  } else if (odom_latest_t_ && t == *odom_latest_t_ && odom_latest_ &&
+             !(odometry.x == odom_latest_->x && odometry.y == odom_latest_->y &&
+               odometry.theta == odom_latest_->theta)) {
+    odom_time_fault_ = track::OdometryFault::kTimeRepeated;
+  }
+  odom_latest_t_ = t;
   odom_latest_ = odometry;
   if (!odom_last_step_) odom_last_step_ = odometry;
+}
+
+bool Tracker::usable(const match::MatchResult& m) const {
+  const TrackingParams& tp = params_.tracking;
+  return m.ok() && m.points_used >= static_cast<std::size_t>(std::max(tp.min_points, 0)) &&
+         m.inlier_fraction >= tp.min_inlier_fraction;
 }
 
 StepResult Tracker::addScan(double t, const PointCloud& points) {
   StepResult out;
   out.t = t;
+  const double dt = last_scan_t_ ? t - *last_scan_t_ : std::nan("");
+  last_scan_t_ = t;
+  const track::EkfState prior = state_;  // the last corrected pose
+  std::optional<track::OdometryIncrement> inc;
   // METHOD §3 prediction.
   if (odom_latest_ && odom_last_step_) {
-    track::predict(state_, track::incrementBetween(*odom_last_step_, *odom_latest_),
-                   params_.odometry);
+    inc = track::incrementBetween(*odom_last_step_, *odom_latest_);
+    track::predict(state_, *inc, params_.odometry);
     odom_last_step_ = odom_latest_;
   } else {
     const double sxy = params_.tracking.no_odometry_sigma_xy_m;
@@ -49,23 +70,65 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
   }
   out.points = static_cast<std::size_t>(points.cols());
   out.match = matcher_.match(*field_, points, state_.pose);
+  const track::OdometryCheckParams& oc = params_.odometry_check;
+  if (oc.enabled && inc) {
+    // docs/odometry-faults.md: doubt the increment when its timestamps are out of order,
+    // when it is beyond the robot's limits, or when the match lands outside the gate the
+    // prediction and the match covariances allow.
+    std::string why;
+    track::OdometryFault fault = odom_time_fault_;
+    if (fault != track::OdometryFault::kNone) {
+      why = std::string("odometry timestamp ") + track::toString(fault);
+    } else {
+      fault = track::checkIncrement(*inc, dt, oc, &why);
+    }
+    if (fault == track::OdometryFault::kNone && usable(out.match)) {
+      const double m2 = track::mahalanobis2(state_.pose, out.match.pose,
+                                            state_.covariance + out.match.covariance);
+      if (m2 > oc.gate_chi2) {
+        fault = track::OdometryFault::kDisagrees;
+        why = "match outside the prediction's gate (chi2 " + std::to_string(m2) + ")";
+      }
+    }
+    if (fault != track::OdometryFault::kNone) {
+      // Match also from the last corrected pose without the increment and keep the
+      // better explained solution (lower cost on the same points; the odometry's own
+      // wins a near tie). Either way the process noise of this step is raised to what
+      // the robot's limits allow, so the match decides.
+      const Eigen::Matrix3d q = track::distrustedProcessNoise(dt, oc);
+      match::MatchResult alt = matcher_.match(*field_, points, prior.pose);
+      const bool alt_better =
+          usable(alt) && (!usable(out.match) || alt.cost < 0.98 * out.match.cost);
+      if (alt_better) {
+        state_ = prior;
+        out.match = alt;
+        out.odometry_distrusted = true;
+      }
+      state_.covariance += q;
+      out.odometry_fault = fault;
+      out.note = why + (alt_better ? ": matched from the last corrected pose instead"
+                                   : ": odometry kept, process noise raised");
+    }
+  }
+  odom_time_fault_ = track::OdometryFault::kNone;
   const TrackingParams& tp = params_.tracking;
+  const std::string doubt = out.note.empty() ? "" : out.note + "; ";
   if (!out.match.ok()) {
-    out.note = std::string("match failed: ") + out.match.reason;
+    out.note = doubt + "match failed: " + out.match.reason;
   } else if (out.match.points_used < static_cast<std::size_t>(tp.min_points)) {
-    out.note = "too few points";
+    out.note = doubt + "too few points";
   } else if (out.match.inlier_fraction < tp.min_inlier_fraction) {
-    out.note = "inlier fraction below min_inlier_fraction";
+    out.note = doubt + "inlier fraction below min_inlier_fraction";
   } else if (out.match.inlier_fraction < tp.large_correction_min_inlier_fraction &&
              tp.max_correction_xy_m > 0 &&
              std::hypot(out.match.pose.x - state_.pose.x, out.match.pose.y - state_.pose.y) >
                  tp.max_correction_xy_m) {
-    out.note = "correction above max_correction_xy_m";
+    out.note = doubt + "correction above max_correction_xy_m";
   } else if (out.match.inlier_fraction < tp.large_correction_min_inlier_fraction &&
              tp.max_correction_theta_rad > 0 &&
              std::abs(wrapAngle(out.match.pose.theta - state_.pose.theta)) >
                  tp.max_correction_theta_rad) {
-    out.note = "correction above max_correction_theta_deg";
+    out.note = doubt + "correction above max_correction_theta_deg";
   } else {
     // METHOD §3 update with P_match of METHOD §2.
     track::update(state_, out.match.pose, out.match.covariance);

@@ -59,6 +59,15 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.get("odometry", "q_floor_xy_m2", o.q_floor_xy_m2);
   r.get("odometry", "q_floor_theta_rad2", o.q_floor_theta_rad2);
 
+  // docs/odometry-faults.md
+  track::OdometryCheckParams& oc = c.localizer.odometry_check;
+  r.get("odometry_check", "enabled", oc.enabled);
+  r.getInRange("odometry_check", "max_speed_m_per_s", oc.max_speed_m_per_s, 0.01, 100.0);
+  r.getDegreesInRange("odometry_check", "max_turn_rate_per_s_deg", oc.max_turn_rate_rad_per_s,
+                      1.0, 7200.0);
+  r.getInRange("odometry_check", "min_step_dt_s", oc.min_step_dt_s, 1e-3, 10.0);
+  r.getInRange("odometry_check", "gate_chi2", oc.gate_chi2, 0.1, 1e6);
+
   match::MatchParams& m = c.localizer.match;
   r.get("match", "lc_m", m.lc_m);
   r.get("match", "inlier_threshold_m", m.inlier_threshold_m);

@@ -9,6 +9,7 @@
 #include "pm/field/distance_field.hpp"
 #include "pm/match/perfect_match.hpp"
 #include "pm/track/ekf.hpp"
+#include "pm/track/odometry_check.hpp"
 
 namespace pm::localize {
 
@@ -38,6 +39,7 @@ struct TrackingParams {
 struct LocalizerParams {
   TrackingParams tracking;
   track::OdometryModelParams odometry;
+  track::OdometryCheckParams odometry_check;
   match::MatchParams match;
 };
 
@@ -52,7 +54,12 @@ struct StepResult {
   track::EkfState state;        // after the step
   match::MatchResult match;     // the Perfect Match run of this step (status says if any)
   StepState step_state = StepState::kPredictOnly;
-  std::string note;             // why a step was prediction only
+  std::string note;             // why a step was prediction only, or the odometry doubted
+  // Set when the step's odometry was doubted (docs/odometry-faults.md); then
+  // odometry_distrusted says whether the match from the last corrected pose, without
+  // the increment, explained the scan better and was used instead.
+  track::OdometryFault odometry_fault = track::OdometryFault::kNone;
+  bool odometry_distrusted = false;
   std::size_t points = 0;       // points given to the matcher
   double match_time_us = 0.0;   // filled by the caller that owns a clock
 };
@@ -79,8 +86,13 @@ class Tracker {
   LocalizerParams params_;
   match::PerfectMatcher matcher_;
   track::EkfState state_;
+  bool usable(const match::MatchResult& m) const;
+
   std::optional<Pose2D> odom_last_step_;  // odometry at the previous step
   std::optional<Pose2D> odom_latest_;
+  std::optional<double> odom_latest_t_;
+  std::optional<double> last_scan_t_;
+  track::OdometryFault odom_time_fault_ = track::OdometryFault::kNone;  // since the last step
 };
 
 }  // namespace pm::localize

@@ -1,0 +1,55 @@
+#pragma once
+// Odometry that the scans contradict (docs/odometry-faults.md): the rules the Tracker
+// applies before it lets an odometry increment move the estimate. Real robots stall
+// (a blocked odometry thread, a USB hiccup) and then deliver the accumulated motion in
+// one step, slip on a threshold, or stamp messages out of order; METHOD §3 trusts the
+// increment as given, so one bad increment can put the prediction outside RPROP's
+// basin (METHOD §4: about 0.35 m) and lock the track onto a wrong minimum.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "pm/common/pose.hpp"
+#include "pm/track/ekf.hpp"
+
+namespace pm::track {
+
+// [odometry_check] section of the config.
+struct OdometryCheckParams {
+  bool enabled = true;
+  // The robot's physical limits, with margin: an increment faster than this over the
+  // time between two scans cannot be motion (a catch-up after a stall, a jump).
+  double max_speed_m_per_s = 2.0;
+  double max_turn_rate_rad_per_s = 3.1416;  // 180 deg/s (max_turn_rate_per_s_deg)
+  // Scan intervals shorter than this are taken as this long: CARMEN timestamps jitter
+  // by tens of ms, and a 1 ms interval would make every increment "too fast".
+  double min_step_dt_s = 0.1;
+  // The match disagrees with the odometry prediction beyond what their covariances
+  // explain when the squared Mahalanobis distance of (match - prediction) under
+  // P_pred + P_match exceeds this (chi-square, 3 dof: 16.27 is the 99.9 % quantile).
+  double gate_chi2 = 16.27;
+};
+
+enum class OdometryFault {
+  kNone,
+  kTimeBackward,  // an odometry sample stamped before the previous one
+  kTimeRepeated,  // a new odometry pose with the previous one's timestamp
+  kTooFast,       // beyond max_speed_m_per_s or max_turn_rate_rad_per_s
+  kDisagrees,     // the match is outside the prediction's gate (a stall, slip)
+};
+const char* toString(OdometryFault f);
+
+// Rule 1: is the increment physically possible in dt (>= min_step_dt_s) seconds?
+// Returns kNone or kTooFast, with the reason in *why.
+OdometryFault checkIncrement(const OdometryIncrement& inc, double dt_s,
+                             const OdometryCheckParams& params, std::string* why = nullptr);
+
+// Rule 2: squared Mahalanobis distance of b - a (angle wrapped) under cov.
+double mahalanobis2(const Pose2D& a, const Pose2D& b, const Eigen::Matrix3d& cov);
+
+// The process noise of a step whose odometry is not trusted: the robot may have moved
+// anywhere its physical limits allow in dt seconds (one sigma = the limit), so the
+// match decides the step.
+Eigen::Matrix3d distrustedProcessNoise(double dt_s, const OdometryCheckParams& params);
+
+}  // namespace pm::track

@@ -1,0 +1,54 @@
+// The odometry fault rules one by one (docs/odometry-faults.md).
+#include <gtest/gtest.h>
+
+#include "pm/track/odometry_check.hpp"
+
+namespace {
+
+using pm::track::OdometryCheckParams;
+using pm::track::OdometryFault;
+
+TEST(OdometryCheck, IncrementWithinTheRobotsLimitsPasses) {
+  const OdometryCheckParams p;  // 2 m/s, 180 deg/s
+  EXPECT_EQ(pm::track::checkIncrement({0.19, 0.3}, 0.1, p), OdometryFault::kNone);
+  EXPECT_EQ(pm::track::checkIncrement({-0.19, -0.3}, 0.1, p), OdometryFault::kNone);
+}
+
+TEST(OdometryCheck, CatchUpAfterAStallIsTooFast) {
+  const OdometryCheckParams p;
+  std::string why;
+  // Issue 13's recording: 0.47 m and 85 deg in one 0.1 s step.
+  EXPECT_EQ(pm::track::checkIncrement({0.47, pm::deg2rad(85.0)}, 0.1, p, &why),
+            OdometryFault::kTooFast);
+  EXPECT_NE(why.find("beyond the robot's limits"), std::string::npos) << why;
+  EXPECT_EQ(pm::track::checkIncrement({0.0, pm::deg2rad(25.0)}, 0.1, p), OdometryFault::kTooFast);
+  EXPECT_EQ(pm::track::checkIncrement({0.25, 0.0}, 0.1, p), OdometryFault::kTooFast);
+}
+
+TEST(OdometryCheck, ShortOrBadIntervalsCountAsTheMinimum) {
+  OdometryCheckParams p;
+  p.min_step_dt_s = 0.1;
+  // 0.15 m in 1 ms would be 150 m/s; jitter makes such intervals, the minimum is 0.1 s.
+  EXPECT_EQ(pm::track::checkIncrement({0.15, 0.0}, 0.001, p), OdometryFault::kNone);
+  EXPECT_EQ(pm::track::checkIncrement({0.15, 0.0}, -0.5, p), OdometryFault::kNone);
+  EXPECT_EQ(pm::track::checkIncrement({0.15, 0.0}, std::nan(""), p), OdometryFault::kNone);
+  EXPECT_EQ(pm::track::checkIncrement({std::nan(""), 0.0}, 0.1, p), OdometryFault::kTooFast);
+}
+
+TEST(OdometryCheck, MahalanobisOfADiagonalCovarianceIsTheSumOfSquaredSigmas) {
+  const Eigen::Matrix3d cov = Eigen::Vector3d(0.01, 0.04, 0.0025).asDiagonal();
+  // 0.2 m in x (2 sigma), 0.2 m in y (1 sigma), 0.1 rad (2 sigma): 4 + 1 + 4.
+  EXPECT_NEAR(pm::track::mahalanobis2({1, 2, 3.1}, {1.2, 2.2, 3.1 + 0.1 - 2 * pm::kPi}, cov), 9.0,
+              1e-9);
+}
+
+TEST(OdometryCheck, DistrustedNoiseIsWhatTheLimitsAllowInTheInterval) {
+  const OdometryCheckParams p;
+  const Eigen::Matrix3d q = pm::track::distrustedProcessNoise(0.2, p);
+  EXPECT_NEAR(std::sqrt(q(0, 0)), 0.4, 1e-12);
+  EXPECT_NEAR(std::sqrt(q(1, 1)), 0.4, 1e-12);
+  EXPECT_NEAR(std::sqrt(q(2, 2)), p.max_turn_rate_rad_per_s * 0.2, 1e-12);
+  EXPECT_NEAR(std::sqrt(pm::track::distrustedProcessNoise(0.0, p)(0, 0)), 0.2, 1e-12);
+}
+
+}  // namespace
