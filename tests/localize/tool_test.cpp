@@ -204,7 +204,8 @@ TEST_F(LocalizeTool, TruncatedLogStopsSayingWhereAndKeepsCompleteOutputs) {
   for (int i = 0; i < 31; ++i) pos = text.find('\n', pos) + 1;
   writeFile(path("cut.clf"), text.substr(0, pos + 40));
   const ToolRun r = run(base(path("cut.clf")));
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, localize_tool::kExitPartial) << "a partial run has its own exit code";
+  EXPECT_TRUE(has(r.err, "partial")) << r.err;
   EXPECT_TRUE(has(r.err, "cut.clf")) << r.err;
   EXPECT_TRUE(has(r.err, "cut.clf:32")) << r.err;
   EXPECT_TRUE(has(r.err, "30 steps")) << r.err;
@@ -257,10 +258,52 @@ TEST_F(LocalizeTool, NanRangeInACarmenLineStopsTheRunNamingTheField) {
   }
   writeFile(path("nan.clf"), text);
   const ToolRun r = run(base(path("nan.clf")));
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, localize_tool::kExitPartial);  // the log breaks off at the bad line
   EXPECT_TRUE(has(r.err, "nan.clf:26")) << r.err;
   EXPECT_TRUE(has(r.err, "expected a finite number")) << r.err;
   EXPECT_EQ(io::readTum(path("traj.tum")).size(), 25u);
+}
+
+TEST_F(LocalizeTool, ReferenceThatPairsWithNoStepIsAnErrorSayingWhy) {
+  // The truth, 1000 s later: no estimate within the pairing tolerance, and a TUM file
+  // has no scans to pair by content.
+  std::string text;
+  for (const io::TumPose& p : io::readTum(path("truth.tum"))) {
+    std::ostringstream line;
+    line.precision(15);
+    line << p.t + 1000.0 << " " << p.pose.x << " " << p.pose.y << " 0 0 0 "
+         << std::sin(p.pose.theta / 2) << " " << std::cos(p.pose.theta / 2) << "\n";
+    text += line.str();
+  }
+  writeFile(path("late.tum"), text);
+  auto args = base(path("run.clf"));
+  args.push_back("--reference");
+  args.push_back(path("late.tum"));
+  const ToolRun r = run(args);
+  EXPECT_EQ(r.code, localize_tool::kExitBadInput);
+  EXPECT_TRUE(has(r.err, "late.tum")) << r.err;
+  EXPECT_TRUE(has(r.err, "no reference pose could be paired")) << r.err;
+  EXPECT_TRUE(has(r.err, "span t =")) << r.err;
+}
+
+TEST_F(LocalizeTool, ReferenceWithUnusableTimesIsPairedByScanContent) {
+  // The log itself as a CARMEN reference, its clock shifted by 1000 s: only the ranges
+  // can pair its keyframes with the steps, and every one of them must pair.
+  Scenario s = scenario_;
+  for (double& t : s.t_logger) t += 1000.0;
+  for (double& t : s.t_ipc) t += 1000.0;
+  writeFile(path("shifted.clf"), carmenLog(s));
+  auto args = base(path("run.clf"));
+  args.push_back("--reference");
+  args.push_back(path("shifted.clf"));
+  args.push_back("--summary");
+  args.push_back(path("summary.ini"));
+  const ToolRun r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::IniDocument sum = io::IniDocument::load(path("summary.ini"));
+  ASSERT_NE(sum.find("accuracy", "matched"), nullptr);
+  EXPECT_EQ(std::stoul(sum.find("accuracy", "matched")->value), scenario_.truth.size());
+  EXPECT_EQ(sum.find("accuracy", "unmatched")->value, "0");
 }
 
 TEST_F(LocalizeTool, TimestampJumpingBackIsAnErrorNamingTheLine) {

@@ -1,7 +1,10 @@
 #include "pm/localize_tool/evaluate.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <unordered_map>
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
@@ -109,12 +112,33 @@ Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
                    double tolerance_s) {
   Comparison c;
   const EstimateLookup lookup(est, ref.logger_time, tolerance_s);
+  // Fallback on scan content when the times cannot pair (a reference whose timestamps
+  // are rounded, offset or missing): the estimate whose scan has the same ranges.
+  std::unordered_multimap<std::uint64_t, std::size_t> by_scan;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    if (est[i].scan_id != 0) by_scan.emplace(est[i].scan_id, i);
+  }
   double travelled = 0.0;
   const ReferencePose* prev = nullptr;
+  std::vector<double> nees;
   for (const ReferencePose& r : ref.poses) {
     if (prev) travelled += std::hypot(r.pose.x - prev->pose.x, r.pose.y - prev->pose.y);
     prev = &r;
-    const std::size_t best = lookup.find(r.t, r.scan_id);
+    std::size_t best = lookup.find(r.t, r.scan_id);
+    if (best == est.size() && r.scan_id != 0) {
+      // Several scans with the same ranges (a robot standing still): the nearest in time.
+      const auto [lo, hi] = by_scan.equal_range(r.scan_id);
+      double best_dt = std::numeric_limits<double>::infinity();
+      for (auto it = lo; it != hi; ++it) {
+        const double te = ref.logger_time ? est[it->second].t_logger : est[it->second].t;
+        const double dt = std::abs(te - r.t);
+        if (best == est.size() || dt < best_dt) {
+          best = it->second;
+          best_dt = dt;
+        }
+      }
+      if (best != est.size()) ++c.by_scan_content;
+    }
     if (best == est.size()) {
       ++c.unmatched;
       continue;
@@ -124,7 +148,13 @@ Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
     c.position_error_m.push_back(std::hypot(p.x - r.pose.x, p.y - r.pose.y));
     c.heading_error_deg.push_back(std::abs(rad2deg(wrapAngle(p.theta - r.pose.theta))));
     c.distance_m.push_back(travelled);
+    const Eigen::Matrix3d& P = est[best].covariance;
+    if (P.determinant() > 0) {
+      const Eigen::Vector3d e(p.x - r.pose.x, p.y - r.pose.y, wrapAngle(p.theta - r.pose.theta));
+      nees.push_back(e.dot(P.inverse() * e));
+    }
   }
+  c.nees = errorStats(nees);
   c.position = errorStats(c.position_error_m);
   c.heading = errorStats(c.heading_error_deg);
   return c;

@@ -61,7 +61,9 @@ constexpr const char* kUsage =
     "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy],\n"
     "                      [relations]) for scripts\n"
     "  --quiet             no progress bar\n"
-    "  --help              this text\n";
+    "  --help              this text\n"
+    "exit codes: 0 done, 1 bad input (file, config, reference), 2 bad command line,\n"
+    "3 partial: the log broke off; the outputs hold the steps before it and are valid\n";
 
 struct Options {
   std::string map, log, out, config, steps, reference, sensor, summary, relations, report;
@@ -163,6 +165,29 @@ std::string fmt(const char* f, double a) {
   return buf;
 }
 
+// --reference that pairs with no step: say why instead of printing a table of zeros.
+io::InputError unpairedReference(const std::string& path, const Reference& ref,
+                                 const std::vector<EstimatedPose>& est) {
+  double t0 = INFINITY, t1 = -INFINITY;
+  for (const EstimatedPose& e : est) {
+    const double t = ref.logger_time ? e.t_logger : e.t;
+    t0 = std::min(t0, t);
+    t1 = std::max(t1, t);
+  }
+  const bool any_scan_id = std::any_of(ref.poses.begin(), ref.poses.end(),
+                                       [](const ReferencePose& r) { return r.scan_id != 0; });
+  std::string why = "no reference pose could be paired with a step of the log: the " +
+                    std::to_string(ref.poses.size()) + " reference poses span t = " +
+                    fmt("%.3f", ref.poses.front().t) + " .. " + fmt("%.3f", ref.poses.back().t) +
+                    " s, the " + std::to_string(est.size()) + " estimates t = " +
+                    (est.empty() ? std::string("(none)")
+                                 : fmt("%.3f", t0) + " .. " + fmt("%.3f", t1)) +
+                    " s (" + (ref.logger_time ? "CARMEN logger time" : "TUM t") + ")";
+  why += any_scan_id ? ", and no reference scan has the ranges of a log scan"
+                     : " (a TUM reference has no scans to pair by content)";
+  return io::InputError(path, "", why + "; is it the reference of this log?");
+}
+
 // The state column: the localiser's state, with a tracking step whose match was not used
 // shown as PREDICT_ONLY.
 std::string stateName(const global::LocalizerStep& st) {
@@ -185,6 +210,7 @@ struct RunRecord {
   std::vector<EstimatedPose> estimates;  // steps with a pose
   std::vector<double> step_us;
   std::size_t steps = 0, predict_only = 0, initialising = 0, lost = 0;
+  std::size_t odometry_doubted = 0, odometry_distrusted = 0;  // docs/odometry-faults.md
   double first_t = 0.0;
   // The first decision of global localisation and what led to it.
   std::optional<global::GlobalDecision> decision;
@@ -198,6 +224,10 @@ struct RunRecord {
     predict_only += state == "PREDICT_ONLY";
     initialising += state == "INITIALISING";
     lost += state == "LOST";
+    if (st.tracking && st.tracking->odometry_fault != track::OdometryFault::kNone) {
+      ++odometry_doubted;
+      odometry_distrusted += st.tracking->odometry_distrusted;
+    }
     if (!decision) decision_cpu_s += us * 1e-6;
     if (st.global && !decision) {
       const global::GlobalCycle& c = *st.global;
@@ -290,7 +320,7 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
                              " m (" + o.map + "); rebuild the map with --d-max >= Lc");
   }
   field::Sample probe;
-  if (!o.global && !map.field.sampleAt(static_cast<float>(o.init.x), static_cast<float>(o.init.y), &probe)) {
+  if (!o.global && !map.field.sampleAtWorld(o.init.x, o.init.y, &probe)) {
     const auto& g = map.field.geometry();
     throw io::InputError(
         o.map, "", "initial pose (" + fmt("%g", o.init.x) + ", " + fmt("%g", o.init.y) +
@@ -379,7 +409,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
     if (st.pose_valid) {
       const Pose2D& p = st.estimate.pose;
       rec.estimates.push_back(
-          {e.t, e.t_logger, p, sensors::planarMount(e.scan), scanFingerprint(e.scan.ranges)});
+          {e.t, e.t_logger, p, sensors::planarMount(e.scan), scanFingerprint(e.scan.ranges),
+           st.estimate.covariance});
       traj.stream() << io::formatTumLine({e.t, p}) << "\n";
     }
     if (steps) writeStepRow(steps->stream(), rec.steps - 1, this_scan, e, st, state, match_us);
@@ -399,6 +430,7 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   if (!o.reference.empty()) {
     ref = loadReference(o.reference);
     cmp = compare(estimates, *ref);
+    if (cmp->position.n == 0) throw unpairedReference(o.reference, *ref, estimates);
   }
   // Relative errors (Kuemmerle et al. 2009): from a relations file, whose t is the TUM t
   // and whose motions are the laser's for CARMEN logs (the Freiburg files come from the
@@ -502,7 +534,9 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
           << "\nfinal_theta_deg = " << rad2deg(f.theta) << "\n";
     }
     ini << "initialising = " << rec.initialising << "\nlost = " << rec.lost
-        << "\nrestarts = " << localizer.restarts() << "\nposes = " << estimates.size() << "\n";
+        << "\nrestarts = " << localizer.restarts() << "\nposes = " << estimates.size()
+        << "\nodometry_doubted = " << rec.odometry_doubted
+        << "\nodometry_distrusted = " << rec.odometry_distrusted << "\n";
     if (o.global) {
       ini << "\n[global]\ndecided = " << (rec.decision ? "true" : "false") << "\n";
       if (rec.decision) {
@@ -524,7 +558,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
           << "\nposition_max_m = " << c.position.max << "\nheading_mean_deg = " << c.heading.mean
           << "\nheading_median_deg = " << c.heading.median
           << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
-          << "\n";
+          << "\nby_scan_content = " << c.by_scan_content << "\nnees_mean = " << c.nees.mean
+          << "\nnees_median = " << c.nees.median << "\nnees_p90 = " << c.nees.p90 << "\n";
     }
     for (const NamedRelations& r : rel) {
       const RelationStats& st = r.stats;
@@ -545,10 +580,11 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   if (!log.error.empty()) {
     err << "pm-localize: the log broke off: " << log.error << "\n"
         << "pm-localize: the outputs hold the " << estimates.size()
-        << " steps before it and are complete up to there\n";
-    return 1;
+        << " steps before it and are complete up to there (exit code " << kExitPartial
+        << ": partial)\n";
+    return kExitPartial;
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
@@ -560,7 +596,7 @@ int runLocalizeTool(int argc, const char* const* argv, std::ostream& out, std::o
     o = parse(argc, argv, &help);
   } catch (const UsageError& e) {
     err << "pm-localize: " << e.what() << "\n\n" << kUsage;
-    return 2;
+    return kExitUsage;
   }
   if (help) {
     out << kUsage;
@@ -570,7 +606,7 @@ int runLocalizeTool(int argc, const char* const* argv, std::ostream& out, std::o
     return run(o, out, err, &err == &std::cerr && io::stderrIsTerminal());
   } catch (const std::exception& e) {
     err << "pm-localize: error: " << e.what() << "\n";
-    return 1;
+    return kExitBadInput;
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Accuracy against a reference trajectory, matched by timestamp.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,6 +50,8 @@ struct EstimatedPose {
   Pose2D pose;   // the robot (vehicle) pose
   Pose2D mount;  // the laser in the vehicle frame for this step (2D part)
   std::uint64_t scan_id = 0;  // scanFingerprint of the step's scan
+  // The filter's covariance of `pose` (zero: none), for the NEES consistency check.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
 // Finds the estimate of a reference instant: among the estimates within tolerance_s of t
@@ -76,11 +79,17 @@ struct Comparison {
   std::vector<double> distance_m;         // distance travelled along the reference
   ErrorStats position;
   ErrorStats heading;
+  // Normalised estimation error squared e^T P^-1 e (x, y, theta; 3 for a consistent
+  // filter) over the pairs whose estimate carries a covariance. The reference has its
+  // own error, so a value somewhat above 3 is expected even from a consistent filter.
+  ErrorStats nees;
   std::size_t unmatched = 0;  // reference poses with no estimate within the tolerance
+  std::size_t by_scan_content = 0;  // of the paired, those paired by scan_id alone
 };
 
 // Each reference pose is paired with an estimate within tolerance_s: the one of the same
-// scan when both carry a scan_id, else the nearest in time.
+// scan when both carry a scan_id, else the nearest in time. When none is within the
+// tolerance, the estimate of the same scan (scan_id), whatever its time.
 Comparison compare(const std::vector<EstimatedPose>& estimates, const Reference& reference,
                    double tolerance_s = 0.05);
 
