@@ -12,3 +12,10 @@ pm_add_test(localize_dataset_test
   DEPS pm::localize_tool pm::mapbuild pm::io
   LABELS dataset
   TIMEOUT 300)
+
+# Odometry and sensor faults injected into the Radish logs (docs/odometry-faults.md).
+pm_add_test(localize_fault_dataset_test
+  SOURCES fault_dataset_test.cpp
+  DEPS pm::localize_tool pm::mapbuild pm::io
+  LABELS dataset
+  TIMEOUT 300)

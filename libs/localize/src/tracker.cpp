@@ -82,9 +82,10 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
     } else {
       fault = track::checkIncrement(*inc, dt, oc, &why);
     }
+    double m2 = 0.0;
     if (fault == track::OdometryFault::kNone && usable(out.match)) {
-      const double m2 = track::mahalanobis2(state_.pose, out.match.pose,
-                                            state_.covariance + out.match.covariance);
+      m2 = track::mahalanobis2(state_.pose, out.match.pose,
+                               state_.covariance + out.match.covariance);
       if (m2 > oc.gate_chi2) {
         fault = track::OdometryFault::kDisagrees;
         why = "match outside the prediction's gate (chi2 " + std::to_string(m2) + ")";
@@ -93,21 +94,57 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
     if (fault != track::OdometryFault::kNone) {
       // Match also from the last corrected pose without the increment and keep the
       // better explained solution (lower cost on the same points; the odometry's own
-      // wins a near tie). Either way the process noise of this step is raised to what
-      // the robot's limits allow, so the match decides.
-      const Eigen::Matrix3d q = track::distrustedProcessNoise(dt, oc);
-      match::MatchResult alt = matcher_.match(*field_, points, prior.pose);
-      const bool alt_better =
-          usable(alt) && (!usable(out.match) || alt.cost < 0.98 * out.match.cost);
+      // wins a near tie). Then raise the process noise of this step: without the
+      // increment, to what the robot's limits allow in dt; with an increment the match
+      // only disagrees with, by the factor that brings the disagreement back to the
+      // gate (the least inflation that explains it).
+      const bool recheck = fault != track::OdometryFault::kDisagrees ||
+                           std::abs(inc->d) >= oc.recheck_min_xy_m ||
+                           std::abs(inc->dtheta) >= oc.recheck_min_theta_rad;
+      match::MatchResult alt;
+      if (recheck) alt = matcher_.match(*field_, points, prior.pose);
+      // Beyond the limits or out of order, the increment is suspect on its own and a
+      // lower cost decides; a plausible increment the match merely disagrees with is
+      // replaced only by a clearly better explanation (the costs of two RPROP runs into
+      // the same minimum differ by a few per cent).
+      const double margin = fault == track::OdometryFault::kDisagrees ? oc.recheck_cost_ratio : 1.0;
+      const bool alt_better = recheck && usable(alt) &&
+                              (!usable(out.match) || alt.cost < margin * out.match.cost);
+      const bool match_moved =
+          std::hypot(out.match.pose.x - prior.pose.x, out.match.pose.y - prior.pose.y) >=
+              oc.stall_min_motion_xy_m ||
+          std::abs(wrapAngle(out.match.pose.theta - prior.pose.theta)) >=
+              oc.stall_min_motion_theta_rad;
       if (alt_better) {
-        state_ = prior;
         out.match = alt;
         out.odometry_distrusted = true;
+        if (fault == track::OdometryFault::kDisagrees) {
+          state_.pose = prior.pose;  // the increment's direction is wrong, its size is not
+        } else {
+          state_ = prior;
+          state_.covariance += track::distrustedProcessNoise(dt, oc);
+        }
+      } else if (fault == track::OdometryFault::kTooFast) {
+        state_.covariance += track::distrustedProcessNoise(dt, oc);
+      } else if (fault == track::OdometryFault::kDisagrees && track::isStill(*inc, oc) &&
+                 match_moved) {
+        // A stall: the odometry says "no motion" while the scan moved beyond the gate.
+        // For this step there is no odometry: the matcher decides, as in a log
+        // without odometry ([tracking] no_odometry_sigma_*).
+        fault = track::OdometryFault::kStall;
+        const double sxy = params_.tracking.no_odometry_sigma_xy_m;
+        const double sth = params_.tracking.no_odometry_sigma_theta_rad;
+        state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
       }
-      state_.covariance += q;
+      // Otherwise (a disagreement the odometry's own match explains as well, timestamps
+      // out of order) the step goes on as METHOD §3 says: which of the two is wrong
+      // cannot be told from one step, and a matcher in a corridor is wrong as often as
+      // the odometry.
       out.odometry_fault = fault;
       out.note = why + (alt_better ? ": matched from the last corrected pose instead"
-                                   : ": odometry kept, process noise raised");
+                        : fault == track::OdometryFault::kStall
+                            ? ": odometry still while the scan moves (stall), matcher alone"
+                            : ": odometry kept");
     }
   }
   odom_time_fault_ = track::OdometryFault::kNone;

@@ -67,6 +67,15 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
                       1.0, 7200.0);
   r.getInRange("odometry_check", "min_step_dt_s", oc.min_step_dt_s, 1e-3, 10.0);
   r.getInRange("odometry_check", "gate_chi2", oc.gate_chi2, 0.1, 1e6);
+  r.getInRange("odometry_check", "still_xy_m", oc.still_xy_m, 0.0, 1.0);
+  r.getDegreesInRange("odometry_check", "still_theta_deg", oc.still_theta_rad, 0.0, 90.0);
+  r.getInRange("odometry_check", "stall_min_motion_xy_m", oc.stall_min_motion_xy_m, 0.0, 10.0);
+  r.getDegreesInRange("odometry_check", "stall_min_motion_theta_deg",
+                      oc.stall_min_motion_theta_rad, 0.0, 180.0);
+  r.getInRange("odometry_check", "recheck_min_xy_m", oc.recheck_min_xy_m, 0.0, 10.0);
+  r.getDegreesInRange("odometry_check", "recheck_min_theta_deg", oc.recheck_min_theta_rad, 0.0,
+                      180.0);
+  r.getInRange("odometry_check", "recheck_cost_ratio", oc.recheck_cost_ratio, 0.01, 1.0);
 
   match::MatchParams& m = c.localizer.match;
   r.get("match", "lc_m", m.lc_m);
@@ -77,6 +86,8 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.get("match", "hessian_step_theta_rad", m.hessian_step_theta_rad);
   r.get("match", "variance_max_xy_m2", m.variance_max_xy_m2);
   r.get("match", "variance_max_theta_rad2", m.variance_max_theta_rad2);
+  r.getInRange("match", "variance_min_xy_m2", m.variance_min_xy_m2, 0.0, 1.0);
+  r.getInRange("match", "variance_min_theta_rad2", m.variance_min_theta_rad2, 0.0, 1.0);
 
   match::RpropParams& p = m.rprop;
   r.get("rprop", "eta_plus", p.eta_plus);

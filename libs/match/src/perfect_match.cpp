@@ -1,5 +1,6 @@
 #include "pm/match/perfect_match.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -172,6 +173,7 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     r.hessian_diag[j] = std::isfinite(hjj) ? hjj : 0.0;
     // Flat or concave: the largest variance, never a division by zero.
     var[j] = (r.hessian_diag[j] > k[j] / vmax[j]) ? k[j] / r.hessian_diag[j] : vmax[j];
+    var[j] = std::max(var[j], j < 2 ? params_.variance_min_xy_m2 : params_.variance_min_theta_rad2);
   }
   r.covariance = var.asDiagonal();
   return r;

@@ -14,6 +14,7 @@ const char* toString(OdometryFault f) {
     case OdometryFault::kTimeRepeated: return "time_repeated";
     case OdometryFault::kTooFast: return "too_fast";
     case OdometryFault::kDisagrees: return "disagrees_with_match";
+    case OdometryFault::kStall: return "stall";
   }
   return "unknown";
 }
@@ -35,6 +36,10 @@ OdometryFault checkIncrement(const OdometryIncrement& inc, double dt_s,
     return OdometryFault::kTooFast;
   }
   return OdometryFault::kNone;
+}
+
+bool isStill(const OdometryIncrement& inc, const OdometryCheckParams& p) {
+  return std::abs(inc.d) < p.still_xy_m && std::abs(inc.dtheta) < p.still_theta_rad;
 }
 
 double mahalanobis2(const Pose2D& a, const Pose2D& b, const Eigen::Matrix3d& cov) {

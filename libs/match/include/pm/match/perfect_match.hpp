@@ -36,6 +36,11 @@ struct MatchParams {
   double hessian_step_theta_rad = 0.002;
   double variance_max_xy_m2 = 100.0;   // cap for a flat or concave direction
   double variance_max_theta_rad2 = 10.0;
+  // Floor of P_match (0: METHOD §2 as it is). K / d2E says how sharp the cost minimum
+  // is, not how far it may be from the truth: the map's cells and the scan's own errors
+  // bound that (docs/accuracy.md, NEES).
+  double variance_min_xy_m2 = 0.0;
+  double variance_min_theta_rad2 = 0.0;
   RpropParams rprop;
 };
 

@@ -28,6 +28,22 @@ struct OdometryCheckParams {
   // explain when the squared Mahalanobis distance of (match - prediction) under
   // P_pred + P_match exceeds this (chi-square, 3 dof: 16.27 is the 99.9 % quantile).
   double gate_chi2 = 16.27;
+  // An increment below both is "standing still": with a match outside the gate, that
+  // is a stall (odometry frozen while the robot moves).
+  double still_xy_m = 1e-3;
+  double still_theta_rad = 1.745e-3;  // 0.1 deg (still_theta_deg)
+  // ... and the match moved at least this far from the last corrected pose (beyond the
+  // jitter of a match at standstill).
+  double stall_min_motion_xy_m = 0.02;
+  double stall_min_motion_theta_rad = 0.01745;  // 1 deg (stall_min_motion_theta_deg)
+  // A disagreement is re-matched from the last corrected pose only when the increment
+  // moves the start by at least this much (a smaller one cannot have moved it out of
+  // RPROP's basin, and the second match would find the same minimum).
+  double recheck_min_xy_m = 0.05;
+  double recheck_min_theta_rad = 0.05236;  // 3 deg (recheck_min_theta_deg)
+  // ... and its solution replaces the odometry's only when its cost is below this
+  // fraction of it.
+  double recheck_cost_ratio = 0.8;
 };
 
 enum class OdometryFault {
@@ -35,7 +51,8 @@ enum class OdometryFault {
   kTimeBackward,  // an odometry sample stamped before the previous one
   kTimeRepeated,  // a new odometry pose with the previous one's timestamp
   kTooFast,       // beyond max_speed_m_per_s or max_turn_rate_rad_per_s
-  kDisagrees,     // the match is outside the prediction's gate (a stall, slip)
+  kDisagrees,     // the match is outside the prediction's gate
+  kStall,         // ... and the odometry says the robot stood still
 };
 const char* toString(OdometryFault f);
 
@@ -43,6 +60,9 @@ const char* toString(OdometryFault f);
 // Returns kNone or kTooFast, with the reason in *why.
 OdometryFault checkIncrement(const OdometryIncrement& inc, double dt_s,
                              const OdometryCheckParams& params, std::string* why = nullptr);
+
+// An increment of no motion (below still_xy_m and still_theta_rad).
+bool isStill(const OdometryIncrement& inc, const OdometryCheckParams& params);
 
 // Rule 2: squared Mahalanobis distance of b - a (angle wrapped) under cov.
 double mahalanobis2(const Pose2D& a, const Pose2D& b, const Eigen::Matrix3d& cov);
