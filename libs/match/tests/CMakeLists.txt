@@ -1,2 +1,5 @@
-pm_add_test(match_far_origin_test SOURCES far_origin_test.cpp DEPS pm::match pm::sim
+# pm::match: the analytic gradient against central differences, RPROP on pm::sim worlds,
+# the same match with the map at 0 and 5e6 m from zero.
+pm_add_test(match_oracle_test SOURCES gradient_test.cpp DEPS pm::match pm::sim LABELS oracle)
+pm_add_test(match_unit_test SOURCES rprop_test.cpp far_origin_test.cpp DEPS pm::match pm::sim
             LABELS unit)

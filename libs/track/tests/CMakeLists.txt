@@ -1,6 +1,6 @@
-pm_add_test(track_odometry_check_test SOURCES odometry_check_test.cpp DEPS pm::track
-            LABELS unit)
-# The Tracker with faulty odometry in the simulator (the Tracker is in pm::localize until
-# the library move of issue 14).
-pm_add_test(track_odometry_fault_sim_test SOURCES odometry_fault_sim_test.cpp
-            DEPS pm::localize pm::sim LABELS unit)
+# pm::track: the EKF algebra, the tracker on pm::sim worlds, the odometry fault rules and
+# the tracker with faulty odometry in the simulator.
+pm_add_test(track_unit_test
+  SOURCES ekf_test.cpp tracker_test.cpp odometry_check_test.cpp odometry_fault_sim_test.cpp
+  DEPS pm::track pm::sim
+  LABELS unit)

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "pm/localize/tracker.hpp"
+#include "pm/track/tracker.hpp"
 #include "pm/sim/world.hpp"
 
 namespace {
@@ -24,9 +24,9 @@ struct Drive {
 Drive drive(Fault fault, bool check, double t0) {
   const pm::sim::World world = pm::sim::roomsWorld();
   const auto field = pm::field::GridField2D::build(pm::sim::rasterize(world, 0.05, 1.0), {2.0});
-  pm::localize::LocalizerParams params;
+  pm::track::TrackerParams params;
   params.odometry_check.enabled = check;
-  pm::localize::Tracker tracker(field, params);
+  pm::track::Tracker tracker(field, params);
   std::mt19937 rng(13);
   std::normal_distribution<double> n(0.0, 1.0);
   const std::vector<Eigen::Vector2d> way = {{1.5, 1.5}, {3.0, 4.0}, {6.0, 4.0}, {7.0, 6.5},
