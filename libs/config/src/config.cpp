@@ -76,6 +76,8 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getDegreesInRange("odometry_check", "recheck_min_theta_deg", oc.recheck_min_theta_rad, 0.0,
                       180.0);
   r.getInRange("odometry_check", "recheck_cost_ratio", oc.recheck_cost_ratio, 0.01, 1.0);
+  r.getInRange("odometry_check", "degraded_inlier_fraction", oc.degraded_inlier_fraction, 0.0,
+               1.0);
 
   match::MatchParams& m = c.localizer.tracking.match;
   r.get("match", "lc_m", m.lc_m);

@@ -15,6 +15,7 @@ const char* toString(OdometryFault f) {
     case OdometryFault::kTooFast: return "too_fast";
     case OdometryFault::kDisagrees: return "disagrees_with_match";
     case OdometryFault::kStall: return "stall";
+    case OdometryFault::kMatchDegraded: return "match_degraded";
   }
   return "unknown";
 }

@@ -45,6 +45,16 @@ void Tracker::addOdometry(double t, const Pose2D& odometry) {
   if (!odom_last_step_) odom_last_step_ = odometry;
 }
 
+bool Tracker::acceptable(const match::MatchResult& m, const Pose2D& start) const {
+  const TrackingParams& tp = params_.tracking;
+  if (!usable(m)) return false;
+  if (m.inlier_fraction >= tp.large_correction_min_inlier_fraction) return true;
+  return (tp.max_correction_xy_m <= 0 ||
+          std::hypot(m.pose.x - start.x, m.pose.y - start.y) <= tp.max_correction_xy_m) &&
+         (tp.max_correction_theta_rad <= 0 ||
+          std::abs(wrapAngle(m.pose.theta - start.theta)) <= tp.max_correction_theta_rad);
+}
+
 bool Tracker::usable(const match::MatchResult& m) const {
   const TrackingParams& tp = params_.tracking;
   return m.ok() && m.points_used >= static_cast<std::size_t>(std::max(tp.min_points, 0)) &&
@@ -108,8 +118,11 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
       // replaced only by a clearly better explanation (the costs of two RPROP runs into
       // the same minimum differ by a few per cent).
       const double margin = fault == OdometryFault::kDisagrees ? oc.recheck_cost_ratio : 1.0;
-      const bool alt_better = recheck && usable(alt) &&
-                              (!usable(out.match) || alt.cost < margin * out.match.cost);
+      // A solution the acceptance rules below would reject (too far from its start)
+      // explains nothing: the other one wins if it passes them.
+      const bool alt_better =
+          recheck && acceptable(alt, prior.pose) &&
+          (!acceptable(out.match, state_.pose) || alt.cost < margin * out.match.cost);
       const bool match_moved =
           std::hypot(out.match.pose.x - prior.pose.x, out.match.pose.y - prior.pose.y) >=
               oc.stall_min_motion_xy_m ||
@@ -136,14 +149,23 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
         const double sth = params_.tracking.no_odometry_sigma_theta_rad;
         state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
       }
+      else if (fault == OdometryFault::kDisagrees &&
+               out.match.inlier_fraction < oc.degraded_inlier_fraction) {
+        // The match disagrees and is itself degraded (people in front of the laser, a
+        // part of the world the map lacks): its covariance is widened by the factor that
+        // explains the disagreement, so the odometry carries this step.
+        out.match.covariance *= m2 / oc.gate_chi2;
+        fault = OdometryFault::kMatchDegraded;
+      }
       // Otherwise (a disagreement the odometry's own match explains as well, timestamps
       // out of order) the step goes on as METHOD §3 says: which of the two is wrong
-      // cannot be told from one step, and a matcher in a corridor is wrong as often as
-      // the odometry.
+      // cannot be told from one step.
       out.odometry_fault = fault;
       out.note = why + (alt_better ? ": matched from the last corrected pose instead"
                         : fault == OdometryFault::kStall
                             ? ": odometry still while the scan moves (stall), matcher alone"
+                        : fault == OdometryFault::kMatchDegraded
+                            ? ": the match is degraded (few inliers), its covariance widened"
                             : ": odometry kept");
     }
   }
@@ -170,6 +192,14 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
     // METHOD §3 update with P_match of METHOD §2.
     update(state_, out.match.pose, out.match.covariance);
     out.step_state = StepState::kTracking;
+  }
+  if (out.step_state != StepState::kTracking &&
+      out.odometry_fault == OdometryFault::kTooFast && !out.odometry_distrusted) {
+    // No match to vouch for it: an increment the robot cannot have made is not applied
+    // blindly (a jump that never happened would stay in the estimate for good).
+    state_ = prior;
+    state_.covariance += distrustedProcessNoise(dt, oc);
+    out.note += "; the increment beyond the robot's limits is not applied";
   }
   out.state = state_;
   return out;

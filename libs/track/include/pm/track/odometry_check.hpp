@@ -44,6 +44,9 @@ struct OdometryCheckParams {
   // ... and its solution replaces the odometry's only when its cost is below this
   // fraction of it.
   double recheck_cost_ratio = 0.8;
+  // A match that disagrees with the prediction and explains less than this fraction of
+  // its points is degraded (phantom returns, people): the odometry carries the step.
+  double degraded_inlier_fraction = 0.6;
 };
 
 enum class OdometryFault {
@@ -53,6 +56,7 @@ enum class OdometryFault {
   kTooFast,       // beyond max_speed_m_per_s or max_turn_rate_rad_per_s
   kDisagrees,     // the match is outside the prediction's gate
   kStall,         // ... and the odometry says the robot stood still
+  kMatchDegraded, // ... and the match explains few points: the odometry carries the step
 };
 const char* toString(OdometryFault f);
 

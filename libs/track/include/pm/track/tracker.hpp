@@ -89,6 +89,8 @@ class Tracker {
   match::PerfectMatcher matcher_;
   EkfState state_;
   bool usable(const match::MatchResult& m) const;
+  // usable and within the max_correction limits from `start` (or a large inlier share).
+  bool acceptable(const match::MatchResult& m, const Pose2D& start) const;
 
   std::optional<Pose2D> odom_last_step_;  // odometry at the previous step
   std::optional<Pose2D> odom_latest_;
