@@ -41,7 +41,9 @@ const char* const kUsage =
     "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy],\n"
     "                      [relations]) for scripts\n"
     "  --quiet             no progress bar\n"
-    "  --help              this text\n";
+    "  --help              this text\n"
+    "exit codes: 0 done, 1 bad input (file, config, reference), 2 bad command line,\n"
+    "3 partial: the log broke off; the outputs hold the steps before it and are valid\n";
 
 CompassSpec parseCompassSpec(const std::string& text) {
   CompassSpec s;

@@ -83,7 +83,9 @@ std::string summaryIni(const RunSummary& s) {
         << "\nfinal_theta_deg = " << rad2deg(f.theta) << "\n";
   }
   ini << "initialising = " << s.initialising << "\nlost = " << s.lost
-      << "\nrestarts = " << s.restarts << "\nposes = " << s.poses << "\n";
+      << "\nrestarts = " << s.restarts << "\nposes = " << s.poses
+      << "\nodometry_doubted = " << s.odometry_doubted
+      << "\nodometry_distrusted = " << s.odometry_distrusted << "\n";
   if (s.global) {
     ini << "\n[global]\ndecided = " << (s.decision ? "true" : "false") << "\n";
     if (s.decision) {

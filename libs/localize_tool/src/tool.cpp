@@ -58,6 +58,7 @@ struct RunRecord {
   std::vector<evaluation::EstimatedPose> estimates;  // steps with a pose
   std::vector<double> step_us;
   std::size_t steps = 0, predict_only = 0, initialising = 0, lost = 0;
+  std::size_t odometry_doubted = 0, odometry_distrusted = 0;  // docs/odometry-faults.md
   double first_t = 0.0;
   // The first decision of global localisation and what led to it.
   std::optional<global::GlobalDecision> decision;
@@ -71,6 +72,10 @@ struct RunRecord {
     predict_only += state == "PREDICT_ONLY";
     initialising += state == "INITIALISING";
     lost += state == "LOST";
+    if (st.tracking && st.tracking->odometry_fault != track::OdometryFault::kNone) {
+      ++odometry_doubted;
+      odometry_distrusted += st.tracking->odometry_distrusted;
+    }
     if (!decision) decision_cpu_s += us * 1e-6;
     if (st.global && !decision) {
       const global::GlobalCycle& c = *st.global;
@@ -181,7 +186,7 @@ Inputs loadInputs(const Options& o) {
                              " m (" + o.map + "); rebuild the map with --d-max >= Lc");
   }
   field::Sample probe;
-  if (!o.global && !map.field.sampleAt(static_cast<float>(o.init.x), static_cast<float>(o.init.y), &probe)) {
+  if (!o.global && !map.field.sampleAtWorld(o.init.x, o.init.y, &probe)) {
     const auto& g = map.field.geometry();
     throw io::InputError(
         o.map, "", "initial pose (" + fmt("%g", o.init.x) + ", " + fmt("%g", o.init.y) +
@@ -289,7 +294,8 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
     if (st.pose_valid) {
       const Pose2D& p = st.estimate.pose;
       rec.estimates.push_back({e.t, e.t_logger, p, sensors::planarMount(e.scan),
-                               evaluation::scanFingerprint(e.scan.ranges)});
+                               evaluation::scanFingerprint(e.scan.ranges),
+                               st.estimate.covariance});
       files.trajectory.stream() << io::formatTumLine({e.t, p}) << "\n";
     }
     if (files.steps) writeStepRow(files.steps->stream(), rec.steps - 1, this_scan, e, st, state, match_us);
@@ -309,11 +315,38 @@ struct Evaluation {
   std::vector<RunSummary::Relations> relations;
 };
 
+// --reference that pairs with no step: say why instead of printing a table of zeros.
+io::InputError unpairedReference(const std::string& path, const evaluation::Reference& ref,
+                                 const std::vector<evaluation::EstimatedPose>& est) {
+  double t0 = INFINITY, t1 = -INFINITY;
+  for (const evaluation::EstimatedPose& e : est) {
+    const double t = ref.logger_time ? e.t_logger : e.t;
+    t0 = std::min(t0, t);
+    t1 = std::max(t1, t);
+  }
+  const bool any_scan_id =
+      std::any_of(ref.poses.begin(), ref.poses.end(),
+                  [](const evaluation::ReferencePose& r) { return r.scan_id != 0; });
+  std::string why = "no reference pose could be paired with a step of the log: the " +
+                    std::to_string(ref.poses.size()) + " reference poses span t = " +
+                    fmt("%.3f", ref.poses.front().t) + " .. " + fmt("%.3f", ref.poses.back().t) +
+                    " s, the " + std::to_string(est.size()) + " estimates t = " +
+                    (est.empty() ? std::string("(none)")
+                                 : fmt("%.3f", t0) + " .. " + fmt("%.3f", t1)) +
+                    " s (" + (ref.logger_time ? "CARMEN logger time" : "TUM t") + ")";
+  why += any_scan_id ? ", and no reference scan has the ranges of a log scan"
+                     : " (a TUM reference has no scans to pair by content)";
+  return io::InputError(path, "", why + "; is it the reference of this log?");
+}
+
 Evaluation evaluate(const Options& o, const Inputs& in, const RunRecord& rec) {
   Evaluation ev;
   if (!o.reference.empty()) {
     ev.reference = evaluation::loadReference(o.reference);
     ev.comparison = evaluation::compare(rec.estimates, *ev.reference);
+    if (ev.comparison->position.n == 0) {
+      throw unpairedReference(o.reference, *ev.reference, rec.estimates);
+    }
   }
   // Relative errors (Kuemmerle et al. 2009): from a relations file, whose t is the TUM t
   // and whose motions are the laser's for CARMEN logs (the Freiburg files come from the
@@ -346,6 +379,8 @@ RunSummary summarize(const Options& o, const Inputs& in, const RunRecord& rec,
   s.initialising = rec.initialising;
   s.lost = rec.lost;
   s.poses = rec.estimates.size();
+  s.odometry_doubted = rec.odometry_doubted;
+  s.odometry_distrusted = rec.odometry_distrusted;
   s.restarts = localizer.restarts();
   s.start_scan = o.start_scan;
   s.has_odometry = in.log.has_odometry;
@@ -394,10 +429,11 @@ int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const
   if (!summary.log_error.empty()) {
     err << "pm-localize: the log broke off: " << summary.log_error << "\n"
         << "pm-localize: the outputs hold the " << summary.poses
-        << " steps before it and are complete up to there\n";
-    return 1;
+        << " steps before it and are complete up to there (exit code " << kExitPartial
+        << ": partial)\n";
+    return kExitPartial;
   }
-  return 0;
+  return kExitOk;
 }
 
 int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
@@ -421,17 +457,17 @@ int runLocalizeTool(int argc, const char* const* argv, std::ostream& out, std::o
     o = parseOptions(argc, argv);
   } catch (const UsageError& e) {
     err << "pm-localize: " << e.what() << "\n\n" << kUsage;
-    return 2;
+    return kExitUsage;
   }
   if (o.help) {
     out << kUsage;
-    return 0;
+    return kExitOk;
   }
   try {
     return run(o, out, err, &err == &std::cerr && io::stderrIsTerminal());
   } catch (const std::exception& e) {
     err << "pm-localize: error: " << e.what() << "\n";
-    return 1;
+    return kExitBadInput;
   }
 }
 

@@ -254,7 +254,10 @@ SourceGrid loadSourceGrid(const std::string& path, const BuildParams& p,
       out = loadMsl(path, p);
       break;
     case SourceKind::kMrptGridMap: {
-      auto grid = loadMrptGridMap(path, thresholds(p));
+      auto grid = loadMrptGridMap(path, thresholds(p),
+                                  [&](const pm::field::GridGeometry2D& g, double mrpt_bytes) {
+                                    checkMemory(g, p, path, mrpt_bytes);
+                                  });
       checkMemory(grid.geometry, p, path);
       const double native = grid.geometry.resolution;
       out.occupancy = maybeResample(std::move(grid), p, path);

@@ -1,6 +1,5 @@
 #include "mrpt_source.hpp"
 
-#include <filesystem>
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/maps/CSimpleMap.h>
@@ -9,6 +8,15 @@
 #include <mrpt/poses/CPose3D.h>
 #include <mrpt/poses/CPose3DPDF.h>
 #include <mrpt/serialization/CArchive.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "pm/common/numeric.hpp"
 
 #include "pm/io/error.hpp"
 #include "pm/mrpt_io/mrpt_convert.hpp"
@@ -59,12 +67,67 @@ void readMrptFile(const std::string& path, const std::string& class_name, T& obj
                              "not a readable MRPT " + class_name + " (corrupt or truncated): " +
                                  pm::mrpt_io::describeMrptError(e.what()));
   }
+
+template <typename T>
+T readLE(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));  // MRPT archives are little endian; so is every target here
+  return v;
 }
 
 }  // namespace
 
+bool peekMrptGridGeometry(const std::string& path, pm::field::GridGeometry2D* out,
+                          double* bytes_per_cell) {
+  // CArchive object header: (0x80 | name length), the class name, a version byte; then
+  // COccupancyGridMap2D's fields: [bits per cell (version >= 3)], size_x, size_y
+  // (uint32), x_min, x_max, y_min, y_max, resolution (float).
+  static const std::string kName = "COccupancyGridMap2D";
+  unsigned char buf[64] = {};
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return false;
+  const int n = gzread(f, buf, sizeof buf);
+  gzclose(f);
+  const std::size_t head = 1 + kName.size() + 1;
+  if (n < static_cast<int>(head + 1 + 8 + 20)) return false;
+  if (buf[0] != (0x80 | kName.size()) || std::memcmp(buf + 1, kName.data(), kName.size()) != 0) {
+    return false;
+  }
+  const unsigned version = buf[head - 1];
+  for (const bool with_bits : {version >= 3, version < 3}) {
+    const unsigned char* p = buf + head + (with_bits ? 1 : 0);
+    const unsigned bits = with_bits ? buf[head] : 8;
+    const auto sx = readLE<std::uint32_t>(p), sy = readLE<std::uint32_t>(p + 4);
+    const float x0 = readLE<float>(p + 8), x1 = readLE<float>(p + 12);
+    const float y0 = readLE<float>(p + 16), y1 = readLE<float>(p + 20);
+    const float res = readLE<float>(p + 24);
+    const bool sane = (bits == 8 || bits == 16) && std::isfinite(x0) && std::isfinite(x1) &&
+                      std::isfinite(y0) && std::isfinite(y1) && res > 0 && std::isfinite(res);
+    if (!sane) continue;
+    // Self-consistent only: cells x resolution must span the stored extent (2 cells of
+    // slack for MRPT's rounding). Otherwise the layout was not what we think.
+    if (std::abs(double(sx) * res - (double(x1) - x0)) > 2.0 * res ||
+        std::abs(double(sy) * res - (double(y1) - y0)) > 2.0 * res) {
+      continue;
+    }
+    out->width = pm::saturatingCeil<int>(double(sx));
+    out->height = pm::saturatingCeil<int>(double(sy));
+    out->resolution = res;
+    out->origin_x = x0;
+    out->origin_y = y0;
+    *bytes_per_cell = bits / 8.0;
+    return true;
+  }
+  return false;
+}
+
 pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
-                                           const ProbabilityThresholds& t) {
+                                           const ProbabilityThresholds& t,
+                                           const GridCheck& check) {
+  pm::field::GridGeometry2D peeked;
+  double mrpt_bytes = 0.0;
+  // A header we cannot read is left to MRPT, which then reports the file as corrupt.
+  if (check && peekMrptGridGeometry(path, &peeked, &mrpt_bytes)) check(peeked, mrpt_bytes);
   mrpt::maps::COccupancyGridMap2D grid;
   readMrptFile(path, "COccupancyGridMap2D", grid);
   return convert(grid, t, path);

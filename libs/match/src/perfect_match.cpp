@@ -1,5 +1,6 @@
 #include "pm/match/perfect_match.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -32,10 +33,13 @@ CostAndGradient PerfectMatcher::evaluate(const field::DistanceField& field,
   CostAndGradient out;
   const Eigen::Index n = points.cols();
   if (n == 0) return out;
-  // METHOD §2: world point of each vehicle-frame point.
+  // METHOD §2: world point of each vehicle-frame point, relative to the field's own
+  // origin (subtracted in double, CONVENTIONS §14), so a map 5e6 m from zero matches
+  // as well as one at zero.
   const float c = static_cast<float>(std::cos(pose.theta));
   const float s = static_cast<float>(std::sin(pose.theta));
-  const float px = static_cast<float>(pose.x), py = static_cast<float>(pose.y);
+  const Eigen::Vector2d o = field.localOrigin();
+  const float px = static_cast<float>(pose.x - o.x()), py = static_cast<float>(pose.y - o.y());
   world_.resize(3, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const float u = points(0, i), v = points(1, i);
@@ -44,7 +48,7 @@ CostAndGradient PerfectMatcher::evaluate(const field::DistanceField& field,
     world_(2, i) = points(2, i);
   }
   samples_.resize(static_cast<std::size_t>(n));
-  field.sample(world_, samples_.data(), &out.inside);
+  field.sampleLocal(world_, samples_.data(), &out.inside);
 
   // Per-point arithmetic in float, sums in double.
   const float lc2 = static_cast<float>(params_.lc_m * params_.lc_m);
@@ -169,6 +173,7 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     r.hessian_diag[j] = std::isfinite(hjj) ? hjj : 0.0;
     // Flat or concave: the largest variance, never a division by zero.
     var[j] = (r.hessian_diag[j] > k[j] / vmax[j]) ? k[j] / r.hessian_diag[j] : vmax[j];
+    var[j] = std::max(var[j], j < 2 ? params_.variance_min_xy_m2 : params_.variance_min_theta_rad2);
   }
   r.covariance = var.asDiagonal();
   return r;

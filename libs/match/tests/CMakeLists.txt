@@ -1,3 +1,5 @@
-# pm::match: the analytic gradient against central differences, RPROP on pm::sim worlds.
+# pm::match: the analytic gradient against central differences, RPROP on pm::sim worlds,
+# the same match with the map at 0 and 5e6 m from zero.
 pm_add_test(match_oracle_test SOURCES gradient_test.cpp DEPS pm::match pm::sim LABELS oracle)
-pm_add_test(match_unit_test SOURCES rprop_test.cpp DEPS pm::match pm::sim LABELS unit)
+pm_add_test(match_unit_test SOURCES rprop_test.cpp far_origin_test.cpp DEPS pm::match pm::sim
+            LABELS unit)

@@ -20,6 +20,9 @@ struct RunSummary {
   std::string log, map, log_format;
   std::size_t steps = 0, scans = 0, prediction_only = 0, initialising = 0, lost = 0;
   std::size_t poses = 0;  // steps with a pose written
+  // Steps whose odometry was doubted / replaced by the match from the last corrected
+  // pose (docs/odometry-faults.md).
+  std::size_t odometry_doubted = 0, odometry_distrusted = 0;
   int restarts = 0;
   long start_scan = 0;
   bool has_odometry = true;

@@ -10,6 +10,7 @@
 #include "pm/field/distance_field.hpp"
 #include "pm/match/perfect_match.hpp"
 #include "pm/track/ekf.hpp"
+#include "pm/track/odometry_check.hpp"
 
 namespace pm::track {
 
@@ -40,6 +41,7 @@ struct TrackingParams {
 struct TrackerParams {
   TrackingParams tracking;
   OdometryModelParams odometry;
+  OdometryCheckParams odometry_check;  // [odometry_check], docs/odometry-faults.md
   match::MatchParams match;
 };
 
@@ -54,7 +56,12 @@ struct StepResult {
   EkfState state;        // after the step
   match::MatchResult match;     // the Perfect Match run of this step (status says if any)
   StepState step_state = StepState::kPredictOnly;
-  std::string note;             // why a step was prediction only
+  std::string note;             // why a step was prediction only, or the odometry doubted
+  // Set when the step's odometry was doubted (docs/odometry-faults.md); then
+  // odometry_distrusted says whether the match from the last corrected pose, without
+  // the increment, explained the scan better and was used instead.
+  OdometryFault odometry_fault = OdometryFault::kNone;
+  bool odometry_distrusted = false;
   std::size_t points = 0;       // points given to the matcher
   double match_time_us = 0.0;   // filled by the caller that owns a clock
 };
@@ -81,8 +88,15 @@ class Tracker {
   TrackerParams params_;
   match::PerfectMatcher matcher_;
   EkfState state_;
+  bool usable(const match::MatchResult& m) const;
+  // usable and within the max_correction limits from `start` (or a large inlier share).
+  bool acceptable(const match::MatchResult& m, const Pose2D& start) const;
+
   std::optional<Pose2D> odom_last_step_;  // odometry at the previous step
   std::optional<Pose2D> odom_latest_;
+  std::optional<double> odom_latest_t_;
+  std::optional<double> last_scan_t_;
+  OdometryFault odom_time_fault_ = OdometryFault::kNone;  // since the last step
 };
 
 }  // namespace pm::track
