@@ -230,10 +230,7 @@ pm::field::OccupancyGrid2D placeLocalGrid(const std::vector<std::uint8_t>& local
 }
 
 GreyImage loadGreyImage(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(path, "", "no such image file");
-  }
+  pm::io::requireFile(path);
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_UNCHANGED);

@@ -135,7 +135,7 @@ TEST_F(MapBuildTool, YamlWithMissingOrWrongFields) {
                                "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"),
            "--out", path("m.pmmap")});
   EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(has(r.err, "gone.pgm: no such image file")) << r.err;
+  EXPECT_TRUE(has(r.err, "gone.pgm: no such file")) << r.err;
 }
 
 TEST_F(MapBuildTool, ZeroOrNegativeResolution) {

@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <optional>
 #include <sstream>
 
@@ -267,10 +266,7 @@ class Reader {
 }  // namespace
 
 RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw pm::io::InputError(path, "", "cannot open rawlog: no such file");
-  }
+  pm::io::requireFile(path);
   registerMrptClasses();
   GzReadStream in(path);
   if (!in.isOpen()) throw pm::io::InputError(path, "", "cannot open rawlog for reading");
