@@ -206,6 +206,19 @@ std::vector<double> niceTicks(double lo, double hi, int target) {
   return ticks;
 }
 
+// The frame of a chart whose value (y) axis runs over [lo, hi] rounded out to nice ticks.
+template <typename Chart>
+ChartLayout valueAxisLayout(const Chart& chart, double lo, double hi) {
+  const Style st = styleFor(chart.width_px, chart.height_px);
+  const std::vector<double> y_ticks = niceTicks(lo, hi);
+  ChartLayout l = frame(st, chart.width_px, chart.height_px, chart.title, chart.x_label,
+                        chart.y_label, tickTexts(y_ticks));
+  l.y_ticks = y_ticks;
+  l.y_min = y_ticks.front();
+  l.y_max = y_ticks.back();
+  return l;
+}
+
 ChartLayout layoutLineChart(const LineChart& chart) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
   double y_lo = x_lo, y_hi = -x_lo;
@@ -225,14 +238,8 @@ ChartLayout layoutLineChart(const LineChart& chart) {
   if (chart.x_from_zero && x_lo <= x_hi) extend(0.0, x_lo, x_hi);
   widenIfFlat(x_lo, x_hi);
   widenIfFlat(y_lo, y_hi);
-  const Style st = styleFor(chart.width_px, chart.height_px);
-  const std::vector<double> y_ticks = niceTicks(y_lo, y_hi);
-  ChartLayout l = frame(st, chart.width_px, chart.height_px, chart.title, chart.x_label,
-                        chart.y_label, tickTexts(y_ticks));
   // The value axis ends on ticks; the x axis spans the data exactly, ticks inside it.
-  l.y_ticks = y_ticks;
-  l.y_min = y_ticks.front();
-  l.y_max = y_ticks.back();
+  ChartLayout l = valueAxisLayout(chart, y_lo, y_hi);
   l.x_min = x_lo;
   l.x_max = x_hi;
   const double eps = 1e-9 * (x_hi - x_lo);
@@ -294,13 +301,7 @@ ChartLayout layoutBarChart(const BarChart& chart) {
     if (hi > 0.0) hi += room;
     if (lo < 0.0) lo -= room;
   }
-  const Style st = styleFor(chart.width_px, chart.height_px);
-  const std::vector<double> y_ticks = niceTicks(lo, hi);
-  ChartLayout l = frame(st, chart.width_px, chart.height_px, chart.title, chart.x_label,
-                        chart.y_label, tickTexts(y_ticks));
-  l.y_ticks = y_ticks;
-  l.y_min = y_ticks.front();
-  l.y_max = y_ticks.back();
+  ChartLayout l = valueAxisLayout(chart, lo, hi);
   l.x_min = 0.0;
   l.x_max = std::max<double>(1.0, chart.categories.size());
   return l;
