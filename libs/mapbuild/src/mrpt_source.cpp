@@ -67,6 +67,7 @@ void readMrptFile(const std::string& path, const std::string& class_name, T& obj
                              "not a readable MRPT " + class_name + " (corrupt or truncated): " +
                                  pm::mrpt_io::describeMrptError(e.what()));
   }
+}
 
 template <typename T>
 T readLE(const unsigned char* p) {
