@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "pm/devices/mrpt_imu.hpp"
 #include "pm/devices/mrpt_laser.hpp"
 #include "pm/io/error.hpp"
 #include "pm_test_util.hpp"
@@ -59,6 +60,30 @@ TEST(MrptLaser, ConfigErrorsNameFileAndSection) {
   EXPECT_NE(msg.find("'CKinect' is not supported"), std::string::npos) << msg;
   msg = test::thrownMessage<io::ConfigError>([&] { MrptLaser(ini + ".missing", "A"); });
   EXPECT_NE(msg.find("cannot open"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace pm::devices
+
+namespace pm::devices {
+namespace {
+
+// The compass through MRPT's IMU drivers: the same section rules; no IMU is attached.
+TEST(MrptImu, GrabberSectionLoadsAndOtherDriversAreRejected) {
+  const std::string ini = writeIni(
+      "[IMU]\ndriver = CIMUXSens_MT4\nprocess_rate = 50\nsensorLabel = XSENS\n"
+      "portname_LIN = /dev/pm-no-such-imu\n"
+      "[GPS]\ndriver = CGPSInterface\nprocess_rate = 10\n");
+  MrptImu imu(ini, "IMU");
+  EXPECT_EQ(imu.driver(), "CIMUXSens_MT4");
+  EXPECT_TRUE(imu.poll().empty());
+  EXPECT_FALSE(imu.isOpen());
+  // Not opened here: opened without a device, Debian's MRPT 2.5 CIMUXSens_MT4 never
+  // returned (the test spun at full CPU until killed), so only the config and error paths
+  // are tested.
+  const std::string msg = test::thrownMessage<io::ConfigError>([&] { MrptImu(ini, "GPS"); });
+  EXPECT_NE(msg.find("'CGPSInterface' is not supported; one of CIMUXSens_MT4, CIMUIntersense"),
+            std::string::npos) << msg;
 }
 
 }  // namespace
