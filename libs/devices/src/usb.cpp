@@ -76,12 +76,12 @@ UsbKind classifyUsb(std::uint16_t vendor, std::uint16_t product, bool has_video_
   return UsbKind::kUnknown;
 }
 
-std::string describe(const UsbDevice& d) {
+std::string describe(const UsbDevice& d, const std::string& config_section) {
   char id[16];
   std::snprintf(id, sizeof id, "%04x:%04x", d.vendor, d.product);
   std::string s = "bus " + std::to_string(d.bus) + " port " + d.port_path + " " + id + " " +
                   toString(d.kind);
-  const std::string section = configSectionFor(d.kind);
+  const std::string section = config_section.empty() ? configSectionFor(d.kind) : config_section;
   if (!section.empty()) s += " -> " + section;
   return s;
 }
@@ -112,7 +112,8 @@ UsbScan listUsbDevices() {
   return scan;
 }
 
-std::string formatDeviceList(const UsbScan& scan) {
+std::string formatDeviceList(const UsbScan& scan,
+                             const std::function<std::string(UsbKind)>& sections) {
   std::ostringstream o;
   if (!scan.available) {
     o << "USB: " << scan.error << "\n";
@@ -125,7 +126,9 @@ std::string formatDeviceList(const UsbScan& scan) {
   std::size_t known = 0;
   for (const UsbDevice& d : scan.devices) known += d.kind != UsbKind::kUnknown;
   o << "USB: " << scan.devices.size() << " device(s), " << known << " recognised\n";
-  for (const UsbDevice& d : scan.devices) o << "  " << describe(d) << "\n";
+  for (const UsbDevice& d : scan.devices) {
+    o << "  " << describe(d, sections && d.kind != UsbKind::kUnknown ? sections(d.kind) : "") << "\n";
+  }
   if (known == 0) o << "  none of them is a sensor pm-robot knows\n";
   return o.str();
 }

@@ -26,6 +26,25 @@ TEST(Usb, DescriptionNamesTheSection) {
   EXPECT_EQ(describe(d), "bus 1 port 1-2 15d1:0000 Hokuyo URG laser -> the laser section (driver = CHokuyoURG)");
 }
 
+TEST(Usb, ListNamesTheConfigsSection) {
+  UsbScan scan;
+  scan.available = true;
+  UsbDevice urg;
+  urg.vendor = 0x15d1;
+  urg.bus = 1;
+  urg.port_path = "1-1";
+  urg.kind = UsbKind::kHokuyoUrg;
+  UsbDevice mouse = urg;
+  mouse.vendor = 0x046d;
+  mouse.product = 0xc077;
+  mouse.kind = UsbKind::kUnknown;
+  scan.devices = {urg, mouse};
+  EXPECT_EQ(formatDeviceList(scan, [](UsbKind k) { return k == UsbKind::kHokuyoUrg ? "[LASER]" : "?"; }),
+            "USB: 2 device(s), 1 recognised\n"
+            "  bus 1 port 1-1 15d1:0000 Hokuyo URG laser -> [LASER]\n"
+            "  bus 1 port 1-1 046d:c077 unrecognised\n");
+}
+
 TEST(Usb, NoDeviceIsAClearMessage) {
   UsbScan none;
   none.available = true;

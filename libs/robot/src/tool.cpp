@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "pm/devices/usb.hpp"
 #include "pm/io/error.hpp"
+#include "pm/robot/robot_config.hpp"
 #include "pm/robot/robot_loop.hpp"
 
 namespace pm::robot {
@@ -28,6 +30,7 @@ constexpr const char* kUsage =
     "                      default: the [last_pose] file when it exists, else global\n"
     "  --duration S        stop after S seconds (wall clock)\n"
     "  --list-devices      USB devices attached, and which config section would use them\n"
+    "                      (with --config: that file's sections)\n"
     "  --help              this text\n";
 
 struct UsageError : std::runtime_error {
@@ -47,6 +50,28 @@ std::vector<double> numbers(const std::string& s, const std::string& what) {
     v.push_back(x);
   }
   return v;
+}
+
+// The section of `c` that would use a device of kind k ("" = none configured).
+std::string sectionFor(const RobotConfig& c, devices::UsbKind k) {
+  switch (k) {
+    case devices::UsbKind::kHokuyoUrg:
+      return c.laser_source.section.empty() ? "no laser section configured ([laser_source] section)"
+                                            : "[" + c.laser_source.section + "]";
+    case devices::UsbKind::kFtdiSerial:
+    case devices::UsbKind::kCp210xSerial: {
+      std::string s;
+      if (c.dynamixel.enabled) s = "[dynamixel] (" + c.dynamixel.device + ")";
+      if (c.odometry_serial.enabled) {
+        s += (s.empty() ? "" : " or ") + std::string("[odometry_serial] (") + c.odometry_serial.device + ")";
+      }
+      return s.empty() ? "no serial section enabled ([dynamixel], [odometry_serial])" : s;
+    }
+    case devices::UsbKind::kUvcCamera:
+      return c.camera.enabled ? "[camera] (" + c.camera.device + ")" : "[camera] is not enabled";
+    case devices::UsbKind::kUnknown: break;
+  }
+  return "";
 }
 
 }  // namespace
@@ -90,7 +115,20 @@ int runRobotTool(int argc, const char* const* argv, std::ostream& out, std::ostr
     return 2;
   }
   if (list) {
-    out << devices::formatDeviceList(devices::listUsbDevices());
+    // With --config, each recognised device is named with the section of that config
+    // that would use it.
+    std::optional<RobotConfig> cfg;
+    if (!config.empty()) {
+      try {
+        cfg = loadRobotConfig(config);
+      } catch (const std::exception& e) {
+        err << "pm-robot: " << e.what() << "\n";
+        return 1;
+      }
+    }
+    out << devices::formatDeviceList(devices::listUsbDevices(), [&](devices::UsbKind k) {
+      return cfg ? sectionFor(*cfg, k) : std::string();
+    });
     return 0;
   }
   try {

@@ -132,6 +132,12 @@ TEST(RobotTool, BadCommandLines) {
   const test::ToolRun list = test::runTool(runRobotTool, "pm-robot", {"--list-devices"});
   EXPECT_EQ(list.code, 0);
   EXPECT_EQ(list.out.rfind("USB: ", 0), 0u) << list.out;
+  const test::ToolRun with_config = test::runTool(
+      runRobotTool, "pm-robot",
+      {"--list-devices", "--config", std::string(PM_SOURCE_DIR) + "/configs/robot-hokuyo.ini"});
+  EXPECT_EQ(with_config.code, 0) << with_config.err;
+  EXPECT_EQ(with_config.out.rfind("USB: ", 0), 0u) << with_config.out;
+  EXPECT_EQ(code({"--list-devices", "--config", "/nonexistent/robot.ini"}), 1);
 }
 
 }  // namespace

@@ -28,7 +28,10 @@ struct UsbDevice {
   std::string port_path;  // "1-2.3" style, as in /sys/bus/usb/devices
   UsbKind kind = UsbKind::kUnknown;
 };
-std::string describe(const UsbDevice& d);  // "bus 1 port 1-2 15d1:0000 Hokuyo URG laser -> [laser]"
+// "bus 1 port 1-2 15d1:0000 Hokuyo URG laser -> the laser section (driver = CHokuyoURG)";
+// `section` (when not empty) replaces the generic section name, e.g. with the one a
+// loaded config actually has.
+std::string describe(const UsbDevice& d, const std::string& section = "");
 
 struct UsbScan {
   bool available = false;  // libusb could be initialised
@@ -39,7 +42,9 @@ UsbScan listUsbDevices();
 
 // The text of `pm-robot --list-devices`: every device, recognised ones with the section
 // that would use them; "no USB device found" or the reason USB is unavailable.
-std::string formatDeviceList(const UsbScan& scan);
+// `sections(kind)`, when given, names the config's own section for a kind ("" = generic).
+std::string formatDeviceList(const UsbScan& scan,
+                             const std::function<std::string(UsbKind)>& sections = {});
 
 // Hot-plug watching through libusb's hotplug callbacks; poll() from the loop (never
 // blocks) and get the arrivals and departures of recognised devices since the last call.
