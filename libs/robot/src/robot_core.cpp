@@ -74,6 +74,9 @@ PoseMessage RobotCore::fromStep(const localize::LocalizerStep& st, const PointCl
     m.pose = st.estimate.pose;
     m.covariance = st.estimate.covariance;
   }
+  // "No compass" is what global localisation runs with: none configured, or none received
+  // within [global] compass_wait_s.
+  const bool without_compass = !use_compass_ || (st.global && !st.global->with_compass);
   std::string reason = st.note;
   if (st.tracking && !st.tracking->note.empty()) {
     reason += (reason.empty() ? "" : "; ") + st.tracking->note;
@@ -81,7 +84,7 @@ PoseMessage RobotCore::fromStep(const localize::LocalizerStep& st, const PointCl
   if (reason.empty()) {
     switch (m.state) {
       case RobotState::kInitialising:
-        reason = std::string("global localisation") + (use_compass_ ? "" : " without compass");
+        reason = std::string("global localisation") + (without_compass ? " without compass" : "");
         if (st.global) reason += ", " + std::to_string(st.global->live) + " hypotheses";
         break;
       case RobotState::kTracking: reason = "scan matched"; break;
@@ -91,7 +94,7 @@ PoseMessage RobotCore::fromStep(const localize::LocalizerStep& st, const PointCl
   }
   m.reason = reason;
   // METHOD §4: without a compass the robot explores while the hypotheses converge.
-  if (m.state == RobotState::kInitialising && !use_compass_ && params_.exploration.enabled) {
+  if (m.state == RobotState::kInitialising && without_compass && params_.exploration.enabled) {
     const VelocityCommand c = explorationCommand(points, params_.exploration);
     m.command_valid = true;
     m.command_v_mps = c.v_mps;

@@ -96,6 +96,13 @@ TEST(RobotCore, ExplorationCommandWhileInitialisingWithoutCompass) {
                          {StartPose::Kind::kGlobal, {}, "test"}, true);
   with_compass.addCompass(0.0, 0.0);
   EXPECT_FALSE(with_compass.addScan(0.0, scanAt(open, 0.0, 3)).command_valid);
+  // A compass configured but silent: global localisation waits [global] compass_wait_s,
+  // then runs without it, and the robot explores.
+  CoreParams p = params();
+  RobotCore silent(test::rooms().field, test::rooms().occ, p, {StartPose::Kind::kGlobal, {}, "test"}, true);
+  EXPECT_FALSE(silent.addScan(0.0, scanAt(open, 0.0, 4)).command_valid);
+  const double after_wait = p.localizer.global.compass_wait_s + 0.1;
+  EXPECT_TRUE(silent.addScan(after_wait, scanAt(open, after_wait, 5)).command_valid);
 }
 
 }  // namespace
