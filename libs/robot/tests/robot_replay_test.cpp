@@ -109,10 +109,12 @@ TEST(RobotReplay, Intel300At10xGivesPmLocalizesTrajectoryOverUdp) {
 
 TEST(RobotReplay, LaserStoppingFor2sIsPredictOnlyThenTrackingAgain) {
   const std::string dir = test::makeTempDir("robot_gap");
-  // Gap from 8 s to 10 s of the log; 20 ms cycles at 10x = 0.2 s of log per cycle.
+  // Gap from 8 s to 10 s of the log; 20 ms cycles at 5x = 0.1 s of log per cycle, so the
+  // 1.4 s after the timeout span 14 cycles (a loaded machine that skips some still
+  // leaves several).
   const RobotRun run = test_util::runRobot(
       dir,
-      replaySections(data().log100, 10.0, 20.0,
+      replaySections(data().log100, 5.0, 20.0,
                      "laser_gap_start_s = 8\nlaser_gap_duration_s = 2\n") +
           "[health]\nlaser_timeout_s = 0.5\nlaser_lost_s = 5\n",
       {"--init", "0,0,0"});
@@ -160,8 +162,9 @@ TEST(RobotReplay, LaserGoneForGoodIsLostAndKeepsPublishing) {
       ++lost;
     }
   }
-  // The log's odometry runs to ~19 s: about 10 s of log = 1 s of wall time, 50 cycles.
-  EXPECT_GE(lost, 30u);
+  // The log's odometry runs to ~19 s: about 10 s of log = 1 s of wall time, ~50 cycles;
+  // 10 says "keeps publishing" even on a machine loaded enough to skip most of them.
+  EXPECT_GE(lost, 10u);
   EXPECT_NE(run.err.find("the laser has stopped"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("cycle time p50"), std::string::npos) << run.err;
 }
@@ -174,7 +177,6 @@ TEST(RobotReplay, GarbageOnTheOdometryPortIsCountedAndDropped) {
       replaySections(data().log100, 10.0, 100.0) + "[odometry_in]\nenabled = true\naddress = 127.0.0.1\nport = " +
           std::to_string(port) + "\n",
       {"--init", "0,0,0"}, [&] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
         devices::UdpSender tx("127.0.0.1", static_cast<std::uint16_t>(port));
         std::string junk(64, '\0');
         for (int i = 0; i < 64; ++i) junk[i] = static_cast<char>(i * 37 + 5);

@@ -74,7 +74,7 @@ struct RobotRun {
 
 // Writes `robot_sections` after configs/radish.ini's stage sections, points [udp_out] at a
 // receiver of the test, runs pm-robot in-process and collects what it publishes.
-// `during` runs in the test thread while pm-robot runs (e.g. to send odometry input).
+// `during` runs in the test thread once pm-robot publishes (e.g. to send odometry input).
 template <typename During>
 RobotRun runRobot(const std::string& dir, const std::string& robot_sections,
                   std::vector<std::string> args, During during) {
@@ -91,16 +91,22 @@ RobotRun runRobot(const std::string& dir, const std::string& robot_sections,
     run.err = r.err;
     done = true;
   });
+  // The first datagram means pm-robot has opened its inputs (that happens before its loop
+  // starts), so what `during` sends is not lost to a port nobody listens on yet.
+  const auto keep = [&run](const std::string& d) {
+    if (auto m = decodeBinary(d)) {
+      run.messages.push_back(*m);
+    } else {
+      ++run.undecodable;
+    }
+  };
+  for (int i = 0; i < 1000 && !done && run.messages.empty(); ++i) {
+    if (auto d = rx.receiveWait(10)) keep(*d);
+  }
   during();
   while (true) {
     const bool finished = done;
-    while (auto d = rx.receiveWait(finished ? 0 : 20)) {
-      if (auto m = decodeBinary(*d)) {
-        run.messages.push_back(*m);
-      } else {
-        ++run.undecodable;
-      }
-    }
+    while (auto d = rx.receiveWait(finished ? 0 : 20)) keep(*d);
     if (finished) break;
   }
   t.join();

@@ -75,11 +75,12 @@ TEST(RobotTool, SerialLineGarbageIsCountedAndAnUnpluggedPortIsReported) {
   const RobotRun run = test_util::runRobot(
       dir, replay(data().log100, std::string("[odometry_serial]\nenabled = true\ndevice = ") + name + "\n"),
       {"--init", "0,0,0"}, [&] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(400));
         const std::string text = "PMC1 1 1 0.5\n\x07\x08 noise\nPMC1 1 1 0.5\nPMC1 x 1 0.5\n" +
                                  std::string(300, 'z') + "\n";
         ASSERT_EQ(::write(master, text.data(), text.size()), static_cast<ssize_t>(text.size()));
-        std::this_thread::sleep_for(std::chrono::milliseconds(400));
+        // Ten cycles for pm-robot to read the lines before the adapter goes (the log plays
+        // for ~1.9 s more).
+        std::this_thread::sleep_for(std::chrono::milliseconds(1000));
         ::close(slave);
         ::close(master);  // the adapter is pulled out
       });
