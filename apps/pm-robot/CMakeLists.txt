@@ -1,3 +1,1 @@
-add_executable(pm-robot main.cpp)
-target_compile_options(pm-robot PRIVATE ${PM_WARNINGS})
-target_link_libraries(pm-robot PRIVATE pm::robot)
+pm_add_app(pm-robot SOURCES main.cpp DEPS pm::robot pm::buildinfo)

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "pm/cli/command_line.hpp"
+#include "pm/config/config_path.hpp"
 #include "pm/devices/usb.hpp"
 #include "pm/io/error.hpp"
 #include "pm/robot/robot_config.hpp"
@@ -16,6 +18,8 @@
 
 namespace pm::robot {
 namespace {
+
+using cli::UsageError;
 
 constexpr const char* kUsage =
     "usage: pm-robot --config ROBOT.ini [--init x,y,yaw_deg | --global] [--duration S]\n"
@@ -32,25 +36,6 @@ constexpr const char* kUsage =
     "  --list-devices      USB devices attached, and which config section would use them\n"
     "                      (with --config: that file's sections)\n"
     "  --help              this text\n";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::vector<double> numbers(const std::string& s, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(x)) {
-      throw UsageError(what + ": '" + s + "' is not a comma-separated list of numbers");
-    }
-    v.push_back(x);
-  }
-  return v;
-}
 
 // The section of `c` that would use a device of kind k ("" = none configured).
 std::string sectionFor(const RobotConfig& c, devices::UsbKind k) {
@@ -80,36 +65,31 @@ int runRobotTool(int argc, const char* const* argv, std::ostream& out, std::ostr
   std::string config;
   bool list = false;
   RunOptions opt;
+  bool help = false;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      const auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        out << kUsage;
-        return 0;
-      } else if (a == "--list-devices") {
-        list = true;
-      } else if (a == "--config") {
-        config = value();
-      } else if (a == "--init") {
-        const auto v = numbers(value(), "--init");
-        if (v.size() != 3) throw UsageError("--init takes x,y,yaw_deg");
-        opt.init = Pose2D{v[0], v[1], wrapAngle(deg2rad(v[2]))};
-      } else if (a == "--global") {
-        opt.global = true;
-      } else if (a == "--duration") {
-        const auto v = numbers(value(), "--duration");
-        if (v.size() != 1 || v[0] <= 0) throw UsageError("--duration takes seconds > 0");
-        opt.duration_s = v[0];
-      } else {
-        throw UsageError("unknown option '" + a + "'");
-      }
+    cli::CommandLine cl;
+    cl.flag("--help", &help, "-h").flag("--list-devices", &list).flag("--global", &opt.global);
+    cl.option("--config", &config);
+    cl.option("--init", [&](const std::string& v) {
+      const auto p = cli::numbers("--init", v, 3, "x,y,yaw_deg");
+      opt.init = Pose2D{p[0], p[1], wrapAngle(deg2rad(p[2]))};
+    });
+    cl.option("--duration", [&](const std::string& v) {
+      opt.duration_s = cli::number("--duration", v);
+      if (!(opt.duration_s > 0)) throw UsageError("--duration takes seconds > 0");
+    });
+    cl.parse(argc, argv);
+    if (help) {
+      out << kUsage;
+      return 0;
     }
     if (opt.init && opt.global) throw UsageError("--init and --global exclude each other");
     if (!list && config.empty()) throw UsageError("--config is required");
+    // A bare name is looked up in the installed and source-tree configs (docs/install.md).
+    if (!config.empty()) config = config::resolveConfigPath(config);
+  } catch (const io::InputError& e) {
+    err << "pm-robot: " << e.what() << "\n";
+    return 1;
   } catch (const UsageError& e) {
     err << "pm-robot: " << e.what() << "\n" << kUsage;
     return 2;
@@ -132,6 +112,7 @@ int runRobotTool(int argc, const char* const* argv, std::ostream& out, std::ostr
     return 0;
   }
   try {
+    err << "pm-robot: config: " << config << "\n";
     return runRobot(loadRobotConfig(config), opt, err);
   } catch (const std::exception& e) {
     err << "pm-robot: " << e.what() << "\n";
