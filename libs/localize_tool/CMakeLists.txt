@@ -4,7 +4,8 @@
 pm_add_library(localize_tool
   SOURCES src/options.cpp src/summary.cpp src/tool.cpp
   PUBLIC_DEPS pm::evaluation pm::global pm::common
-  PRIVATE_DEPS pm::config pm::replay pm::localize pm::report pm::mapfile pm::sensors pm::io)
+  PRIVATE_DEPS pm::config pm::replay pm::localize pm::report pm::mapfile pm::sensors pm::io
+               pm::rosbag)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

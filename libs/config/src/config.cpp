@@ -36,6 +36,10 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.get("log", "carmen_range_max_m", lg.carmen_range_max_m);
   r.get("log", "max_time_backwards_s", lg.max_time_backwards_s);
   r.get("log", "compass_label", lg.compass_label);
+  r.get("log", "scan_topic", lg.scan_topic);
+  r.get("log", "odom_topic", lg.odom_topic);
+  r.get("log", "odom_frame", lg.odom_frame);
+  r.get("log", "base_frame", lg.base_frame);
 
   r.get("laser", "range_min_m", c.laser.range_min_m);
   r.get("laser", "decimation", c.laser.decimation);

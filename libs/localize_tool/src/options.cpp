@@ -14,7 +14,9 @@ const char* const kUsage =
     "--global, from no start pose at all (Initial Position Computation); a robot whose\n"
     "match stays bad goes LOST and localises itself again.\n"
     "  --map FILE          map built by pm-map-build (.pmmap)\n"
-    "  --log FILE          MRPT .rawlog, or CARMEN .clf/.log (optionally .gz/.bz2)\n"
+    "  --log FILE          MRPT .rawlog, CARMEN .clf/.log (optionally .gz/.bz2), or a\n"
+    "                      ROS bag: ROS 1 .bag, ROS 2 bag folder, .db3 or .mcap\n"
+    "                      (ROS: t is the scan's header stamp)\n"
     "  --out FILE          trajectory, TUM format: one line per laser scan processed\n"
     "                      (CARMEN: t is the scan's ipc timestamp)\n"
     "  --config FILE       INI file (configs/*.ini); unknown keys are errors\n"
@@ -27,6 +29,12 @@ const char* const kUsage =
     "  --hypotheses FILE   per cycle and hypothesis: id, pose, cost, score, state\n"
     "  --start-scan N      begin at the N-th laser scan of the log (0-based)\n"
     "  --sensor LABEL      which laser of a rawlog with several\n"
+    "  --scan-topic T      ROS bag: the LaserScan topic (default /scan, else the only one)\n"
+    "  --odom-topic T      ROS bag: the Odometry topic (default /odom)\n"
+    "  --odom-frame F      ROS bag: odometry from tf F -> base frame instead of a topic\n"
+    "  --base-frame F      ROS bag: the robot frame (default: the Odometry's child frame,\n"
+    "                      else base_link); the laser mounting is tf F -> scan frame\n"
+    "  --list-topics       print the bag's topics, types and message counts, and stop\n"
     "  --steps FILE        per-step CSV: times, pose, sigmas, cost, points, inliers,\n"
     "                      iterations, match time, state (INITIALISING, TRACKING,\n"
     "                      PREDICT_ONLY, LOST)\n"
@@ -121,6 +129,16 @@ Options parseOptions(int argc, const char* const* argv) {
       o.summary = value();
     } else if (a == "--sensor") {
       o.sensor = value();
+    } else if (a == "--scan-topic") {
+      o.scan_topic = value();
+    } else if (a == "--odom-topic") {
+      o.odom_topic = value();
+    } else if (a == "--odom-frame") {
+      o.odom_frame = value();
+    } else if (a == "--base-frame") {
+      o.base_frame = value();
+    } else if (a == "--list-topics") {
+      o.list_topics = true;
     } else if (a == "--quiet") {
       o.quiet = true;
     } else if (a == "--init") {
@@ -138,6 +156,10 @@ Options parseOptions(int argc, const char* const* argv) {
     }
   }
   if (o.help) return o;
+  if (o.list_topics) {
+    if (o.log.empty()) throw UsageError("--list-topics needs --log BAG");
+    return o;
+  }
   if (o.map.empty()) throw UsageError("--map is required");
   if (o.log.empty()) throw UsageError("--log is required");
   if (o.out.empty()) throw UsageError("--out is required");

@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "pm/config/config.hpp"
+#include "pm/rosbag/bag.hpp"
+#include "pm/rosbag/rosbag.hpp"
 #include "pm/evaluation/evaluate.hpp"
 #include "pm/evaluation/reference_compass.hpp"
 #include "pm/evaluation/relations.hpp"
@@ -164,6 +166,10 @@ Inputs loadInputs(const Options& o) {
   config::LocalizeConfig& cfg = in.cfg;
   if (!o.config.empty()) cfg = config::loadLocalizeConfig(o.config);
   if (!o.sensor.empty()) cfg.replay.sensor_label = o.sensor;
+  if (!o.scan_topic.empty()) cfg.replay.scan_topic = o.scan_topic;
+  if (!o.odom_topic.empty()) cfg.replay.odom_topic = o.odom_topic;
+  if (!o.odom_frame.empty()) cfg.replay.odom_frame = o.odom_frame;
+  if (!o.base_frame.empty()) cfg.replay.base_frame = o.base_frame;
   const match::MatchParams& match = cfg.localizer.tracking.match;
 
   in.map = mapfile::readPmMap(o.map);
@@ -421,6 +427,12 @@ int runLocalizeTool(int argc, const char* const* argv, std::ostream& out, std::o
     return 0;
   }
   try {
+    if (o.list_topics) {
+      const rosbag::BagFormat format = rosbag::detectBagFormat(o.log);  // throws, says why
+      out << o.log << " (" << rosbag::toString(format) << "):\n"
+          << rosbag::describeTopics(rosbag::listTopics(o.log));
+      return 0;
+    }
     return run(o, out, err, &err == &std::cerr && io::stderrIsTerminal());
   } catch (const std::exception& e) {
     err << "pm-localize: error: " << e.what() << "\n";

@@ -2,13 +2,19 @@
 # the command line, and the accuracy targets on the real logs (dataset).
 find_package(MRPT 2.5 REQUIRED COMPONENTS io serialization obs)
 
+# The ROS bag tests read the bags libs/rosbag's fixture writes (scripts/make-test-bags.py).
 pm_add_test(localize_tool_unit_test
-  SOURCES tool_test.cpp options_test.cpp
+  SOURCES tool_test.cpp options_test.cpp rosbag_tool_test.cpp
   DEPS pm::localize_tool pm::sim pm::mapfile pm::io mrpt::io mrpt::serialization mrpt::obs
-  LABELS unit)
+  LABELS unit
+  FIXTURES rosbag_test_bags)
+target_compile_definitions(localize_tool_unit_test PRIVATE PM_TEST_BAGS="${PM_TEST_BAGS}")
 
 pm_add_test(localize_tool_dataset_test
-  SOURCES dataset_test.cpp
+  SOURCES dataset_test.cpp rosbag_dataset_test.cpp
   DEPS pm::localize_tool pm::mapbuild pm::io
   LABELS dataset
-  TIMEOUT 300)
+  TIMEOUT 300
+  FIXTURES rosbag_test_bags)
+target_compile_definitions(localize_tool_dataset_test PRIVATE PM_TEST_BAGS="${PM_TEST_BAGS}")
+

@@ -8,6 +8,7 @@
 #include "pm/io/error.hpp"
 #include "pm/io/path.hpp"
 #include "pm/mrpt_io/rawlog.hpp"
+#include "pm/rosbag/rosbag.hpp"
 
 namespace pm::replay {
 namespace {
@@ -89,6 +90,40 @@ ReplayLog fromRawlog(const std::string& path, const ReplayParams& params,
   return out;
 }
 
+// ROS bags: t = the header stamp (what the TUM output carries), t_logger = the bag time.
+ReplayLog fromRosbag(const std::string& path, const ReplayParams& params,
+                     const ReplayCompassOptions& compass) {
+  rosbag::RosbagReadOptions opts;
+  opts.scan_topic = params.scan_topic;
+  opts.odom_topic = params.odom_topic;
+  opts.odom_frame = params.odom_frame;
+  opts.base_frame = params.base_frame;
+  opts.read_compass = compass.read;
+  opts.imu_topic = compass.label;
+  rosbag::RosbagContents bag = rosbag::readRosbag(path, opts);
+  ReplayLog out;
+  out.file = path;
+  out.format = bag.format;
+  out.error = bag.error;
+  out.has_odometry = bag.has_odometry;
+  out.has_compass = bag.has_compass;
+  out.events.reserve(bag.events.size());
+  for (rosbag::RosbagEvent& e : bag.events) {
+    ReplayEvent r;
+    r.type = e.type == rosbag::RosbagEvent::Type::kOdometry ? ReplayEvent::Type::kOdometry
+             : e.type == rosbag::RosbagEvent::Type::kScan   ? ReplayEvent::Type::kScan
+                                                            : ReplayEvent::Type::kCompass;
+    r.t = e.t;
+    r.t_logger = e.t_bag;
+    r.odometry = e.odometry;
+    r.scan = std::move(e.scan);
+    r.compass_heading_rad = e.compass_heading_rad;
+    r.where = std::move(e.where);
+    out.events.push_back(std::move(r));
+  }
+  return out;
+}
+
 }  // namespace
 
 ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params) {
@@ -99,13 +134,15 @@ ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
                         const ReplayCompassOptions& compass) {
   const std::string base = io::withoutCompressionSuffix(path);
   ReplayLog log;
-  if (endsWith(base, ".rawlog")) {
+  if (rosbag::looksLikeBag(path)) {  // by content: ROS 1 / sqlite3 / MCAP magic, bag folder
+    log = fromRosbag(path, params, compass);
+  } else if (endsWith(base, ".rawlog")) {
     log = fromRawlog(path, params, compass);
   } else if (endsWith(base, ".clf") || endsWith(base, ".log")) {
     log = fromCarmen(path, params);
   } else {
     throw io::InputError(path, "", "unknown log type (expected .rawlog, .clf or .log, "
-                                   "optionally .gz or .bz2)");
+                                   "optionally .gz or .bz2, or a ROS bag)");
   }
   // Records are replayed in file order. The CARMEN logs' timestamps jitter (the Intel log
   // has 631 laser lines stamped up to 0.9 s before the line above them, while their

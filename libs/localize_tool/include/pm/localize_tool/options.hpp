@@ -20,6 +20,8 @@ CompassSpec parseCompassSpec(const std::string& text);
 struct Options {
   std::string map, log, out, config, steps, reference, sensor, summary, relations, report;
   std::string compass, hypotheses;
+  std::string scan_topic, odom_topic, odom_frame, base_frame;  // ROS bags
+  bool list_topics = false;
   bool global = false;
   Pose2D init;
   long start_scan = 0;

@@ -21,8 +21,17 @@ struct ReplayParams {
   // log has hundreds, < 1 s) is jitter and accepted; a jump back by more than this is an
   // error naming the line.
   double max_time_backwards_s = 1.0;
-  // Which compass of a rawlog (CObservationIMU with a yaw; empty: the only one).
+  // Which compass of a rawlog (CObservationIMU with a yaw; empty: the only one), or the
+  // sensor_msgs/Imu topic of a ROS bag (empty: /imu, else the only one).
   std::string compass_label;
+  // ROS bags (pm/rosbag/rosbag.hpp): the LaserScan topic (empty: /scan, else the only
+  // one), the Odometry topic (empty: /odom), or odometry from tf odom_frame -> base_frame;
+  // base_frame is also the frame the laser mounting is looked up in (empty: the Odometry's
+  // child frame, else base_link).
+  std::string scan_topic;
+  std::string odom_topic;
+  std::string odom_frame;
+  std::string base_frame;
 };
 
 struct ReplayEvent {
@@ -54,7 +63,8 @@ struct ReplayLog {
   std::string error;
 };
 
-// Chooses the reader by extension: .rawlog (MRPT), .clf/.log (CARMEN), with .gz/.bz2.
+// A ROS bag (ROS 1 .bag, ROS 2 .db3/.mcap or bag folder) is recognised by content
+// (pm/rosbag); other logs by extension: .rawlog (MRPT), .clf/.log (CARMEN), with .gz/.bz2.
 // Throws io::InputError for an unreadable file, an unknown extension, or a timestamp
 // jump backwards larger than max_time_backwards_s (naming the record).
 ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params);
