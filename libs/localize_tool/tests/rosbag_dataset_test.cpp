@@ -71,9 +71,10 @@ TEST(RosbagDataset, IntelBagsGiveOneTrajectoryThatMeetsTheTrackingTargets) {
   EXPECT_LE(number(s, "accuracy", "heading_median_deg"), 0.8);
 }
 
-// FR079's bag run is not held to the tracking targets: the float32 beam angles move the
-// run off the CARMEN run's path and it goes LOST once at t = 1399.7 s (docs/ros.md has
-// the figures); what is asserted is what the reader owns.
+// FR079's bag run is not held to the tracking targets: the float32 beam angles (4e-8 rad
+// off the CARMEN doubles) move the run off the CARMEN run's path and it goes LOST once at
+// t = 1399.7 s (docs/ros.md has the figures; with the CARMEN doubles the runs are
+// identical); what is asserted is what the reader owns.
 TEST(RosbagDataset, Fr079BagsGiveOneTrajectory) {
   const io::IniDocument s = localizeBags("fr079", "freiburg-079-corrected.log.gz");
   EXPECT_EQ(number(s, "run", "steps"), 4934.0);
