@@ -27,6 +27,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from lz4.frame import compress as lz4_frame_compress
 from rosbags.rosbag1 import Writer as Writer1
 from rosbags.rosbag2 import StoragePlugin, Writer as Writer2
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
@@ -48,7 +49,8 @@ STRING = 'std_msgs/msg/String'
 # ---- one writer interface over the three containers ---------------------------------
 
 class Bag:
-    """kind: 'db3', 'mcap', 'mcap-zstd' (ROS 2 folders) or 'ros1', 'ros1-bz2', 'ros1-lz4'."""
+    """kind: 'db3', 'mcap', 'mcap-zstd', 'mcap-lz4' (ROS 2 folders) or 'ros1', 'ros1-bz2',
+    'ros1-lz4'."""
 
     def __init__(self, path, kind):
         self.kind = kind
@@ -66,6 +68,11 @@ class Bag:
             if kind == 'mcap-zstd':
                 self.w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         self.w.open()
+        if kind == 'mcap-lz4':
+            # rosbags writes zstd chunks only; its MCAP writer compresses each chunk with
+            # one function, here the lz4 frame compressor (MCAP's "lz4" is an lz4 frame)
+            self.w.storage.compression = 'lz4'
+            self.w.storage.compressor = lz4_frame_compress
 
     def write(self, topic, msgtype, msg, t_ns):
         if topic not in self.conns:
@@ -153,7 +160,7 @@ def open_bag(out, name, kind):
 
 # ---- the unit bags: known values (the C++ test states the same numbers) --------------
 
-KINDS = ['db3', 'mcap', 'mcap-zstd', 'ros1', 'ros1-bz2', 'ros1-lz4']
+KINDS = ['db3', 'mcap', 'mcap-zstd', 'mcap-lz4', 'ros1', 'ros1-bz2', 'ros1-lz4']
 
 
 def write_known(out, kind):

@@ -28,7 +28,8 @@ std::string bagPath(const std::string& name, const std::string& kind) {
   return kUnit + name + "-" + kind + (kind.rfind("ros1", 0) == 0 ? ".bag" : "");
 }
 
-const std::vector<std::string> kKinds = {"db3", "mcap", "mcap-zstd", "ros1", "ros1-bz2", "ros1-lz4"};
+const std::vector<std::string> kKinds = {"db3",  "mcap",     "mcap-zstd", "mcap-lz4",
+                                         "ros1", "ros1-bz2", "ros1-lz4"};
 
 std::string paramName(const ::testing::TestParamInfo<std::string>& p) {
   std::string n = p.param;
@@ -270,7 +271,8 @@ TEST(FuzzBag, CutsAndFlipsAreErrorsNotCrashes) {
   std::mt19937 rng(7);
   for (const std::string& file :
        {kUnit + "known-ros1-lz4.bag", kUnit + "known-ros1.bag",
-        kUnit + "known-mcap-zstd/known-mcap-zstd.mcap", kUnit + "known-mcap/known-mcap.mcap"}) {
+        kUnit + "known-mcap-zstd/known-mcap-zstd.mcap", kUnit + "known-mcap-lz4/known-mcap-lz4.mcap",
+        kUnit + "known-mcap/known-mcap.mcap"}) {
     const std::string bytes = test::readFile(file);
     ASSERT_FALSE(bytes.empty()) << file;
     const auto attempt = [&](const std::string& mutated) {
