@@ -237,7 +237,7 @@ RosbagContents readRosbag(const std::string& path, const RosbagReadOptions& opti
   out.base_frame = base_frame;
   const std::string odom_frame = options.odom_frame.empty() ? "odom" : frameName(options.odom_frame);
   const bool tf_odometry = !odom && tf.connected(odom_frame, base_frame) && odom_frame != base_frame;
-  if (tf_asked && !tf_odometry) {
+  if (tf_asked && !odom && !tf_odometry) {  // (an odometry topic named as well wins)
     throw io::InputError(path, "", "tf has no chain from " + odom_frame + " to " + base_frame +
                                        " for the odometry; its links: " + tf.describe());
   }

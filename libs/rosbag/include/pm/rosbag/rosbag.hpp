@@ -18,7 +18,8 @@ struct RosbagReadOptions {
   // Empty: "/scan" when the bag has it, else the only sensor_msgs/LaserScan topic.
   std::string scan_topic;
   // nav_msgs/Odometry topic. Empty: "/odom" when the bag has it and odom_frame is empty,
-  // else tf (odom_frame -> base_frame) when /tf links them, else no odometry.
+  // else tf (odom_frame -> base_frame) when /tf links them, else no odometry. A topic
+  // named here wins over odom_frame.
   std::string odom_topic;
   std::string odom_frame;  // tf odometry: empty = "odom"
   // The robot frame the laser mounting is given in. Empty: the Odometry topic's
