@@ -7,6 +7,10 @@ pkg_check_modules(PM_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pm_add_library(rosbag
   SOURCES
     src/bag.cpp
+    src/compression.cpp
+    src/mcap.cpp
+    src/ros1.cpp
+    src/sqlite.cpp
     src/messages.cpp
     src/rosbag.cpp
   PUBLIC_DEPS pm::common pm::sensors Eigen3::Eigen
