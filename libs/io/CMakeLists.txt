@@ -1,10 +1,12 @@
-# Files: CARMEN logs, INI config, TUM trajectories, atomic output, progress bar.
+# Files: CARMEN logs, INI config, TUM trajectories, atomic output, progress bar, and the
+# one number parser, file-kind dispatcher and requireFile every reader uses.
 # No MRPT, no OpenCV (CONVENTIONS §1): the core libraries never see a file.
 find_package(ZLIB REQUIRED)
 find_package(BZip2 REQUIRED)
 pm_add_library(io
   SOURCES
     src/error.cpp
+    src/file_kind.cpp
     src/atomic_file.cpp
     src/progress.cpp
     src/compressed.cpp

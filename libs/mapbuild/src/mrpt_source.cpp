@@ -4,30 +4,18 @@
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/maps/CSimpleMap.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/poses/CPose3D.h>
+#include <mrpt/poses/CPose3DPDF.h>
 #include <mrpt/serialization/CArchive.h>
 
 #include "pm/io/error.hpp"
+#include "pm/mrpt_io/mrpt_convert.hpp"
+#include "pm/mrpt_io/mrpt_error.hpp"
 
 namespace pm::mapbuild {
 namespace {
-
-void requireFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw pm::io::InputError(path, "", "no such file");
-  }
-}
-
-// MRPT's exception texts nest one "Message:" per level and end in a stack trace; the
-// innermost message is the cause (e.g. "(EOF?) Cannot read requested number of bytes").
-std::string firstLine(const std::string& s) {
-  std::size_t at = s.rfind("Message:");
-  at = at == std::string::npos ? 0 : at + 8;
-  const std::size_t begin = s.find_first_not_of(' ', at);
-  if (begin == std::string::npos) return s;
-  const std::size_t end = s.find('\n', begin);
-  return s.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-}
 
 pm::field::OccupancyGrid2D convert(const mrpt::maps::COccupancyGridMap2D& m,
                                    const ProbabilityThresholds& t, const std::string& path) {
@@ -54,55 +42,68 @@ pm::field::OccupancyGrid2D convert(const mrpt::maps::COccupancyGridMap2D& m,
   return out;
 }
 
+// One serialized MRPT object from a plain or gzip file; a file MRPT cannot parse is an
+// InputError with MRPT's innermost message.
+template <typename T>
+void readMrptFile(const std::string& path, const std::string& class_name, T& object) {
+  pm::io::requireFile(path);
+  try {
+    mrpt::io::CFileGZInputStream f;
+    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
+    auto arch = mrpt::serialization::archiveFrom(f);
+    arch >> object;
+  } catch (const pm::io::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw pm::io::InputError(path, "",
+                             "not a readable MRPT " + class_name + " (corrupt or truncated): " +
+                                 pm::mrpt_io::describeMrptError(e.what()));
+  }
+}
+
 }  // namespace
 
 pm::field::OccupancyGrid2D loadMrptGridMap(const std::string& path,
                                            const ProbabilityThresholds& t) {
-  requireFile(path);
   mrpt::maps::COccupancyGridMap2D grid;
-  try {
-    mrpt::io::CFileGZInputStream f;
-    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
-    auto arch = mrpt::serialization::archiveFrom(f);
-    arch >> grid;
-  } catch (const pm::io::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw pm::io::InputError(path, "",
-                             "not a readable MRPT COccupancyGridMap2D (corrupt or truncated): " +
-                                 firstLine(e.what()));
-  }
+  readMrptFile(path, "COccupancyGridMap2D", grid);
   return convert(grid, t, path);
 }
 
-pm::field::OccupancyGrid2D loadMrptSimpleMap(const std::string& path, double resolution,
-                                             const ProbabilityThresholds& t,
-                                             std::size_t* keyframes) {
-  requireFile(path);
+std::vector<RangeScan> loadMrptSimpleMapScans(const std::string& path, std::size_t* keyframes) {
   mrpt::maps::CSimpleMap sm;
-  try {
-    mrpt::io::CFileGZInputStream f;
-    if (!f.open(path)) throw pm::io::InputError(path, "", "cannot open the file");
-    auto arch = mrpt::serialization::archiveFrom(f);
-    arch >> sm;
-  } catch (const pm::io::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw pm::io::InputError(path, "",
-                             "not a readable MRPT CSimpleMap (corrupt or truncated): " +
-                                 firstLine(e.what()));
-  }
+  readMrptFile(path, "CSimpleMap", sm);
   if (sm.empty()) throw pm::io::InputError(path, "", "the simplemap holds no keyframe");
   if (keyframes) *keyframes = sm.size();
-  const float r = static_cast<float>(resolution);
-  mrpt::maps::COccupancyGridMap2D grid(-r, r, -r, r, r);  // grows as scans are inserted
-  try {
-    grid.loadFromSimpleMap(sm);
-  } catch (const std::exception& e) {
-    throw pm::io::InputError(path, "", "MRPT could not build a grid from the keyframes: " +
-                                           firstLine(e.what()));
+  std::vector<RangeScan> scans;
+  for (const auto& kf : sm) {
+    if (!kf.pose || !kf.sf) continue;
+    const mrpt::poses::CPose3D robot = kf.pose->getMeanVal();
+    for (const auto& o : *kf.sf) {
+      const auto obs = std::dynamic_pointer_cast<mrpt::obs::CObservation2DRangeScan>(o);
+      if (!obs) continue;
+      // The beam geometry as pm::mrpt_io reads it (CObservation2DRangeScan::getScanAngle),
+      // placed at the keyframe's pose through the scan's sensorPose (seen from above).
+      const pm::sensors::LaserScan scan = pm::mrpt_io::toLaserScan(*obs);
+      const mrpt::poses::CPose3D laser = robot + obs->sensorPose;
+      RangeScan rs;
+      rs.laser_pose = {laser.x(), laser.y(), laser.yaw()};
+      rs.angle_start_rad = scan.angle_start_rad;
+      rs.angle_step_rad = scan.angle_step_rad;
+      rs.range_max_m = scan.range_max_m;
+      rs.ranges = scan.ranges;
+      // An invalid beam is MRPT's "no return": at the sensor's max range, as CARMEN
+      // writes it, so both inputs clear the same free space.
+      for (std::size_t i = 0; i < rs.ranges.size(); ++i) {
+        if (!scan.valid[i]) rs.ranges[i] = static_cast<float>(scan.range_max_m);
+      }
+      scans.push_back(std::move(rs));
+    }
   }
-  return convert(grid, t, path);
+  if (scans.empty()) {
+    throw pm::io::InputError(path, "", "the simplemap holds no 2D laser scan to map");
+  }
+  return scans;
 }
 
 }  // namespace pm::mapbuild

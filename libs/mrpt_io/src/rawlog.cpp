@@ -1,6 +1,6 @@
 #include "pm/mrpt_io/rawlog.hpp"
 
-#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/io/CStream.h>
 #include <mrpt/maps/registerAllClasses.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
@@ -15,12 +15,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <optional>
 #include <sstream>
 
 #include "pm/io/error.hpp"
 #include "pm/mrpt_io/mrpt_convert.hpp"
+#include "pm/mrpt_io/mrpt_error.hpp"
 
 namespace pm::mrpt_io {
 namespace {
@@ -44,50 +44,42 @@ void registerMrptClasses() {
   (void)done;
 }
 
-// MRPT exceptions stack one "Message:" block per nesting level plus backtraces. Keep the
-// chain of objects being parsed and the innermost message.
-std::string describeMrptError(const std::exception& e) {
-  std::istringstream lines(e.what());
-  std::string line;
-  std::string innermost;
-  std::vector<std::string> chain;
-  const std::string kMessage = "Message:";
-  const std::string kTyped = "typed object '";
-  while (std::getline(lines, line)) {
-    const auto m = line.find(kMessage);
-    if (m == std::string::npos) continue;
-    std::string text = line.substr(m + kMessage.size());
-    text.erase(0, text.find_first_not_of(' '));
-    const auto q = text.find(kTyped);
-    if (q != std::string::npos) {
-      const auto start = q + kTyped.size();
-      const auto end = text.find('\'', start);
-      if (end != std::string::npos) chain.push_back(text.substr(start, end - start));
-    }
-    innermost = text;
-  }
-  if (innermost.empty()) {
-    innermost = e.what();
-    innermost = innermost.substr(0, innermost.find('\n'));
-  }
-  std::string out;
-  for (const auto& c : chain) out += (out.empty() ? "" : " > ") + c;
-  return out.empty() ? innermost : "in " + out + ": " + innermost;
-}
 
-// CFileGZInputStream reports a gzip stream cut short as a plain end of data, which is
-// indistinguishable from a clean end when the cut falls between two objects.
-bool gzipCutShort(const std::string& path) {
-  gzFile f = gzopen(path.c_str(), "rb");
-  if (!f) return false;
-  std::vector<char> buf(1 << 16);
-  while (gzread(f, buf.data(), static_cast<unsigned>(buf.size())) > 0) {
+// The rawlog (plain or gzip) read once, through zlib, as an MRPT stream. Unlike
+// CFileGZInputStream it remembers how the data ended: zlib reports a gzip stream cut
+// short as a plain end of data, which is indistinguishable from a clean end when the cut
+// falls between two objects, so cutShort() asks zlib once the end is reached.
+class GzReadStream : public mrpt::io::CStream {
+ public:
+  explicit GzReadStream(const std::string& path) : f_(gzopen(path.c_str(), "rb")) {}
+  ~GzReadStream() override {
+    if (f_) gzclose(f_);
   }
-  int err = Z_OK;
-  gzerror(f, &err);
-  gzclose(f);
-  return err != Z_OK;
-}
+  GzReadStream(const GzReadStream&) = delete;
+  GzReadStream& operator=(const GzReadStream&) = delete;
+
+  bool isOpen() const { return f_ != nullptr; }
+  size_t Read(void* buffer, size_t count) override {
+    const int n = gzread(f_, buffer, static_cast<unsigned>(count));
+    if (n < static_cast<int>(count)) ended_ = true;
+    return n > 0 ? static_cast<size_t>(n) : 0;
+  }
+  size_t Write(const void*, size_t) override { return 0; }
+  uint64_t Seek(int64_t, mrpt::io::CStream::TSeekOrigin) override { return getPosition(); }
+  uint64_t getTotalBytesCount() const override { return 0; }
+  uint64_t getPosition() const override { return static_cast<uint64_t>(gztell(f_)); }
+  // After the end was reached: true when the data ended inside the gzip stream.
+  bool cutShort() const {
+    if (!ended_) return false;
+    int err = Z_OK;
+    gzerror(f_, &err);
+    return err != Z_OK;
+  }
+
+ private:
+  gzFile f_;
+  bool ended_ = false;
+};
 
 enum class OdometrySource { kNone, kAction, kObservation };
 
@@ -274,13 +266,10 @@ class Reader {
 }  // namespace
 
 RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw pm::io::InputError(path, "", "cannot open rawlog: no such file");
-  }
+  pm::io::requireFile(path);
   registerMrptClasses();
-  mrpt::io::CFileGZInputStream in;
-  if (!in.open(path)) throw pm::io::InputError(path, "", "cannot open rawlog for reading");
+  GzReadStream in(path);
+  if (!in.isOpen()) throw pm::io::InputError(path, "", "cannot open rawlog for reading");
   auto archive = mrpt::serialization::archiveFrom(in);
 
   RawlogContents out;
@@ -294,13 +283,13 @@ RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts
       // CArchive reports truncation inside an object as EOF too; only an EOF before the
       // first byte of an object is the file's clean end.
       if (in.getPosition() != start) {
-        reader.fail(out.entries, start, describeMrptError(e));
-      } else if (gzipCutShort(path)) {
+        reader.fail(out.entries, start, describeMrptError(e.what()));
+      } else if (in.cutShort()) {
         reader.fail(out.entries, start, "the gzip stream ends early (file cut short)");
       }
       break;
     } catch (const std::exception& e) {
-      reader.fail(out.entries, start, describeMrptError(e));
+      reader.fail(out.entries, start, describeMrptError(e.what()));
       break;
     }
     const std::size_t index = out.entries++;

@@ -6,14 +6,12 @@
 
 #include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
-#include "pm/io/path.hpp"
+#include "pm/io/file_kind.hpp"
 #include "pm/mrpt_io/rawlog.hpp"
 #include "pm/rosbag/rosbag.hpp"
 
 namespace pm::replay {
 namespace {
-
-using io::endsWith;
 
 // CARMEN: each laser line carries the odometry pose at its own time, which is exactly
 // what the prediction needs, so that pose becomes an odometry event just before the scan.
@@ -132,13 +130,13 @@ ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params) {
 
 ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
                         const ReplayCompassOptions& compass) {
-  const std::string base = io::withoutCompressionSuffix(path);
   ReplayLog log;
+  const io::FileKind kind = io::fileKind(path);
   if (rosbag::looksLikeBag(path)) {  // by content: ROS 1 / sqlite3 / MCAP magic, bag folder
     log = fromRosbag(path, params, compass);
-  } else if (endsWith(base, ".rawlog")) {
+  } else if (kind == io::FileKind::kMrptRawlog) {
     log = fromRawlog(path, params, compass);
-  } else if (endsWith(base, ".clf") || endsWith(base, ".log")) {
+  } else if (kind == io::FileKind::kCarmenLog) {
     log = fromCarmen(path, params);
   } else {
     throw io::InputError(path, "", "unknown log type (expected .rawlog, .clf or .log, "
