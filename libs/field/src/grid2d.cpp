@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "pm/field/edt.hpp"
@@ -14,14 +15,29 @@ std::size_t OccupancyGrid2D::count(CellState s) const {
 }
 
 GridField2D::GridField2D(GridGeometry2D geometry, float d_max, std::vector<FieldCell> cells)
-    : geometry_(geometry),
-      d_max_(d_max),
-      cells_(std::move(cells)),
-      ox_(static_cast<float>(geometry.origin_x)),
-      oy_(static_cast<float>(geometry.origin_y)),
-      inv_res_(static_cast<float>(1.0 / geometry.resolution)) {
+    : GridField2D() {
+  *this = fromBuffer(geometry, d_max, CellBuffer<FieldCell>(std::move(cells)));
+}
+
+GridField2D GridField2D::fromBuffer(GridGeometry2D geometry, float d_max,
+                                    CellBuffer<FieldCell> cells) {
+  GridField2D f;
+  f.geometry_ = geometry;
+  f.d_max_ = d_max;
+  f.cells_ = std::move(cells);
+  f.ox_ = static_cast<float>(geometry.origin_x);
+  f.oy_ = static_cast<float>(geometry.origin_y);
+  f.inv_res_ = static_cast<float>(1.0 / geometry.resolution);
+  f.checkCells();
+  return f;
+}
+
+void GridField2D::checkCells() const {
   if (cells_.size() != geometry_.cells()) {
     throw std::invalid_argument("GridField2D: cell count does not match geometry");
+  }
+  if (reinterpret_cast<std::uintptr_t>(cells_.data()) % alignof(FieldCell) != 0) {
+    throw std::invalid_argument("GridField2D: cells are not 16-byte aligned");
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pm/field/cell_buffer.hpp"
 #include "pm/field/distance_field.hpp"
 
 namespace pm::field {
@@ -62,6 +63,9 @@ class GridField2D final : public DistanceField {
  public:
   GridField2D() = default;
   GridField2D(GridGeometry2D geometry, float d_max, std::vector<FieldCell> cells);
+  // Cells owned elsewhere (a map file's buffer); they must be 16-byte aligned.
+  static GridField2D fromBuffer(GridGeometry2D geometry, float d_max,
+                                CellBuffer<FieldCell> cells);
 
   // Exact EDT of the occupied cells, capped at d_max, then Sobel gradients in m/m.
   static GridField2D build(const OccupancyGrid2D& occupancy, const FieldParams& params);
@@ -76,15 +80,16 @@ class GridField2D final : public DistanceField {
   bool sampleAt(float x, float y, Sample* out) const;
 
   const GridGeometry2D& geometry() const { return geometry_; }
-  const std::vector<FieldCell>& cells() const { return cells_; }
+  const CellBuffer<FieldCell>& cells() const { return cells_; }
   const FieldCell& cell(int ix, int iy) const { return cells_[geometry_.index(ix, iy)]; }
   bool empty() const { return geometry_.width <= 0 || geometry_.height <= 0; }
 
  private:
   bool lookup(float x, float y, Sample* out) const;
+  void checkCells() const;
   GridGeometry2D geometry_;
   float d_max_ = 2.0f;
-  std::vector<FieldCell> cells_;
+  CellBuffer<FieldCell> cells_;
   // Lookup constants in float, precomputed once (the hot loop runs in float).
   float ox_ = 0.0f, oy_ = 0.0f, inv_res_ = 1.0f;
 };

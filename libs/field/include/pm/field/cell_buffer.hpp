@@ -1,0 +1,39 @@
+#pragma once
+// A read-only array of field cells that either owns a vector (a field just built) or
+// points into a buffer someone else owns (a .pmmap read in one go straight into memory,
+// so the cells are never copied a second time).
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace pm::field {
+
+template <class T>
+class CellBuffer {
+ public:
+  CellBuffer() = default;
+  explicit CellBuffer(std::vector<T> cells) {
+    auto owned = std::make_shared<const std::vector<T>>(std::move(cells));
+    data_ = owned->data();
+    size_ = owned->size();
+    owner_ = std::move(owned);
+  }
+  // `data` must stay valid as long as `owner` lives.
+  CellBuffer(std::shared_ptr<const void> owner, const T* data, std::size_t size)
+      : owner_(std::move(owner)), data_(data), size_(size) {}
+
+  const T* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
+
+ private:
+  std::shared_ptr<const void> owner_;
+  const T* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace pm::field
