@@ -4,3 +4,6 @@ pm_add_library(mapfile
   SOURCES src/pmmap.cpp
   PUBLIC_DEPS pm::field pm::io
   PRIVATE_DEPS ZLIB::ZLIB)
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -97,7 +97,7 @@ TEST(PmMap, HeaderLayoutIsTheDocumentedOne) {
   std::memcpy(&width, &bytes[16], 4);
   std::memcpy(&height, &bytes[20], 4);
   std::memcpy(&depth, &bytes[24], 4);
-  EXPECT_EQ(version, 1u);
+  EXPECT_EQ(version, 2u);
   EXPECT_EQ(dims, 2u);
   EXPECT_EQ(width, 7u);
   EXPECT_EQ(height, 5u);
@@ -122,7 +122,7 @@ TEST(PmMap, RejectsUnknownVersion) {
   putU32(bytes, 8, 99);
   const std::string e = errorOf(bytes);
   EXPECT_NE(e.find("unknown format version 99"), std::string::npos) << e;
-  EXPECT_NE(e.find("reads version 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("reads versions 1 to 2"), std::string::npos) << e;
 }
 
 TEST(PmMap, RejectsTruncatedFileAtEveryLength) {
@@ -181,9 +181,12 @@ TEST(PmMap, RejectsBadCellStateAndBadResolution) {
   EXPECT_NE(e.find("resolution must be > 0"), std::string::npos) << e;
 }
 
-TEST(PmMap, Refuses3DFieldsWithAClearMessage) {
+TEST(PmMap, RefusesA3DFieldInAVersion1File) {
   std::string bytes = encodePmMap(sampleMap());
+  putU32(bytes, 8, 1);
   putU32(bytes, 12, 3);
+  putU32(bytes, 28, 4);
+  bytes.erase(96 + 200, 35 * 12);  // 35 records of 4 bytes instead of 16
   fixChecksum(bytes);
   const std::string e = errorOf(bytes);
   EXPECT_NE(e.find("3D field"), std::string::npos) << e;

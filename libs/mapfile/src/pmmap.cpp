@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,7 +22,8 @@ namespace {
 // "PMMAP" then CR LF SUB, like PNG: a text-mode transfer or a `type` on Windows shows up
 // as a wrong magic, not as a checksum error deep in the file.
 constexpr char kMagic[8] = {'P', 'M', 'M', 'A', 'P', '\r', '\n', '\x1a'};
-constexpr std::uint32_t kCellRecordBytes = 16;  // FieldCell: d, gx, gy, pad (float32 LE)
+constexpr std::uint32_t kCellRecordBytes = 16;   // FieldCell: d, gx, gy, pad (float32 LE)
+constexpr std::uint32_t kCellRecordBytes3D = 4;  // FieldCell3D: u16 d, i8 gx, i8 gy (LE)
 constexpr std::size_t kChecksumBytes = 4;
 
 // Header field offsets (docs/pmmap-format.md).
@@ -44,6 +47,7 @@ enum Offset : std::size_t {
 };
 static_assert(kOffCellCount + 8 == kHeaderBytes);
 static_assert(sizeof(pm::field::FieldCell) == kCellRecordBytes);
+static_assert(sizeof(pm::field::FieldCell3D) == kCellRecordBytes3D);
 
 bool hostIsLittleEndian() {
   const std::uint32_t one = 1;
@@ -63,7 +67,7 @@ void put(std::string& buf, std::size_t off, T v) {
 }
 
 template <typename T>
-T get(const std::string& buf, std::size_t off) {
+T get(const char* buf, std::size_t off) {
   unsigned char raw[sizeof(T)];
   for (std::size_t i = 0; i < sizeof(T); ++i) {
     raw[hostIsLittleEndian() ? i : sizeof(T) - 1 - i] = static_cast<unsigned char>(buf[off + i]);
@@ -71,6 +75,27 @@ T get(const std::string& buf, std::size_t off) {
   T v;
   std::memcpy(&v, raw, sizeof(T));
   return v;
+}
+
+// The file's bytes in memory, placed so that the cell array (at `cells_off`) starts on a
+// cache line: the fields read their cells from here without a copy.
+struct FileBuffer {
+  std::unique_ptr<char[]> storage;
+  char* data = nullptr;
+  std::size_t size = 0;
+  FileBuffer(std::size_t n, std::size_t cells_off) : storage(new char[n + 64]), size(n) {
+    const auto base = reinterpret_cast<std::uintptr_t>(storage.get());
+    const std::size_t shift = (64 - (base + cells_off) % 64) % 64;
+    data = storage.get() + shift;
+  }
+};
+
+// Where the cells begin, from a header (0 when the bytes are too short to say). Only its
+// value modulo 64 is used (to place the buffer), so a corrupt header does no harm here;
+// decodeBuffer checks it.
+std::size_t cellsOffsetOf(const char* header, std::size_t header_bytes) {
+  if (header_bytes < kHeaderBytes) return 0;
+  return kHeaderBytes + static_cast<std::size_t>(get<std::uint64_t>(header, kOffTextBytes) % 64);
 }
 
 std::uint32_t crc32Of(const char* data, std::size_t n) {
@@ -128,71 +153,95 @@ std::string MapMetadata::parameter(const std::string& key) const {
   return "";
 }
 
-std::string encodePmMap(const MapData& map) {
-  const pm::field::GridGeometry2D& g = map.field.geometry();
+std::string encodePmMap(const MapData& map, bool with_cells) {
+  const bool is3d = map.is3D();
+  const pm::field::GridGeometry2D g =
+      is3d ? map.field3d.geometry().planar() : map.field.geometry();
+  const std::size_t n_cells = is3d ? map.field3d.cells().size() : map.field.cells().size();
+  const std::size_t n_expected = is3d ? map.field3d.geometry().cells() : g.cells();
   if (!(map.occupancy.geometry == g) || map.occupancy.state.size() != g.cells() ||
-      map.field.cells().size() != g.cells()) {
+      n_cells != n_expected) {
     throw std::invalid_argument("encodePmMap: occupancy and field geometry differ");
   }
+  const std::uint32_t record = is3d ? kCellRecordBytes3D : kCellRecordBytes;
+  const std::uint32_t depth = is3d ? static_cast<std::uint32_t>(map.field3d.geometry().depth) : 1;
+  const double origin_z = is3d ? map.field3d.geometry().origin_z : map.meta.origin_z_m;
   const std::string text = encodeText(map.meta);
-  const std::size_t n = g.cells();
+  const std::size_t n_occ = g.cells();
   const std::size_t cells_off = kHeaderBytes + text.size();
-  const std::size_t occ_off = cells_off + n * kCellRecordBytes;
-  const std::size_t crc_off = occ_off + n;
+  const std::size_t occ_off = cells_off + (with_cells ? n_cells * record : 0);
+  const std::size_t crc_off = occ_off + n_occ;
   std::string buf(crc_off + kChecksumBytes, '\0');
 
   std::memcpy(&buf[kOffMagic], kMagic, sizeof(kMagic));
   put<std::uint32_t>(buf, kOffVersion, kFormatVersion);
-  put<std::uint32_t>(buf, kOffDimensions, 2);
+  put<std::uint32_t>(buf, kOffDimensions, is3d ? 3 : 2);
   put<std::uint32_t>(buf, kOffWidth, static_cast<std::uint32_t>(g.width));
   put<std::uint32_t>(buf, kOffHeight, static_cast<std::uint32_t>(g.height));
-  put<std::uint32_t>(buf, kOffDepth, 1);
-  put<std::uint32_t>(buf, kOffCellBytes, kCellRecordBytes);
+  put<std::uint32_t>(buf, kOffDepth, depth);
+  put<std::uint32_t>(buf, kOffCellBytes, record);
   put<double>(buf, kOffResolution, g.resolution);
   put<double>(buf, kOffOriginX, g.origin_x);
   put<double>(buf, kOffOriginY, g.origin_y);
-  put<double>(buf, kOffOriginZ, map.meta.origin_z_m);
+  put<double>(buf, kOffOriginZ, origin_z);
   put<double>(buf, kOffZMin, map.meta.z_min_m);
-  put<float>(buf, kOffDMax, map.field.dMax());
+  put<float>(buf, kOffDMax, map.dMax());
   put<std::uint32_t>(buf, kOffFlags, 0);
   put<std::uint64_t>(buf, kOffTextBytes, text.size());
-  put<std::uint64_t>(buf, kOffCellCount, n);
+  put<std::uint64_t>(buf, kOffCellCount, n_cells);
   std::memcpy(&buf[kHeaderBytes], text.data(), text.size());
 
-  const std::vector<pm::field::FieldCell>& cells = map.field.cells();
-  if (hostIsLittleEndian()) {
-    std::memcpy(&buf[cells_off], cells.data(), n * kCellRecordBytes);
+  if (!with_cells) {
+    // header, text and occupancy only
+  } else if (hostIsLittleEndian()) {
+    const void* src = is3d ? static_cast<const void*>(map.field3d.cells().data())
+                           : static_cast<const void*>(map.field.cells().data());
+    std::memcpy(&buf[cells_off], src, n_cells * record);
+  } else if (is3d) {
+    for (std::size_t i = 0; i < n_cells; ++i) {
+      const pm::field::FieldCell3D& c = map.field3d.cells()[i];
+      const std::size_t o = cells_off + i * record;
+      put<std::uint16_t>(buf, o, c.d);
+      buf[o + 2] = static_cast<char>(c.gx);
+      buf[o + 3] = static_cast<char>(c.gy);
+    }
   } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t o = cells_off + i * kCellRecordBytes;
-      put<float>(buf, o, cells[i].d);
-      put<float>(buf, o + 4, cells[i].gx);
-      put<float>(buf, o + 8, cells[i].gy);
+    for (std::size_t i = 0; i < n_cells; ++i) {
+      const pm::field::FieldCell& c = map.field.cells()[i];
+      const std::size_t o = cells_off + i * record;
+      put<float>(buf, o, c.d);
+      put<float>(buf, o + 4, c.gx);
+      put<float>(buf, o + 8, c.gy);
       put<float>(buf, o + 12, 0.0f);
     }
   }
-  std::memcpy(&buf[occ_off], map.occupancy.state.data(), n);
+  std::memcpy(&buf[occ_off], map.occupancy.state.data(), n_occ);
   put<std::uint32_t>(buf, crc_off, crc32Of(buf.data(), crc_off));
   return buf;
 }
 
-MapData decodePmMap(const std::string& bytes, const std::string& name) {
+namespace {
+
+// Checks the bytes and builds the map; the cells stay in `file` (shared with the field).
+MapData decodeBuffer(const std::shared_ptr<const FileBuffer>& file, const std::string& name) {
   using pm::io::InputError;
+  const char* bytes = file->data;
+  const std::size_t size = file->size;
   // Magic first: a short file that is not a .pmmap at all should say so.
-  if (bytes.empty() ||
-      std::memcmp(bytes.data(), kMagic, std::min(bytes.size(), sizeof(kMagic))) != 0) {
+  if (size == 0 || std::memcmp(bytes, kMagic, std::min(size, sizeof(kMagic))) != 0) {
     throw InputError(name, at(0), "wrong magic: not a .pmmap file (expected \"PMMAP\\r\\n\\x1a\")");
   }
-  if (bytes.size() < kHeaderBytes) {
-    throw InputError(name, at(bytes.size()),
+  if (size < kHeaderBytes) {
+    throw InputError(name, at(size),
                      "truncated: a .pmmap header needs " + std::to_string(kHeaderBytes) +
-                         " bytes, the file has " + std::to_string(bytes.size()));
+                         " bytes, the file has " + std::to_string(size));
   }
   const auto version = get<std::uint32_t>(bytes, kOffVersion);
-  if (version != kFormatVersion) {
+  if (version < kOldestReadableVersion || version > kFormatVersion) {
     throw InputError(name, at(kOffVersion),
                      "unknown format version " + std::to_string(version) +
-                         " (this build reads version " + std::to_string(kFormatVersion) + ")");
+                         " (this build reads versions " + std::to_string(kOldestReadableVersion) +
+                         " to " + std::to_string(kFormatVersion) + ")");
   }
   const auto dims = get<std::uint32_t>(bytes, kOffDimensions);
   if (dims != 2 && dims != 3) {
@@ -226,42 +275,45 @@ MapData decodePmMap(const std::string& bytes, const std::string& name) {
                      "cell count " + std::to_string(count) + " does not match width x height x " +
                          "depth = " + std::to_string(std::uint64_t(width) * height * depth));
   }
-  if (cell_bytes != kCellRecordBytes) {
+  const std::uint32_t record = dims == 2 ? kCellRecordBytes : kCellRecordBytes3D;
+  if (cell_bytes != record) {
     throw InputError(name, at(kOffCellBytes),
                      "cell record size " + std::to_string(cell_bytes) + ", expected " +
-                         std::to_string(kCellRecordBytes));
+                         std::to_string(record) + " for a " + std::to_string(dims) + "D map");
   }
-  if (count > bytes.size() || text_bytes > bytes.size()) {
+  if (count > size || text_bytes > size) {
     throw InputError(name, at(kOffTextBytes),
                      "truncated: " + std::to_string(count) + " cells and a text block of " +
                          std::to_string(text_bytes) + " bytes announced, the file has " +
-                         std::to_string(bytes.size()) + " bytes");
+                         std::to_string(size) + " bytes");
   }
+  // 2D: one occupancy byte per cell; 3D: one per column (the planar free-space grid).
+  const std::uint64_t n_occ = std::uint64_t(width) * height;
   const std::uint64_t expected =
-      kHeaderBytes + text_bytes + count * (kCellRecordBytes + 1) + kChecksumBytes;
-  if (bytes.size() < expected) {
-    throw InputError(name, at(bytes.size()),
+      kHeaderBytes + text_bytes + count * record + n_occ + kChecksumBytes;
+  if (size < expected) {
+    throw InputError(name, at(size),
                      "truncated: the header announces " + std::to_string(expected) +
-                         " bytes, the file has " + std::to_string(bytes.size()));
+                         " bytes, the file has " + std::to_string(size));
   }
-  if (bytes.size() > expected) {
+  if (size > expected) {
     throw InputError(name, at(expected),
-                     std::to_string(bytes.size() - expected) +
+                     std::to_string(size - expected) +
                          " unexpected bytes after the checksum (expected " +
                          std::to_string(expected) + " bytes in all)");
   }
   const std::size_t crc_off = expected - kChecksumBytes;
   const auto stored_crc = get<std::uint32_t>(bytes, crc_off);
-  const std::uint32_t actual_crc = crc32Of(bytes.data(), crc_off);
+  const std::uint32_t actual_crc = crc32Of(bytes, crc_off);
   if (stored_crc != actual_crc) {
     std::ostringstream msg;
     msg << std::hex << "checksum mismatch: stored CRC-32 0x" << stored_crc << ", computed 0x"
         << actual_crc << " (the file is corrupt)";
     throw InputError(name, at(crc_off), msg.str());
   }
-  if (dims == 3) {
+  if (dims == 3 && version < 2) {
     throw InputError(name, at(kOffDimensions),
-                     "holds a 3D field; this version of pm-localize reads only 2D maps");
+                     "a version-1 file cannot hold a 3D field (3D maps are version 2)");
   }
   if (!(res > 0.0) || !std::isfinite(res)) {
     throw InputError(name, at(kOffResolution),
@@ -280,35 +332,102 @@ MapData decodePmMap(const std::string& bytes, const std::string& name) {
   g.origin_y = get<double>(bytes, kOffOriginY);
   map.meta.origin_z_m = get<double>(bytes, kOffOriginZ);
   map.meta.z_min_m = get<double>(bytes, kOffZMin);
-  decodeText(bytes.substr(kHeaderBytes, text_bytes), map.meta, name);
+  decodeText(std::string(bytes + kHeaderBytes, text_bytes), map.meta, name);
 
   const std::size_t n = count;
   const std::size_t cells_off = kHeaderBytes + text_bytes;
-  const std::size_t occ_off = cells_off + n * kCellRecordBytes;
-  std::vector<pm::field::FieldCell> cells(n);
-  if (hostIsLittleEndian()) {
-    std::memcpy(cells.data(), &bytes[cells_off], n * kCellRecordBytes);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t o = cells_off + i * kCellRecordBytes;
-      cells[i] = {get<float>(bytes, o), get<float>(bytes, o + 4), get<float>(bytes, o + 8), 0.0f};
-    }
-  }
+  const std::size_t occ_off = cells_off + n * record;
   map.occupancy.geometry = g;
-  map.occupancy.state.assign(bytes.begin() + occ_off, bytes.begin() + occ_off + n);
-  for (std::size_t i = 0; i < n; ++i) {
+  map.occupancy.state.assign(bytes + occ_off, bytes + occ_off + n_occ);
+  for (std::size_t i = 0; i < n_occ; ++i) {
     if (map.occupancy.state[i] > pm::field::kOccupied) {
       throw InputError(name, at(occ_off + i),
                        "cell state " + std::to_string(map.occupancy.state[i]) +
                            ", expected 0 (unknown), 1 (free) or 2 (occupied)");
     }
   }
-  map.field = pm::field::GridField2D(g, d_max, std::move(cells));
+  const char* cells = bytes + cells_off;
+  if (dims == 2) {
+    using pm::field::FieldCell;
+    pm::field::CellBuffer<FieldCell> buf;
+    if (hostIsLittleEndian()) {
+      buf = {file, reinterpret_cast<const FieldCell*>(cells), n};
+    } else {
+      std::vector<FieldCell> v(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t o = i * record;
+        v[i] = {get<float>(cells, o), get<float>(cells, o + 4), get<float>(cells, o + 8), 0.0f};
+      }
+      buf = pm::field::CellBuffer<FieldCell>(std::move(v));
+    }
+    map.field = pm::field::GridField2D::fromBuffer(g, d_max, std::move(buf));
+  } else {
+    using pm::field::FieldCell3D;
+    const pm::field::GridGeometry3D g3{g.width,    g.height,   static_cast<int>(depth), res,
+                                       g.origin_x, g.origin_y, map.meta.origin_z_m};
+    if (!std::isfinite(g3.origin_z) || !std::isfinite(map.meta.z_min_m)) {
+      throw InputError(name, at(kOffOriginZ), "origin_z and z_min must be finite");
+    }
+    pm::field::CellBuffer<FieldCell3D> buf;
+    if (hostIsLittleEndian()) {
+      buf = {file, reinterpret_cast<const FieldCell3D*>(cells), n};
+    } else {
+      std::vector<FieldCell3D> v(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t o = i * record;
+        v[i] = {get<std::uint16_t>(cells, o), static_cast<std::int8_t>(cells[o + 2]),
+                static_cast<std::int8_t>(cells[o + 3])};
+      }
+      buf = pm::field::CellBuffer<FieldCell3D>(std::move(v));
+    }
+    map.field3d = pm::field::GridField3D(g3, d_max, std::move(buf));
+  }
   return map;
 }
 
+}  // namespace
+
+MapData decodePmMap(const std::string& bytes, const std::string& name) {
+  auto file = std::make_shared<FileBuffer>(bytes.size(), cellsOffsetOf(bytes.data(), bytes.size()));
+  std::memcpy(file->data, bytes.data(), bytes.size());
+  return decodeBuffer(file, name);
+}
+
 void writePmMap(const std::string& path, const MapData& map) {
-  pm::io::writeFileAtomically(path, encodePmMap(map));
+  if (!hostIsLittleEndian()) {
+    pm::io::writeFileAtomically(path, encodePmMap(map));
+    return;
+  }
+  // Streamed, so a big 3D map is not held twice (field + encoded copy) while it is
+  // written; the bytes are the same as encodePmMap's (the header and text come from it,
+  // on a map with the cells left out).
+  const std::string all_but_cells = encodePmMap(map, /*with_cells=*/false);
+  const std::uint64_t text_bytes = get<std::uint64_t>(all_but_cells.data(), kOffTextBytes);
+  const std::size_t prefix = kHeaderBytes + text_bytes;
+  const char* cells = map.is3D() ? reinterpret_cast<const char*>(map.field3d.cells().data())
+                                 : reinterpret_cast<const char*>(map.field.cells().data());
+  const std::size_t cell_bytes = map.is3D() ? map.field3d.memoryBytes()
+                                            : map.field.cells().size() * kCellRecordBytes;
+  const char* occ = reinterpret_cast<const char*>(map.occupancy.state.data());
+  const std::size_t occ_bytes = map.occupancy.state.size();
+  uLong crc = crc32(0L, Z_NULL, 0);
+  pm::io::AtomicFile file(path);
+  auto emit = [&](const char* p, std::size_t n) {
+    while (n > 0) {
+      const std::size_t chunk = std::min<std::size_t>(n, 1u << 26);
+      crc = crc32(crc, reinterpret_cast<const Bytef*>(p), static_cast<uInt>(chunk));
+      file.stream().write(p, static_cast<std::streamsize>(chunk));
+      p += chunk;
+      n -= chunk;
+    }
+  };
+  emit(all_but_cells.data(), prefix);
+  emit(cells, cell_bytes);
+  emit(occ, occ_bytes);
+  std::string tail(kChecksumBytes, '\0');
+  put<std::uint32_t>(tail, 0, static_cast<std::uint32_t>(crc));
+  file.stream().write(tail.data(), kChecksumBytes);
+  file.commit();
 }
 
 MapData readPmMap(const std::string& path) {
@@ -316,33 +435,75 @@ MapData readPmMap(const std::string& path) {
   if (!in) throw pm::io::InputError(path, "", "cannot open the file for reading");
   const std::streamoff size = in.tellg();
   if (size < 0) throw pm::io::InputError(path, "", "cannot determine the file size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
+  // Peek the header for where the cells start, then read the whole file once, straight
+  // into the buffer the field will use.
+  char header[kHeaderBytes] = {};
   in.seekg(0);
-  if (!in.read(bytes.data(), size)) {
+  in.read(header, std::min<std::streamoff>(size, kHeaderBytes));
+  in.clear();
+  auto file = std::make_shared<FileBuffer>(static_cast<std::size_t>(size),
+                                           cellsOffsetOf(header, static_cast<std::size_t>(
+                                                                     in.gcount())));
+  in.seekg(0);
+  if (!in.read(file->data, size)) {
     throw pm::io::InputError(path, "", "read failed after " + std::to_string(in.gcount()) +
                                            " of " + std::to_string(size) + " bytes");
   }
-  return decodePmMap(bytes, path);
+  return decodeBuffer(file, path);
+}
+
+MapData planarView(const MapData& map, double z) {
+  if (!map.is3D()) return map;
+  MapData v;
+  v.field = map.field3d.sliceAt(z);
+  v.meta = map.meta;
+  v.occupancy = map.occupancy;
+  const float half_cell = static_cast<float>(0.5 * map.field3d.resolution());
+  for (std::size_t i = 0; i < v.occupancy.state.size(); ++i) {
+    if (v.field.cells()[i].d < half_cell) {
+      v.occupancy.state[i] = pm::field::kOccupied;
+    } else if (v.occupancy.state[i] == pm::field::kOccupied) {
+      v.occupancy.state[i] = pm::field::kFree;  // an obstacle below the band, not at z
+    }
+  }
+  return v;
 }
 
 std::string describeMap(const MapData& map) {
-  const pm::field::GridGeometry2D& g = map.field.geometry();
+  const pm::field::GridGeometry2D& g = map.occupancy.geometry;
   std::ostringstream out;
   out.setf(std::ios::fixed);
   out.precision(3);
-  out << "format: pmmap version " << kFormatVersion << "\n"
-      << "dimensions: 2\n"
-      << "size: " << g.width << " x " << g.height << " cells\n"
-      << "resolution: " << g.resolution << " m\n"
+  out << "format: pmmap version " << kFormatVersion << "\n";
+  if (map.is3D()) {
+    const pm::field::GridGeometry3D& g3 = map.field3d.geometry();
+    out << "dimensions: 3\n"
+        << "size: " << g3.width << " x " << g3.height << " x " << g3.depth << " cells\n";
+  } else {
+    out << "dimensions: 2\n"
+        << "size: " << g.width << " x " << g.height << " cells\n";
+  }
+  out << "resolution: " << g.resolution << " m\n"
       << "origin: " << g.origin_x << ", " << g.origin_y << " m\n"
       << "extent: x " << g.origin_x << " .. " << g.origin_x + g.width * g.resolution << ", y "
-      << g.origin_y << " .. " << g.origin_y + g.height * g.resolution << " m\n"
-      << "d_max: " << map.field.dMax() << " m\n"
+      << g.origin_y << " .. " << g.origin_y + g.height * g.resolution << " m\n";
+  if (map.is3D()) {
+    const pm::field::GridGeometry3D& g3 = map.field3d.geometry();
+    const std::string z_max = map.meta.parameter("z_max_m");
+    out << "band: z " << map.meta.z_min_m << " .. "
+        << (z_max.empty() ? g3.zTop() : std::atof(z_max.c_str())) << " m (grid z "
+        << g3.origin_z << " .. " << g3.zTop() << " m)\n";
+  }
+  out << "d_max: " << map.dMax() << " m\n"
       << "cells: occupied " << map.occupancy.count(pm::field::kOccupied) << ", free "
       << map.occupancy.count(pm::field::kFree) << ", unknown "
-      << map.occupancy.count(pm::field::kUnknown) << "\n"
-      << "memory: " << (g.cells() * (kCellRecordBytes + 1) + (1 << 19)) / (1 << 20) << " MB\n"
-      << "source: " << map.meta.source << "\n";
+      << map.occupancy.count(pm::field::kUnknown) << (map.is3D() ? " (planar grid)" : "")
+      << "\n";
+  const double bytes = map.is3D() ? double(map.field3d.memoryBytes()) + g.cells()
+                                  : double(g.cells()) * (kCellRecordBytes + 1);
+  out.precision(1);
+  out << "memory: " << bytes / (1 << 20) << " MB\n";
+  out << "source: " << map.meta.source << "\n";
   for (const auto& [k, v] : map.meta.parameters) out << "parameter " << k << ": " << v << "\n";
   return out.str();
 }

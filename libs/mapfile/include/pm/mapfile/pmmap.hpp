@@ -8,14 +8,18 @@
 #include <vector>
 
 #include "pm/field/grid2d.hpp"
+#include "pm/field/grid3d.hpp"
 
 namespace pm::mapfile {
 
-constexpr std::uint32_t kFormatVersion = 1;
+// Version 2 adds 3D maps (4-byte quantised cells, a planar free-space grid beside them);
+// its 2D layout is version 1's, and version-1 files are still read.
+constexpr std::uint32_t kFormatVersion = 2;
+constexpr std::uint32_t kOldestReadableVersion = 1;
 constexpr std::size_t kHeaderBytes = 96;
 
-// What the map was made from and how. The z fields are carried for the 3D field to come
-// (a 2D map has depth 1, origin_z 0 and z_min 0).
+// What the map was made from and how. A 2D map has origin_z 0 and z_min 0; a 3D map's
+// origin_z is the bottom of its band and z_min the band's lower limit (METHOD §1).
 struct MapMetadata {
   std::string source;  // e.g. "CARMEN corrected log intel-corrected.log.gz (910 scans)"
   std::vector<std::pair<std::string, std::string>> parameters;  // build parameters, in order
@@ -26,24 +30,44 @@ struct MapMetadata {
   std::string parameter(const std::string& key) const;
 };
 
+// A 2D map fills `field`; a 3D map fills `field3d` and leaves `field` empty. Either way
+// `occupancy` is the planar grid global localisation seeds on (METHOD §4): in 3D the free
+// space at the robot's height, on the field's x/y grid. Code that only matches asks for
+// matchField() and works on both.
 struct MapData {
-  pm::field::OccupancyGrid2D occupancy;  // same geometry as field
+  pm::field::OccupancyGrid2D occupancy;
   pm::field::GridField2D field;
+  pm::field::GridField3D field3d;
   MapMetadata meta;
+
+  bool is3D() const { return !field3d.empty(); }
+  const pm::field::DistanceField& matchField() const {
+    return is3D() ? static_cast<const pm::field::DistanceField&>(field3d) : field;
+  }
+  float dMax() const { return matchField().dMax(); }
 };
 
 // The file's bytes (header, text, cells, occupancy, CRC-32). Throws std::invalid_argument
 // when occupancy and field disagree on the geometry.
-std::string encodePmMap(const MapData& map);
+// with_cells = false leaves the cell array out (what the streaming writer uses for the
+// header and text; not a valid file on its own).
+std::string encodePmMap(const MapData& map, bool with_cells = true);
 
 // Parses bytes produced by encodePmMap. `name` is used in error messages. Wrong magic,
 // unknown version, truncated or oversized data, checksum mismatch and inconsistent
 // sizes throw pm::io::InputError naming the byte offset and what was expected.
 MapData decodePmMap(const std::string& bytes, const std::string& name);
 
-// Atomic write (temporary file, then rename) and one-read load.
+// Atomic write (temporary file, then rename) and load: the header is peeked, then the
+// whole file is read once into an aligned buffer that the field's cells then live in
+// (no second copy of the cells).
 void writePmMap(const std::string& path, const MapData& map);
 MapData readPmMap(const std::string& path);
+
+// A 2D map for pictures: the map itself when it is 2D; for a 3D map the field's slice at
+// height z (the paper's Fig. 8 at 1.8 m) with the cells the slice cuts through an
+// obstacle marked occupied and the rest taken from the planar free-space grid.
+MapData planarView(const MapData& map, double z);
 
 // Human-readable summary for `pm-map-build --info`, one "key: value" per line.
 std::string describeMap(const MapData& map);
