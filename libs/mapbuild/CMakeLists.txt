@@ -1,17 +1,23 @@
 # Map sources -> occupancy grid -> field, and the pm-map-build tool as a library
-# function (CONVENTIONS §2). MRPT and OpenCV stay private to this library; the preview is
-# drawn by pm::plot, OpenCV here only reads map images.
+# function (CONVENTIONS §2). MRPT, OpenCV and OctoMap stay private to this library; the
+# preview is drawn by pm::plot, OpenCV here only reads map images.
 find_package(MRPT 2.5 REQUIRED COMPONENTS maps obs io serialization)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+find_package(octomap REQUIRED)
 pm_add_library(mapbuild
   SOURCES
     src/build.cpp
     src/image_grid.cpp
     src/msl_field.cpp
+    src/octomap_source.cpp
     src/mrpt_source.cpp
     src/preview.cpp
     src/scan_grid.cpp
     src/tool.cpp
   PUBLIC_DEPS pm::mapfile pm::field pm::io pm::common
   PRIVATE_DEPS pm::plot mrpt::maps mrpt::obs mrpt::io mrpt::serialization
-               opencv_core opencv_imgcodecs)
+               opencv_core opencv_imgcodecs ${OCTOMAP_LIBRARIES})
+target_include_directories(pm_mapbuild SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

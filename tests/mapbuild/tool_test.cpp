@@ -198,11 +198,12 @@ TEST_F(MapBuildTool, InfoOnACorruptMap) {
   EXPECT_TRUE(has(r.err, path("x.pmmap") + ":byte 0: wrong magic")) << r.err;
 }
 
-TEST_F(MapBuildTool, OctoMapIsRecognisedButNotBuiltYet) {
+TEST_F(MapBuildTool, OctoMapWithOnlyAHeaderLineIsTruncated) {
   writeFile(path("m.bt"), "# Octomap OcTree binary file\n");
   const ToolRun r = run({path("m.bt"), "--out", path("m.pmmap")});
   EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(has(r.err, "not supported yet")) << r.err;
+  EXPECT_TRUE(has(r.err, "truncated")) << r.err;
+  EXPECT_FALSE(pm::test::fileExists(path("m.pmmap")));
 }
 
 }  // namespace

@@ -212,7 +212,8 @@ std::string inputTypesHelp() {
          "ray-cast\n"
          "                             at --resolution (default 0.05)\n"
          "  .ini                       RoboCup MSL field (configs/msl-field-*.ini)\n"
-         "  (.bt OctoMap 3D maps are recognised but not built yet)\n";
+         "  .bt .ot                    OctoMap (3D): the band z >= --z-min as a 3D field plus\n"
+         "                             the free space at the robot's height\n";
 }
 
 double estimatedBuildBytes(std::size_t cells, double extra_bytes_per_cell) {
@@ -278,9 +279,7 @@ SourceGrid loadSourceGrid(const std::string& path, const BuildParams& p,
     }
     case SourceKind::kOctoMap:
       requireFile(path);
-      throw InputError(path, "",
-                       "OctoMap (3D) maps are not supported yet: the .pmmap format has room for "
-                       "them (docs/map-build.md), the builder does not");
+      throw std::invalid_argument("an OctoMap makes a 3D field, not a planar grid: use buildMap");
   }
   return out;
 }
@@ -310,6 +309,10 @@ pm::mapfile::MapData buildMapFromGrid(SourceGrid grid, const BuildParams& p,
 
 pm::mapfile::MapData buildMap(const std::string& path, const BuildParams& p,
                               const ProgressFn& progress) {
+  if (sourceKindOf(path) == SourceKind::kOctoMap) {
+    requireNoOrigin(p, SourceKind::kOctoMap);
+    return buildOctoMap(path, p);
+  }
   return buildMapFromGrid(loadSourceGrid(path, p, progress), p, path);
 }
 

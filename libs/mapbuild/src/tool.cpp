@@ -30,12 +30,18 @@ struct Options {
   std::string input;
   std::string out;
   std::string preview;
+  std::vector<double> preview_z;
+  bool octomap_option = false;  // an OctoMap-only option was given
   BuildParams params;
 };
 
 std::string usage() {
   return "usage: pm-map-build INPUT --out MAP.pmmap [--resolution R] [--origin X,Y]\n"
          "                    [--d-max M] [--max-memory-mb N] [--preview OUT.png] [--quiet]\n"
+         "       pm-map-build MAP.bt|MAP.ot --out MAP.pmmap [--z-min 1.8] [--z-max Z]\n"
+         "                    [--resolution R] [--max-memory-mb N] [--preview OUT.png\n"
+         "                    [--preview-z Z1,Z2,...]] [--robot-z-min Z] [--robot-z-max Z]\n"
+         "                    [--robot-radius R]\n"
          "       pm-map-build --info MAP.pmmap\n"
          "       pm-map-build --help\n";
 }
@@ -52,6 +58,14 @@ std::string help() {
          "  --d-max M            cap of the distance field in metres (default 2)\n"
          "  --max-memory-mb N    refuse maps whose build would need more (default 2048)\n"
          "  --preview OUT.png    also write a picture of the field with a metre scale\n"
+         "\nOctoMap inputs (the tilting laser's 3D field, docs/robvigil.md):\n"
+         "  --z-min Z            lower end of the band of voxels kept (default 1.8 m)\n"
+         "  --z-max Z            upper end (default: the top of the map)\n"
+         "  --preview-z Z,...    heights of the preview's field slices (default z-min);\n"
+         "                       the second and later go to OUT_z<Z>.png\n"
+         "  --robot-z-min Z      the robot's body slice for the planar free-space grid\n"
+         "  --robot-z-max Z      (defaults 0.1 .. 1.2 m, map frame)\n"
+         "  --robot-radius R     free cells closer to an obstacle are not free (default 0.3)\n"
          "  --quiet              no progress bar, no summary\n"
          "  --info MAP.pmmap     print what a .pmmap holds\n"
          "\nExit codes: 0 ok, 1 bad input or failed build, 2 bad command line.\n";
@@ -104,6 +118,28 @@ Options parse(int argc, const char* const* argv) {
       o.params.d_max_m = parsePositive(a, value());
     } else if (a == "--max-memory-mb") {
       o.params.max_memory_mb = parsePositive(a, value());
+    } else if (a == "--z-min") {
+      o.params.octomap.z_min_m = parseNumber(a, value());
+      o.octomap_option = true;
+    } else if (a == "--z-max") {
+      o.params.octomap.z_max_m = parseNumber(a, value());
+      o.octomap_option = true;
+    } else if (a == "--robot-z-min") {
+      o.params.octomap.robot_z_min_m = parseNumber(a, value());
+      o.octomap_option = true;
+    } else if (a == "--robot-z-max") {
+      o.params.octomap.robot_z_max_m = parseNumber(a, value());
+      o.octomap_option = true;
+    } else if (a == "--robot-radius") {
+      o.params.octomap.robot_radius_m = parseNumber(a, value());
+      if (o.params.octomap.robot_radius_m < 0) throw UsageError("--robot-radius must be >= 0");
+      o.octomap_option = true;
+    } else if (a == "--preview-z") {
+      std::stringstream list(value());
+      std::string item;
+      while (std::getline(list, item, ',')) o.preview_z.push_back(parseNumber(a, item));
+      if (o.preview_z.empty()) throw UsageError("--preview-z needs at least one height");
+      o.octomap_option = true;
     } else if (a == "--origin") {
       const std::string v = value();
       const auto comma = v.find(',');
@@ -126,6 +162,11 @@ Options parse(int argc, const char* const* argv) {
   }
   if (o.input.empty()) throw UsageError("no input map given");
   if (o.out.empty()) throw UsageError("--out MAP.pmmap is required");
+  if (o.octomap_option && sourceKindOf(o.input) != SourceKind::kOctoMap) {
+    throw UsageError("--z-min, --z-max, --preview-z and the --robot-* options apply to "
+                     "OctoMap (.bt, .ot) inputs only");
+  }
+  if (!o.preview_z.empty() && o.preview.empty()) throw UsageError("--preview-z needs --preview");
   return o;
 }
 
@@ -156,14 +197,22 @@ int runMapBuildTool(int argc, const char* const* argv, std::ostream& out, std::o
     };
     const pm::mapfile::MapData map = buildMap(o.input, o.params, progress);
     if (bar) bar->finish();
+    // The preview is rendered first when it can fail on its own input (a height outside
+    // the band), so a bad --preview-z leaves no map behind either.
+    std::vector<std::string> previews;
+    if (!o.preview.empty()) {
+      for (double z : o.preview_z) renderPreviewPng(map, z);
+    }
     pm::mapfile::writePmMap(o.out, map);
-    if (!o.preview.empty()) writePreview(o.preview, map);
+    if (!o.preview.empty()) previews = writePreview(o.preview, map, o.preview_z);
     if (!o.quiet) {
-      const auto& g = map.field.geometry();
-      out << "wrote " << o.out << ": " << g.width << " x " << g.height << " cells at "
-          << g.resolution << " m, " << map.occupancy.count(pm::field::kOccupied)
-          << " occupied; " << map.meta.source << "\n";
-      if (!o.preview.empty()) out << "wrote " << o.preview << "\n";
+      const auto& g = map.occupancy.geometry;
+      out << "wrote " << o.out << ": " << g.width << " x " << g.height;
+      if (map.is3D()) out << " x " << map.field3d.geometry().depth;
+      out << " cells at " << g.resolution << " m, " << map.occupancy.count(pm::field::kOccupied)
+          << " occupied" << (map.is3D() ? " columns at the robot's height" : "") << "; "
+          << map.meta.source << "\n";
+      for (const std::string& p : previews) out << "wrote " << p << "\n";
     }
     return 0;
   } catch (const std::invalid_argument& e) {

@@ -1,8 +1,7 @@
 #pragma once
-// Map source (chosen by file extension) -> OccupancyGrid2D -> GridField2D (METHOD §1).
-// The 3D seam: a `.bt` source is recognised and refused for now; it will load into an
-// OccupancyGrid3D (voxels with z >= z_min) and build a 3D field stored in the same
-// .pmmap layout (depth, origin_z, z_min are already in the header). docs/map-build.md.
+// Map source (chosen by file extension) -> OccupancyGrid2D -> GridField2D (METHOD §1),
+// or for an OctoMap the band above z_min -> GridField3D (octomap_build.hpp), both in
+// one .pmmap. docs/map-build.md, docs/robvigil.md.
 
 #include <cstddef>
 #include <functional>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "pm/field/grid2d.hpp"
+#include "pm/mapbuild/octomap_build.hpp"
 #include "pm/mapbuild/scan_grid.hpp"
 #include "pm/mapfile/pmmap.hpp"
 
@@ -24,7 +24,7 @@ enum class SourceKind {
   kImage,          // .png, .pgm (needs --resolution)
   kCarmenLog,      // .log, .clf, and other .gz / .bz2
   kMslField,       // .ini (configs/msl-field-*.ini)
-  kOctoMap,        // .bt, .ot: recognised, not built yet (3D)
+  kOctoMap,        // .bt, .ot: the tilting laser's 3D field (octomap_build.hpp)
 };
 
 // Throws pm::io::InputError for an extension none of the sources takes.
@@ -46,6 +46,7 @@ struct BuildParams {
   double occupied_thresh = 0.65;  // MRPT grids: occupancy probability thresholds
   double free_thresh = 0.196;
   ScanGridParams scans;  // CARMEN logs
+  OctoMapParams octomap;  // OctoMaps: band and robot body slice
 };
 
 // The map would not fit the memory limit; the message says how much it needs.
@@ -74,7 +75,8 @@ using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 SourceGrid loadSourceGrid(const std::string& path, const BuildParams& params,
                           const ProgressFn& progress = {});
 
-// loadSourceGrid, then checks (no occupied cell = InputError), then the field.
+// loadSourceGrid, then checks (no occupied cell = InputError), then the field; an
+// OctoMap goes to buildOctoMap.
 pm::mapfile::MapData buildMap(const std::string& path, const BuildParams& params,
                               const ProgressFn& progress = {});
 
