@@ -1,4 +1,4 @@
-foreach(app pm-map-build pm-localize)
+foreach(app pm-map-build pm-localize pm-simulate)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}/CMakeLists.txt)
     add_subdirectory(${app})
   endif()

@@ -14,6 +14,7 @@ set(PM_LIBS
   plot        # PNG pictures: the map with overlays, line and bar charts (OpenCV)
   mapbuild    # map sources -> occupancy grid -> field (pm-map-build)
   mrpt_io     # MRPT rawlogs -> odometry/scan events
+  sim_robvigil # RobVigil simulator: OctoMap building, tilting laser, people (pm-simulate)
   localize_tool # pm-localize: config, log replay, evaluation, the tool function
 )
 foreach(lib IN LISTS PM_LIBS)

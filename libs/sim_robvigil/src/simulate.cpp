@@ -1,0 +1,483 @@
+#include "pm/sim_robvigil/simulate.hpp"
+
+#include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationIMU.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/poses/CPose3D.h>
+#include <mrpt/serialization/CArchive.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "pm/io/atomic_file.hpp"
+#include "pm/io/error.hpp"
+#include "pm/io/tum.hpp"
+
+namespace pm::sim_robvigil {
+namespace {
+
+using mrpt::poses::CPose3D;
+
+constexpr double kT0 = 1.7e9;  // rawlog timestamps: seconds since the epoch
+constexpr double kDt = 0.01;   // simulation step
+
+// The robot's free space at its body heights, on a 0.1 m grid: a cell is free when no
+// OctoMap voxel of its column between robot_z_min and robot_z_max is occupied and at
+// least one is known free (a mapping laser leaves most of a column unknown). Then dilated
+// by a clearance from every cell that is not free; the route and the people use the
+// largest connected part.
+class FreeGrid {
+ public:
+  FreeGrid(const octomap::OcTree& tree, double z_lo, double z_hi) {
+    double mnx, mny, mnz, mxx, mxy, mxz;
+    tree.getMetricMin(mnx, mny, mnz);
+    tree.getMetricMax(mxx, mxy, mxz);
+    ox_ = mnx;
+    oy_ = mny;
+    w_ = static_cast<int>(std::ceil((mxx - mnx) / kRes));
+    h_ = static_cast<int>(std::ceil((mxy - mny) / kRes));
+    free_.assign(std::size_t(w_) * h_, 0);
+    const double step = tree.getResolution();
+    for (int y = 0; y < h_; ++y) {
+      for (int x = 0; x < w_; ++x) {
+        bool occupied = false, known_free = false;
+        for (double z = z_lo; z <= z_hi && !occupied; z += step) {
+          const octomap::OcTreeNode* n = tree.search(cx(x), cy(y), z);
+          if (!n) continue;
+          occupied = tree.isNodeOccupied(n);
+          known_free = known_free || !occupied;
+        }
+        free_[idx(x, y)] = known_free && !occupied;
+      }
+    }
+  }
+
+  // Free cells within `clearance` of a non-free one stop being free.
+  FreeGrid dilated(double clearance) const {
+    FreeGrid g = *this;
+    const int r = static_cast<int>(std::ceil(clearance / kRes));
+    for (int y = 0; y < h_; ++y) {
+      for (int x = 0; x < w_; ++x) {
+        if (free_[idx(x, y)]) continue;
+        for (int dy = -r; dy <= r; ++dy) {
+          for (int dx = -r; dx <= r; ++dx) {
+            if ((dx * dx + dy * dy) * kRes * kRes > clearance * clearance) continue;
+            if (inside(x + dx, y + dy)) g.free_[idx(x + dx, y + dy)] = 0;
+          }
+        }
+      }
+    }
+    return g;
+  }
+
+  // Keeps only the largest 4-connected free region.
+  void keepLargestRegion() {
+    std::vector<int> label(free_.size(), -1);
+    int best = -1;
+    std::size_t best_size = 0;
+    int next = 0;
+    for (std::size_t s = 0; s < free_.size(); ++s) {
+      if (!free_[s] || label[s] >= 0) continue;
+      std::deque<std::size_t> q{s};
+      label[s] = next;
+      std::size_t size = 0;
+      while (!q.empty()) {
+        const std::size_t c = q.front();
+        q.pop_front();
+        ++size;
+        const int x = int(c % w_), y = int(c / w_);
+        for (auto [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          if (!inside(x + dx, y + dy)) continue;
+          const std::size_t n = idx(x + dx, y + dy);
+          if (free_[n] && label[n] < 0) {
+            label[n] = next;
+            q.push_back(n);
+          }
+        }
+      }
+      if (size > best_size) best_size = size, best = next;
+      ++next;
+    }
+    for (std::size_t s = 0; s < free_.size(); ++s) free_[s] = label[s] == best && best >= 0;
+    cells_.clear();
+    for (std::size_t s = 0; s < free_.size(); ++s)
+      if (free_[s]) cells_.push_back(s);
+  }
+
+  bool freeAt(double x, double y) const {
+    const int ix = static_cast<int>(std::floor((x - ox_) / kRes));
+    const int iy = static_cast<int>(std::floor((y - oy_) / kRes));
+    return inside(ix, iy) && free_[idx(ix, iy)];
+  }
+  template <class Rng>
+  Eigen::Vector2d randomFree(Rng& rng) const {
+    if (cells_.empty()) throw std::runtime_error("no free space for the robot in the map");
+    const std::size_t c = cells_[std::uniform_int_distribution<std::size_t>(0, cells_.size() - 1)(rng)];
+    return {cx(int(c % w_)), cy(int(c / w_))};
+  }
+  std::size_t freeCells() const { return cells_.size(); }
+
+  // Shortest 8-connected path of free cells, shortened by line of sight.
+  std::vector<Eigen::Vector2d> path(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const int ax = int(std::floor((a.x() - ox_) / kRes)), ay = int(std::floor((a.y() - oy_) / kRes));
+    const int bx = int(std::floor((b.x() - ox_) / kRes)), by = int(std::floor((b.y() - oy_) / kRes));
+    if (!inside(ax, ay) || !inside(bx, by)) return {};
+    std::vector<int> prev(free_.size(), -2);
+    std::deque<std::size_t> q{idx(ax, ay)};
+    prev[idx(ax, ay)] = -1;
+    while (!q.empty() && prev[idx(bx, by)] == -2) {
+      const std::size_t c = q.front();
+      q.pop_front();
+      const int x = int(c % w_), y = int(c / w_);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if ((dx || dy) && inside(x + dx, y + dy)) {
+            const std::size_t n = idx(x + dx, y + dy);
+            if (free_[n] && prev[n] == -2) {
+              prev[n] = int(c);
+              q.push_back(n);
+            }
+          }
+        }
+      }
+    }
+    if (prev[idx(bx, by)] == -2) return {};
+    std::vector<Eigen::Vector2d> cells;
+    for (int c = int(idx(bx, by)); c >= 0; c = prev[c]) cells.push_back({cx(c % w_), cy(c / w_)});
+    std::reverse(cells.begin(), cells.end());
+    std::vector<Eigen::Vector2d> out{cells.front()};
+    std::size_t i = 0;
+    while (i + 1 < cells.size()) {
+      std::size_t j = cells.size() - 1;
+      while (j > i + 1 && !lineFree(cells[i], cells[j])) --j;
+      out.push_back(cells[j]);
+      i = j;
+    }
+    return out;
+  }
+
+ private:
+  static constexpr double kRes = 0.1;
+  bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < w_ && y < h_; }
+  std::size_t idx(int x, int y) const { return std::size_t(y) * w_ + x; }
+  double cx(int x) const { return ox_ + (x + 0.5) * kRes; }
+  double cy(int y) const { return oy_ + (y + 0.5) * kRes; }
+  bool lineFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * kRes))) + 1;
+    for (int k = 0; k <= n; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * (double(k) / n);
+      if (!freeAt(p.x(), p.y())) return false;
+    }
+    return true;
+  }
+  double ox_ = 0, oy_ = 0;
+  int w_ = 0, h_ = 0;
+  std::vector<std::uint8_t> free_;
+  std::vector<std::size_t> cells_;
+};
+
+// Something that follows waypoints through the free grid: the robot (differential
+// drive, turn-rate limited) or a person (walks straight between waypoints).
+struct Walker {
+  Eigen::Vector2d pos;
+  double heading = 0.0;
+  std::vector<Eigen::Vector2d> route;
+  std::size_t next = 0;
+};
+
+template <class Rng>
+void newRoute(Walker& w, const FreeGrid& grid, Rng& rng) {
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const Eigen::Vector2d goal = grid.randomFree(rng);
+    if ((goal - w.pos).norm() < 3.0) continue;
+    w.route = grid.path(w.pos, goal);
+    if (w.route.size() >= 2) {
+      w.next = 1;
+      return;
+    }
+  }
+  w.route = {w.pos};
+  w.next = 1;
+}
+
+struct Person {
+  Walker walk;
+  double speed = 1.0;
+  double height = 1.7;
+};
+
+// The servo's tilt at time t: a triangle wave between the sweep's ends starting at the
+// lower end going up (its own code, not pm::sensors', so the log is ground truth).
+double servoTilt(const sensors::TiltingLaserParams& m, double t) {
+  const double span = m.tilt_max_rad - m.tilt_min_rad;
+  const double period = 2.0 * span / m.sweep_rate_rad_s;
+  double ph = std::fmod(t, period) / period;  // 0..1
+  if (ph < 0) ph += 1.0;
+  return ph < 0.5 ? m.tilt_min_rad + 2.0 * ph * span : m.tilt_max_rad - (2.0 * ph - 1.0) * span;
+}
+
+CPose3D laserOnVehicle(const sensors::TiltingLaserParams& m, double tilt) {
+  return CPose3D(m.servo_x_m, m.servo_y_m, m.servo_z_m, m.servo_yaw_rad, 0, 0) +
+         CPose3D(0, 0, 0, 0, tilt, 0) + CPose3D(m.laser_x_m, m.laser_y_m, m.laser_z_m, 0, 0, 0);
+}
+
+// First hit of a ray with the people (vertical cylinders standing on z = 0).
+double hitPeople(const std::vector<Person>& people, double radius, const Eigen::Vector3d& o,
+                 const Eigen::Vector3d& d, double r_max) {
+  double best = r_max;
+  for (const Person& p : people) {
+    const Eigen::Vector2d oc(o.x() - p.walk.pos.x(), o.y() - p.walk.pos.y());
+    const double a = d.x() * d.x() + d.y() * d.y();
+    const double b = 2.0 * (oc.x() * d.x() + oc.y() * d.y());
+    const double c = oc.squaredNorm() - radius * radius;
+    if (a > 1e-12) {
+      const double disc = b * b - 4 * a * c;
+      if (disc >= 0) {
+        const double t = (-b - std::sqrt(disc)) / (2 * a);
+        if (t > 0 && t < best) {
+          const double z = o.z() + t * d.z();
+          if (z >= 0 && z <= p.height) best = t;
+        }
+      }
+    }
+    if (std::abs(d.z()) > 1e-9) {  // the top of the head
+      const double t = (p.height - o.z()) / d.z();
+      if (t > 0 && t < best) {
+        const Eigen::Vector2d q(o.x() + t * d.x() - p.walk.pos.x(), o.y() + t * d.y() - p.walk.pos.y());
+        if (q.norm() <= radius) best = t;
+      }
+    }
+  }
+  return best;
+}
+
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+}  // namespace
+
+SimSummary simulate(const std::string& map_path, const std::string& dir, const SimParams& p) {
+  if (!(p.seconds > 0 && p.seconds <= 3600)) throw std::invalid_argument("--seconds must be in (0, 3600]");
+  if (p.people < 0 || p.people > 500) throw std::invalid_argument("--people must be in 0 .. 500");
+  if (auto bad = sensors::validate(p.mount)) {
+    throw std::invalid_argument("tilting laser mount: " + bad->key + " " + bad->message);
+  }
+  {
+    std::ifstream probe(map_path, std::ios::binary);
+    std::string first;
+    std::getline(probe, first);
+    if (!probe || first.rfind("# Octomap OcTree binary file", 0) != 0) {
+      throw pm::io::InputError(map_path, "byte 0", "not an OctoMap binary (.bt) file");
+    }
+  }
+  octomap::OcTree tree(0.1);
+  struct Quiet {  // the OctoMap library reports progress on std::cout / std::cerr
+    std::streambuf* out = std::cout.rdbuf(nullptr);
+    std::streambuf* err = std::cerr.rdbuf(nullptr);
+    ~Quiet() {
+      std::cout.rdbuf(out);
+      std::cerr.rdbuf(err);
+    }
+  };
+  bool read_ok = false;
+  {
+    Quiet quiet;
+    read_ok = tree.readBinary(map_path);
+  }
+  if (!read_ok) throw pm::io::InputError(map_path, "", "the OctoMap library could not read it");
+  SimSummary sum;
+  std::mt19937 rng(p.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+
+  const FreeGrid body(tree, p.robot_z_min_m, p.robot_z_max_m);
+  FreeGrid route_grid = body.dilated(p.route_clearance_m);
+  route_grid.keepLargestRegion();
+  FreeGrid people_grid = body.dilated(p.person_radius_m + 0.05);
+  people_grid.keepLargestRegion();
+  sum.route_area_m2 = route_grid.freeCells() * 0.01;
+  if (route_grid.freeCells() == 0) {
+    throw pm::io::InputError(map_path, "", "no free space at the robot's height wide enough for its route");
+  }
+
+  Walker robot;
+  robot.pos = p.start_given ? Eigen::Vector2d(p.start_x_m, p.start_y_m) : route_grid.randomFree(rng);
+  newRoute(robot, route_grid, rng);
+  if (robot.route.size() >= 2) {
+    const Eigen::Vector2d d = robot.route[1] - robot.pos;
+    robot.heading = std::atan2(d.y(), d.x());
+  }
+  std::vector<Person> people(p.people);
+  for (Person& person : people) {
+    do {
+      person.walk.pos = people_grid.randomFree(rng);
+    } while ((person.walk.pos - robot.pos).norm() < 1.5);
+    newRoute(person.walk, people_grid, rng);
+    person.speed = 0.5 + 0.8 * uni(rng);
+    person.height = uni(rng) < p.tall_fraction ? 1.8 + 0.15 * uni(rng) : 1.6 + 0.2 * uni(rng);
+  }
+  struct Disturbance {
+    Eigen::Vector2d c;
+    double offset;
+  };
+  std::vector<Disturbance> disturbances;
+  for (int k = 0; k < p.compass_disturbances; ++k) {
+    const double sign = uni(rng) < 0.5 ? -1.0 : 1.0;
+    disturbances.push_back({route_grid.randomFree(rng), sign * (20.0 + 40.0 * uni(rng)) * kPi / 180});
+  }
+
+  std::vector<mrpt::serialization::CSerializable::Ptr> objs;
+  mrpt::poses::CPose2D odo(0, 0, 0);
+  const double beam_step = p.laser.fov_deg * kPi / 180.0 / (p.laser.beams - 1);
+  auto noisy = [&](double r) {
+    const double sigma = r < 1.0 ? p.laser.sigma_near_m : p.laser.sigma_rel * r;
+    return r + sigma * gauss(rng);
+  };
+  auto scanObs = [&](const std::string& label, const CPose3D& sensor, const Eigen::Vector3d& pos3,
+                     double yaw, double t_scan, bool tilting) {
+    auto s = std::make_shared<mrpt::obs::CObservation2DRangeScan>();
+    s->sensorLabel = label;
+    s->timestamp = mrpt::Clock::fromDouble(kT0 + t_scan);
+    s->aperture = static_cast<float>(p.laser.fov_deg * kPi / 180.0);
+    s->rightToLeft = true;
+    s->maxRange = static_cast<float>(p.laser.range_max_m);
+    s->sensorPose = sensor;
+    s->resizeScan(p.laser.beams);
+    const CPose3D robot3(pos3.x(), pos3.y(), 0.0, yaw, 0, 0);
+    for (int i = 0; i < p.laser.beams; ++i) {
+      // Each beam at its own time in the sweep: the tilt moves, the robot is held at the
+      // scan's pose (docs/robvigil.md: no motion skew is simulated).
+      CPose3D laser = sensor;
+      if (tilting) laser = laserOnVehicle(p.mount, servoTilt(p.mount, t_scan + i * p.mount.beam_period_s));
+      const CPose3D world = robot3 + laser;
+      const double a = -0.5 * p.laser.fov_deg * kPi / 180.0 + i * beam_step;
+      const mrpt::math::TPoint3D tip = world.composePoint(mrpt::math::TPoint3D(std::cos(a), std::sin(a), 0));
+      const Eigen::Vector3d o(world.x(), world.y(), world.z());
+      const Eigen::Vector3d d = Eigen::Vector3d(tip.x, tip.y, tip.z) - o;
+      double r = p.laser.range_max_m;
+      octomap::point3d end;
+      const octomap::point3d oo(float(o.x()), float(o.y()), float(o.z()));
+      const octomap::point3d dd(float(d.x()), float(d.y()), float(d.z()));
+      if (tree.castRay(oo, dd, end, true, p.laser.range_max_m)) {
+        octomap::point3d hit;
+        if (tree.getRayIntersection(oo, dd, end, hit)) r = (hit - oo).norm();
+        else r = (end - oo).norm();
+      }
+      r = hitPeople(people, p.person_radius_m, o, d, r);
+      bool valid = r < p.laser.range_max_m && uni(rng) >= p.laser.dropout;
+      float out = static_cast<float>(valid ? noisy(r) : p.laser.range_max_m);
+      if (valid && out >= p.laser.range_max_m) valid = false, out = float(p.laser.range_max_m);
+      if (tilting && valid && o.z() + (out / d.norm()) * d.z() >= p.mount.z_min_m) {
+        ++sum.tilting_points_above_z_min;
+      }
+      s->setScanRange(i, valid ? std::max(out, 0.02f) : float(p.laser.range_max_m));
+      s->setScanRangeValidity(i, valid);
+    }
+    return s;
+  };
+
+  double t = 0.0, next_scan = 0.0, next_compass = 0.0;
+  const double slip_p = p.slip_rate_hz * kDt;
+  double slip_left = 0.0, slip_rate = 0.0;
+  while (t <= p.seconds + 1e-9) {
+    if (t >= next_scan - 1e-9) {
+      next_scan += p.scan_period_s;
+      auto o = std::make_shared<mrpt::obs::CObservationOdometry>();
+      o->sensorLabel = "ODOMETRY";
+      o->timestamp = mrpt::Clock::fromDouble(kT0 + t);
+      o->odometry = odo;
+      objs.push_back(o);
+      const Eigen::Vector3d pos3(robot.pos.x(), robot.pos.y(), 0.0);
+      const double tilt0 = servoTilt(p.mount, t);
+      objs.push_back(scanObs("TILT_LASER", laserOnVehicle(p.mount, tilt0), pos3, robot.heading, t,
+                             true));
+      if (p.planar_laser) {
+        objs.push_back(scanObs("LASER_2D", CPose3D(p.planar_x_m, 0, p.planar_height_m, 0, 0, 0), pos3,
+                               robot.heading, t, false));
+      }
+      sum.truth.push_back({robot.pos.x(), robot.pos.y(), robot.heading});
+      sum.t.push_back(kT0 + t);
+      ++sum.scans;
+    }
+    if (t >= next_compass - 1e-9) {
+      next_compass += 1.0 / p.compass_rate_hz;
+      double offset = 0.0;
+      for (const Disturbance& d : disturbances) {
+        if ((d.c - robot.pos).norm() < 1.5) offset = d.offset;
+      }
+      auto imu = std::make_shared<mrpt::obs::CObservationIMU>();
+      imu->sensorLabel = "COMPASS";
+      imu->timestamp = mrpt::Clock::fromDouble(kT0 + t + 0.001);
+      imu->set(mrpt::obs::IMU_YAW, wrap(robot.heading + offset + p.compass_sigma_rad * gauss(rng)));
+      objs.push_back(imu);
+    }
+    // The robot: pure pursuit along its route, slower in turns.
+    if (robot.next >= robot.route.size()) newRoute(robot, route_grid, rng);
+    const Eigen::Vector2d target = robot.route[std::min(robot.next, robot.route.size() - 1)];
+    const Eigen::Vector2d to = target - robot.pos;
+    const double err = wrap(std::atan2(to.y(), to.x()) - robot.heading);
+    const double w = std::clamp(2.0 * err, -p.max_turn_rate_rad_s, p.max_turn_rate_rad_s);
+    const double v = p.speed_m_s * std::pow(std::max(0.0, std::cos(err)), 4);
+    const double d = v * kDt, dth = w * kDt;
+    robot.pos += d * Eigen::Vector2d(std::cos(robot.heading + dth / 2), std::sin(robot.heading + dth / 2));
+    robot.heading = wrap(robot.heading + dth);
+    sum.distance_m += d;
+    if (to.norm() < 0.25) ++robot.next;
+    // Odometry: scale error, heading bias per metre, random walk, and now and then a slip
+    // (one wheel spinning for 0.3 s: a heading error the encoders do not see).
+    if (slip_left <= 0 && uni(rng) < slip_p) {
+      slip_left = 0.3;
+      slip_rate = (2 * uni(rng) - 1) * p.slip_max_rad / 0.3;
+    }
+    double d_odo = d * (1 + p.odo_scale_error) + p.odo_sigma_d_per_sqrt_m * std::sqrt(d) * gauss(rng);
+    double th_odo = dth + p.odo_heading_bias_rad_per_m * d +
+                    p.odo_sigma_theta_per_sqrt_rad * std::sqrt(std::abs(dth)) * gauss(rng);
+    if (slip_left > 0) {
+      th_odo -= slip_rate * kDt;  // the true turn differed from what the wheels counted
+      slip_left -= kDt;
+    }
+    odo = odo + mrpt::poses::CPose2D(d_odo * std::cos(th_odo / 2), d_odo * std::sin(th_odo / 2), th_odo);
+    // People walk their own routes.
+    for (Person& person : people) {
+      Walker& pw = person.walk;
+      if (pw.next >= pw.route.size()) newRoute(pw, people_grid, rng);
+      const Eigen::Vector2d tg = pw.route[std::min(pw.next, pw.route.size() - 1)];
+      const Eigen::Vector2d dv = tg - pw.pos;
+      const double step = person.speed * kDt;
+      if (dv.norm() <= step) {
+        pw.pos = tg;
+        ++pw.next;
+      } else {
+        pw.pos += dv.normalized() * step;
+      }
+    }
+    t += kDt;
+  }
+
+  // Outputs, each whole or not at all.
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw pm::io::InputError(dir, "", "no such folder");
+  const std::string log_path = dir + "/log.rawlog";
+  const std::string tmp = log_path + ".tmp";
+  {
+    mrpt::io::CFileOutputStream f(tmp);
+    auto ar = mrpt::serialization::archiveFrom(f);
+    for (const auto& o : objs) ar << *o;
+  }
+  std::filesystem::rename(tmp, log_path);
+  std::vector<pm::io::TumPose> truth;
+  for (std::size_t i = 0; i < sum.truth.size(); ++i) truth.push_back({sum.t[i], sum.truth[i]});
+  pm::io::writeFileAtomically(dir + "/truth.tum",
+                              pm::io::formatTum(truth, "pm-simulate robvigil ground truth: the vehicle pose at each scan"));
+  return sum;
+}
+
+}  // namespace pm::sim_robvigil
