@@ -7,3 +7,6 @@ pm_add_library(sim_robvigil
   PUBLIC_DEPS pm::common pm::sensors
   PRIVATE_DEPS pm::io mrpt::obs mrpt::io mrpt::poses mrpt::serialization ${OCTOMAP_LIBRARIES})
 target_include_directories(pm_sim_robvigil SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+if(PM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -260,6 +260,27 @@ double hitPeople(const std::vector<Person>& people, double radius, const Eigen::
   return best;
 }
 
+// Where a ray meets the surface an occupied voxel stands for. The OctoMap says only that
+// something is in the voxel; the surface is taken through the voxel's centre, parallel to
+// the face the ray entered by (a wall is where its voxels' centres are, as the map's
+// field has it), not on the voxel's face, which would make every wall half a voxel
+// thicker than the map says.
+double surfaceRange(const octomap::OcTree& tree, const octomap::point3d& o,
+                    const octomap::point3d& d, const octomap::point3d& centre) {
+  octomap::point3d entry;
+  const octomap::point3d u = d.normalized();
+  if (!tree.getRayIntersection(o, u, centre, entry)) return (centre - o).norm();
+  int axis = 0;
+  double far = -1;
+  for (int k = 0; k < 3; ++k) {
+    const double off = std::abs(entry(k) - centre(k));
+    if (off > far) far = off, axis = k;
+  }
+  if (std::abs(u(axis)) < 1e-6) return (entry - o).norm();
+  const double t = (centre(axis) - o(axis)) / u(axis);
+  return std::max(t, double((entry - o).norm()));
+}
+
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 }  // namespace
@@ -366,11 +387,7 @@ SimSummary simulate(const std::string& map_path, const std::string& dir, const S
       octomap::point3d end;
       const octomap::point3d oo(float(o.x()), float(o.y()), float(o.z()));
       const octomap::point3d dd(float(d.x()), float(d.y()), float(d.z()));
-      if (tree.castRay(oo, dd, end, true, p.laser.range_max_m)) {
-        octomap::point3d hit;
-        if (tree.getRayIntersection(oo, dd, end, hit)) r = (hit - oo).norm();
-        else r = (end - oo).norm();
-      }
+      if (tree.castRay(oo, dd, end, true, p.laser.range_max_m)) r = surfaceRange(tree, oo, dd, end);
       r = hitPeople(people, p.person_radius_m, o, d, r);
       bool valid = r < p.laser.range_max_m && uni(rng) >= p.laser.dropout;
       float out = static_cast<float>(valid ? noisy(r) : p.laser.range_max_m);
