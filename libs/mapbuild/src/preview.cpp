@@ -19,13 +19,14 @@ std::string metres(double z) {
 }  // namespace
 
 std::string renderPreviewPng(const pm::mapfile::MapData& map, double z_m) {
-  if (!map.is3D()) return pm::plot::MapCanvas(map).png();
+  if (!map.is3D()) return pm::plot::MapCanvas(map.occupancy, map.field).png();
   const pm::field::GridGeometry3D& g = map.field3d.geometry();
   if (!(z_m >= g.origin_z && z_m <= g.zTop())) {
     throw std::invalid_argument("preview height " + metres(z_m) + " m is outside the field's band " +
                                 metres(g.origin_z) + " .. " + metres(g.zTop()) + " m");
   }
-  pm::plot::MapCanvas canvas(pm::mapfile::planarView(map, z_m));
+  const pm::mapfile::MapData view = pm::mapfile::planarView(map, z_m);
+  pm::plot::MapCanvas canvas(view.occupancy, view.field);
   const pm::plot::WorldBox box = canvas.shown();
   canvas.label(box.x_min + 0.02 * box.width(), box.y_max - 0.06 * box.height(),
                "field slice at z = " + metres(z_m) + " m", pm::plot::Color{20, 20, 160});
