@@ -28,6 +28,38 @@ std::vector<evaluation::CompassBurst> parseBursts(const io::ConfigReader& r, con
   return out;
 }
 
+// [tilting_laser]: read only when the section is there (its presence selects the stage),
+// then checked; a value out of range names its line and the allowed range.
+void readTiltingLaser(io::ConfigReader& r, std::optional<sensors::TiltingLaserParams>& out) {
+  if (!r.document().hasSection("tilting_laser")) return;
+  sensors::TiltingLaserParams p;
+  const std::string s = "tilting_laser";
+  r.get(s, "servo_x_m", p.servo_x_m);
+  r.get(s, "servo_y_m", p.servo_y_m);
+  r.get(s, "servo_z_m", p.servo_z_m);
+  r.getDegrees(s, "servo_yaw_deg", p.servo_yaw_rad);
+  r.get(s, "laser_x_m", p.laser_x_m);
+  r.get(s, "laser_y_m", p.laser_y_m);
+  r.get(s, "laser_z_m", p.laser_z_m);
+  r.getDegrees(s, "tilt_min_deg", p.tilt_min_rad);
+  r.getDegrees(s, "tilt_max_deg", p.tilt_max_rad);
+  double rate_deg_s = rad2deg(p.sweep_rate_rad_s);
+  r.get(s, "sweep_rate_deg_s", rate_deg_s);
+  p.sweep_rate_rad_s = deg2rad(rate_deg_s);
+  r.get(s, "beam_period_s", p.beam_period_s);
+  r.getDegrees(s, "tilt_tolerance_deg", p.tilt_tolerance_rad);
+  r.get(s, "z_min_m", p.z_min_m);
+  r.get(s, "max_points", p.max_points);
+  r.get(s, "range_min_m", p.range_min_m);
+  r.get(s, "decimation", p.decimation);
+  if (const auto bad = sensors::validate(p)) {
+    const io::IniDocument::Entry* e = r.document().find(s, bad->key);
+    throw io::ConfigError(r.document().name(), e ? std::to_string(e->line) : "",
+                          "[" + s + "] " + bad->key + " " + bad->message);
+  }
+  out = p;
+}
+
 }  // namespace
 
 void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
@@ -39,6 +71,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
 
   r.get("laser", "range_min_m", c.laser.range_min_m);
   r.get("laser", "decimation", c.laser.decimation);
+  readTiltingLaser(r, c.tilting);
 
   track::TrackingParams& t = c.localizer.tracking.tracking;
   r.get("tracking", "init_sigma_xy_m", t.init_sigma_xy_m);

@@ -169,15 +169,21 @@ Inputs loadInputs(const Options& o) {
   in.map = mapfile::readPmMap(o.map);
   const mapfile::MapData& map = in.map;
   // The field is capped at d_max; METHOD §1 needs d_max >= Lc for the cost to be right.
-  if (map.field.dMax() + 1e-6 < match.lc_m) {
+  if (map.dMax() + 1e-6 < match.lc_m) {
     throw io::InputError(o.config.empty() ? o.map : o.config, "[match] lc_m",
                          "Lc = " + fmt("%g", match.lc_m) +
-                             " m exceeds the map's d_max = " + fmt("%g", map.field.dMax()) +
+                             " m exceeds the map's d_max = " + fmt("%g", map.dMax()) +
                              " m (" + o.map + "); rebuild the map with --d-max >= Lc");
   }
-  field::Sample probe;
-  if (!o.global && !map.field.sampleAt(static_cast<float>(o.init.x), static_cast<float>(o.init.y), &probe)) {
-    const auto& g = map.field.geometry();
+  if (cfg.tilting && !map.is3D()) {
+    throw io::InputError(o.map, "", "a 2D map, but the config's [tilting_laser] stage needs the "
+                                    "3D field of an OctoMap (pm-map-build MAP.bt)");
+  }
+  const auto& g = map.occupancy.geometry;  // 2D and 3D maps alike
+  const bool init_inside = o.init.x >= g.origin_x && o.init.y >= g.origin_y &&
+                           o.init.x <= g.origin_x + g.width * g.resolution &&
+                           o.init.y <= g.origin_y + g.height * g.resolution;
+  if (!o.global && !init_inside) {
     throw io::InputError(
         o.map, "", "initial pose (" + fmt("%g", o.init.x) + ", " + fmt("%g", o.init.y) +
                        ") is outside the map, which covers x in [" + fmt("%g", g.origin_x) +
@@ -231,10 +237,25 @@ struct StepFiles {
   }
 };
 
+// The tilting laser's points (METHOD §5): the tilt read back from the scan's 6-DoF sensor
+// pose, the sweep direction from the scan before; a pose that is not the mount at any
+// tilt, or a tilt outside the range, is an error naming the log entry. The first scan
+// (no sweep direction yet) gives no points.
+PointCloud tiltingPoints(const replay::ReplayEvent& e, const sensors::TiltingLaserParams& p,
+                         std::optional<sensors::TiltRateEstimator>& rates, const std::string& log) {
+  const sensors::TiltReading tilt = sensors::tiltFromSensorPose(e.scan.sensor_pose, p);
+  if (!tilt.error.empty()) throw io::InputError(log, e.where, tilt.error);
+  const std::optional<double> rate = rates->rate(e.scan.t, tilt.tilt_rad);
+  if (!rate) return PointCloud(3, 0);
+  return sensors::tiltingScanToPoints({&e.scan, tilt.tilt_rad, *rate}, p);
+}
+
 // Step 2: every event of the log through the localiser, one at a time, from --start-scan.
 RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localizer,
                      StepFiles& files, bool bar_allowed) {
   io::ProgressBar bar("pm-localize", in.total_scans, bar_allowed && !o.quiet);
+  std::optional<sensors::TiltRateEstimator> tilt_rates;
+  if (in.cfg.tilting) tilt_rates.emplace(*in.cfg.tilting);
   RunRecord rec;
   std::size_t scan_index = 0;
   std::optional<Pose2D> odometry_before_start;
@@ -273,7 +294,8 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
       rec.first_t = e.t;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const PointCloud pts = sensors::laserScanToPoints(e.scan, in.cfg.laser);
+    const PointCloud pts = in.cfg.tilting ? tiltingPoints(e, *in.cfg.tilting, tilt_rates, o.log)
+                                          : sensors::laserScanToPoints(e.scan, in.cfg.laser);
     const auto t1 = std::chrono::steady_clock::now();
     localize::LocalizerStep st = localizer.addScan(e.t, pts);
     const auto t2 = std::chrono::steady_clock::now();
@@ -372,7 +394,9 @@ RunSummary summarize(const Options& o, const Inputs& in, const RunRecord& rec,
 int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const Evaluation& ev,
                  RunSummary& summary, std::ostream& out, std::ostream& err) {
   if (!o.report.empty()) {
-    const report::MapLayers map{in.map.occupancy, in.map.field};
+    // A 3D map is drawn as its field's slice at z_min (the paper's Fig. 8).
+    const mapfile::MapData view = mapfile::planarView(in.map, in.map.meta.z_min_m);
+    const report::MapLayers map{view.occupancy, view.field};
     summary.plots = report::writeTrackingReport(
         o.report, map, rec.estimates, ev.reference ? *ev.reference : evaluation::Reference{},
         summary.accuracy ? *summary.accuracy : evaluation::Comparison{});
@@ -397,7 +421,7 @@ int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const
 
 int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
   Inputs in = loadInputs(o);
-  localize::Localizer localizer(in.map.field, in.map.occupancy, in.cfg.localizer);
+  localize::Localizer localizer(in.map.matchField(), in.map.occupancy, in.cfg.localizer);
   StepFiles files(o);
   const RunRecord rec = replayLoop(o, in, localizer, files, bar_allowed);
   files.commit();

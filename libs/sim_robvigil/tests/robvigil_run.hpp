@@ -14,10 +14,9 @@
 #include <optional>
 #include <string>
 
-#include "pm/global/localizer.hpp"
-#include "pm/io/ini.hpp"
+#include "pm/config/config.hpp"
 #include "pm/io/tum.hpp"
-#include "pm/localize_tool/config.hpp"
+#include "pm/localize/localizer.hpp"
 #include "pm/mapbuild/tool.hpp"
 #include "pm/mapfile/pmmap.hpp"
 #include "pm/mrpt_io/rawlog.hpp"
@@ -49,39 +48,14 @@ inline const mapfile::MapData& map3d(bool tilting) {
   return maps[tilting] = mapfile::readPmMap(out);
 }
 
-struct Setup {
-  localize_tool::LocalizeConfig cfg;
-  sensors::TiltingLaserParams tilting;
-};
-
-inline Setup loadSetup() {
-  Setup s;
-  io::ConfigReader r(io::IniDocument::load(kConfig));
-  localize_tool::readConfig(r, s.cfg);
-  r.allowSection("tilting_laser");  // read below; the tool's loader reads it the same way
-  r.rejectUnknown();
-  const io::IniDocument doc = io::IniDocument::load(kConfig);
-  io::ConfigReader t(doc);
-  sensors::TiltingLaserParams& p = s.tilting;
-  t.get("tilting_laser", "servo_x_m", p.servo_x_m);
-  t.get("tilting_laser", "servo_y_m", p.servo_y_m);
-  t.get("tilting_laser", "servo_z_m", p.servo_z_m);
-  t.getDegrees("tilting_laser", "servo_yaw_deg", p.servo_yaw_rad);
-  t.get("tilting_laser", "laser_x_m", p.laser_x_m);
-  t.get("tilting_laser", "laser_y_m", p.laser_y_m);
-  t.get("tilting_laser", "laser_z_m", p.laser_z_m);
-  t.getDegrees("tilting_laser", "tilt_min_deg", p.tilt_min_rad);
-  t.getDegrees("tilting_laser", "tilt_max_deg", p.tilt_max_rad);
-  double rate_deg = p.sweep_rate_rad_s * 180.0 / kPi;
-  t.get("tilting_laser", "sweep_rate_deg_s", rate_deg);
-  p.sweep_rate_rad_s = rate_deg * kPi / 180.0;
-  t.get("tilting_laser", "beam_period_s", p.beam_period_s);
-  t.getDegrees("tilting_laser", "tilt_tolerance_deg", p.tilt_tolerance_rad);
-  t.get("tilting_laser", "z_min_m", p.z_min_m);
-  t.get("tilting_laser", "max_points", p.max_points);
-  t.get("tilting_laser", "range_min_m", p.range_min_m);
-  t.get("tilting_laser", "decimation", p.decimation);
-  return s;
+// configs/robvigil.ini through the same loader pm-localize uses.
+inline const config::LocalizeConfig& setup() {
+  static const config::LocalizeConfig cfg = [] {
+    config::LocalizeConfig c = config::loadLocalizeConfig(kConfig);
+    EXPECT_TRUE(c.tilting.has_value()) << kConfig << " has no [tilting_laser] section";
+    return c;
+  }();
+  return cfg;
 }
 
 struct RunSpec {
@@ -120,7 +94,8 @@ struct RunResult {
 // laser (LASER_2D); from the true first pose, or --global with or without the compass.
 inline RunResult localise(const std::string& dir, bool tilting, bool global, bool compass,
                           bool trace = false) {
-  const Setup setup = loadSetup();
+  const config::LocalizeConfig& cfg = setup();
+  const sensors::TiltingLaserParams& tilting_params = *cfg.tilting;
   mrpt_io::RawlogReadOptions opts;
   opts.sensor_label = tilting ? "TILT_LASER" : "LASER_2D";
   opts.read_compass = true;
@@ -129,9 +104,8 @@ inline RunResult localise(const std::string& dir, bool tilting, bool global, boo
   EXPECT_EQ(log.error, "");
   const std::vector<io::TumPose> truth = io::readTum(dir + "/truth.tum");
   const mapfile::MapData& map = map3d(tilting);
-  global::Localizer loc(map.matchField(), map.occupancy,
-                        {setup.cfg.localizer, setup.cfg.global, setup.cfg.lost});
-  sensors::TiltRateEstimator rates(setup.tilting);
+  localize::Localizer loc(map.matchField(), map.occupancy, cfg.localizer);
+  sensors::TiltRateEstimator rates(tilting_params);
   RunResult res;
   std::size_t k = 0;
   bool started = false;
@@ -150,13 +124,13 @@ inline RunResult localise(const std::string& dir, bool tilting, bool global, boo
     EXPECT_NEAR(truth[k].t, e.scan.t, 1e-3);
     PointCloud pts;
     if (tilting) {
-      const sensors::TiltReading tr = sensors::tiltFromSensorPose(e.scan.sensor_pose, setup.tilting);
+      const sensors::TiltReading tr = sensors::tiltFromSensorPose(e.scan.sensor_pose, tilting_params);
       EXPECT_EQ(tr.error, "");
       const std::optional<double> rate = rates.rate(e.scan.t, tr.tilt_rad);
       if (!rate) continue;
-      pts = sensors::tiltingScanToPoints({&e.scan, tr.tilt_rad, *rate}, setup.tilting);
+      pts = sensors::tiltingScanToPoints({&e.scan, tr.tilt_rad, *rate}, tilting_params);
     } else {
-      pts = sensors::laserScanToPoints(e.scan, setup.cfg.laser);
+      pts = sensors::laserScanToPoints(e.scan, cfg.laser);
     }
     if (!started) {
       started = true;
@@ -164,7 +138,7 @@ inline RunResult localise(const std::string& dir, bool tilting, bool global, boo
       if (global) loc.startGlobal({}, compass);
       else loc.startTracking(gt, compass);
     }
-    const global::LocalizerStep st = loc.addScan(e.scan.t, pts);
+    const localize::LocalizerStep st = loc.addScan(e.scan.t, pts);
     ++res.scans;
     points += pts.cols();
     const double dt = 0.1;
@@ -194,7 +168,7 @@ inline RunResult localise(const std::string& dir, bool tilting, bool global, boo
       std::printf("at truth: mean d %.4f, %.0f over 0.1 m\n", pts.cols() ? md / pts.cols() : 0.0, big);
       std::printf("t %.1f pts %ld err %.3f %.3f %.2f  gt %.2f %.2f %.1f %s %s\n", e.scan.t - first_t,
                   long(pts.cols()), p.x - gt.x, p.y - gt.y, (p.theta - gt.theta) * 180 / kPi, gt.x,
-                  gt.y, gt.theta * 180 / kPi, st.tracking ? localize::toString(st.tracking->step_state) : "-",
+                  gt.y, gt.theta * 180 / kPi, st.tracking ? track::toString(st.tracking->step_state) : "-",
                   st.tracking ? st.tracking->note.c_str() : "");
     }
     sum_pos += dpos;

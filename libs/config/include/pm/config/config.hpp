@@ -3,6 +3,7 @@
 // on-robot program: one section per stage, keys named as the params-struct fields
 // (CONVENTIONS §3-4), validated when read. Unknown keys and sections are errors.
 
+#include <optional>
 #include <string>
 
 #include "pm/evaluation/reference_compass.hpp"
@@ -10,6 +11,7 @@
 #include "pm/localize/localizer.hpp"
 #include "pm/replay/replay.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/tilting_laser.hpp"
 
 namespace pm::config {
 
@@ -17,13 +19,16 @@ struct LocalizeConfig {
   // [tracking], [odometry], [match], [rprop], [global], [lost]
   localize::LocalizerParams localizer;
   sensors::LaserToPointsParams laser;  // [laser]
+  // [tilting_laser]: when the section is present, scans go through the tilting laser's
+  // 3D stage (its mount, sweep and z_min) instead of [laser] (docs/robvigil.md).
+  std::optional<sensors::TiltingLaserParams> tilting;
   replay::ReplayParams replay;         // [log]
   // [compass]: the reference compass of --compass reference:REF, a test aid.
   evaluation::ReferenceCompassParams compass;
 };
 
-// Sections: [log], [laser], [tracking], [odometry], [match], [rprop], [global], [lost],
-// [compass].
+// Sections: [log], [laser], [tilting_laser], [tracking], [odometry], [match], [rprop],
+// [global], [lost], [compass].
 void readConfig(io::ConfigReader& reader, LocalizeConfig& config);
 LocalizeConfig loadLocalizeConfig(const std::string& path);
 
