@@ -50,12 +50,11 @@ void checkVoxels(const OccupiedVoxels3D& occ) {
   if (g.width <= 0 || g.height <= 0 || g.depth <= 0 || !(g.resolution > 0)) {
     throw std::invalid_argument("GridField3D: empty grid or resolution not > 0");
   }
-  if (occ.iy.size() != occ.ix.size() || occ.iz.size() != occ.ix.size()) {
-    throw std::invalid_argument("GridField3D: voxel index lists differ in length");
+  if (g.cells() >= (std::size_t(1) << 32)) {
+    throw std::invalid_argument("GridField3D: 2^32 cells or more");
   }
   for (std::size_t i = 0; i < occ.size(); ++i) {
-    if (occ.ix[i] >= std::uint32_t(g.width) || occ.iy[i] >= std::uint32_t(g.height) ||
-        occ.iz[i] >= std::uint32_t(g.depth)) {
+    if (occ.index[i] >= g.cells()) {
       throw std::invalid_argument("GridField3D: occupied voxel " + std::to_string(i) +
                                   " lies outside the grid");
     }
@@ -69,7 +68,7 @@ std::vector<std::uint32_t> squaredDistanceTransform3D(const OccupiedVoxels3D& oc
   checkVoxels(occ);
   const GridGeometry3D& g = occ.geometry;
   std::vector<std::uint32_t> sq(g.cells(), cap);
-  for (std::size_t i = 0; i < occ.size(); ++i) sq[g.index(occ.ix[i], occ.iy[i], occ.iz[i])] = 0;
+  for (std::uint32_t i : occ.index) sq[i] = 0;
   edt3d(
       g, cap, [&](std::size_t i) { return double(sq[i]); },
       [&](std::size_t i, std::uint32_t v) { sq[i] = v; });
@@ -105,9 +104,7 @@ GridField3D GridField3D::build(const OccupiedVoxels3D& occ, const FieldParams& p
   // Any squared distance at or above the cap is beyond d_max.
   const auto cap = static_cast<std::uint32_t>(std::ceil(d_max_cells * d_max_cells)) + 1;
   std::vector<FieldCell3D> cells(g.cells(), FieldCell3D{static_cast<std::uint16_t>(cap), 0, 0});
-  for (std::size_t i = 0; i < occ.size(); ++i) {
-    cells[g.index(occ.ix[i], occ.iy[i], occ.iz[i])].d = 0;
-  }
+  for (std::uint32_t i : occ.index) cells[i].d = 0;
   edt3d(
       g, cap, [&](std::size_t i) { return double(cells[i].d); },
       [&](std::size_t i, std::uint32_t v) { cells[i].d = static_cast<std::uint16_t>(v); });

@@ -3,6 +3,7 @@
 // nearest occupied voxel centre, the x/y gradients against the geometry of the scene.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -16,10 +17,20 @@ using pm::field::GridGeometry3D;
 using pm::field::OccupiedVoxels3D;
 using pm::field::Sample;
 
+// Voxel i's integer coordinates, from its linear index.
+void coords(const OccupiedVoxels3D& o, std::size_t i, double* x, double* y, double* z) {
+  const std::size_t w = o.geometry.width, h = o.geometry.height, k = o.index[i];
+  *x = double(k % w);
+  *y = double((k / w) % h);
+  *z = double(k / (w * h));
+}
+
 double bruteSquared(const OccupiedVoxels3D& o, double x, double y, double z) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < o.size(); ++i) {
-    const double dx = o.ix[i] - x, dy = o.iy[i] - y, dz = o.iz[i] - z;
+    double vx, vy, vz;
+    coords(o, i, &vx, &vy, &vz);
+    const double dx = vx - x, dy = vy - y, dz = vz - z;
     best = std::min(best, dx * dx + dy * dy + dz * dz);
   }
   return best;
@@ -42,10 +53,11 @@ bool insideOccupied(const OccupiedVoxels3D& o, double x, double y, double z) {
   const auto ix = std::uint32_t(std::floor((x - g.origin_x) / g.resolution));
   const auto iy = std::uint32_t(std::floor((y - g.origin_y) / g.resolution));
   const auto iz = std::uint32_t(std::floor((z - g.origin_z) / g.resolution));
-  for (std::size_t i = 0; i < o.size(); ++i) {
-    if (o.ix[i] == ix && o.iy[i] == iy && o.iz[i] == iz) return true;
+  if (ix >= std::uint32_t(g.width) || iy >= std::uint32_t(g.height) || iz >= std::uint32_t(g.depth)) {
+    return false;
   }
-  return false;
+  const auto k = static_cast<std::uint32_t>(g.index(int(ix), int(iy), int(iz)));
+  return std::find(o.index.begin(), o.index.end(), k) != o.index.end();
 }
 
 // A building-like block: two walls, a ceiling, a square pillar and a beam, band 1.8..3 m.
@@ -239,7 +251,7 @@ TEST(Field3D, RejectsAResolutionTooFineForItsDMaxAndVoxelsOutside) {
   o.add(1, 1, 1);
   EXPECT_THROW(GridField3D::build(o, {2.0}), std::invalid_argument);
   o.geometry.resolution = 0.05;
-  o.add(4, 0, 0);
+  o.index.push_back(4 * 4 * 4);  // one past the last voxel
   EXPECT_THROW(GridField3D::build(o, {2.0}), std::invalid_argument);
 }
 

@@ -249,8 +249,8 @@ bool cellRange(double c, double half, double origin, double res, int n, int* lo,
 double estimatedOctoMapBuildBytes(std::size_t cells3d, std::size_t cells2d,
                                   std::size_t occupied_voxels) {
   // field 4 B/voxel; planar occupancy 1 B + clearance EDT 8 B + sites 1 B per column;
-  // 12 B per listed occupied voxel.
-  return 4.0 * cells3d + 10.0 * cells2d + 12.0 * occupied_voxels;
+  // 4 B per listed occupied voxel.
+  return 4.0 * cells3d + 10.0 * cells2d + 4.0 * occupied_voxels;
 }
 
 pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& p) {

@@ -56,15 +56,14 @@ struct alignas(4) FieldCell3D {
 static_assert(sizeof(FieldCell3D) == 4);
 constexpr float kGradientQuantum = 1.0f / 127.0f;
 
-// Occupied voxels by index into a geometry (the band already applied by the caller).
+// Occupied voxels by linear index into a geometry (the band already applied by the
+// caller); 4 bytes a voxel, since a building's ceiling alone is millions of them.
 struct OccupiedVoxels3D {
   GridGeometry3D geometry;
-  std::vector<std::uint32_t> ix, iy, iz;  // same length; one entry per occupied voxel
-  std::size_t size() const { return ix.size(); }
+  std::vector<std::uint32_t> index;  // GridGeometry3D::index of each; repeats are harmless
+  std::size_t size() const { return index.size(); }
   void add(int x, int y, int z) {
-    ix.push_back(static_cast<std::uint32_t>(x));
-    iy.push_back(static_cast<std::uint32_t>(y));
-    iz.push_back(static_cast<std::uint32_t>(z));
+    index.push_back(static_cast<std::uint32_t>(geometry.index(x, y, z)));
   }
 };
 
@@ -76,7 +75,8 @@ class GridField3D final : public DistanceField {
   // Exact EDT of the occupied voxels (in place in the final cells: the build's peak is
   // the field itself), capped at d_max, then Sobel gradients. Needs d_max / resolution
   // <= 255 (squared distances in cells are held in the 16-bit D slots while they are
-  // computed); throws std::invalid_argument otherwise, or for a voxel outside the grid.
+  // computed); throws std::invalid_argument otherwise, for a voxel outside the grid, or
+  // for a grid of 2^32 cells or more.
   static GridField3D build(const OccupiedVoxels3D& occupied, const FieldParams& params);
 
   int dimensions() const override { return 3; }
