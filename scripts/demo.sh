@@ -4,11 +4,46 @@
 # from the demo's simplemap, localises the demo's rawlog and prints where everything is.
 #   scripts/demo.sh            outputs in build/demo/
 #   PM_DEMO_DIR=out scripts/demo.sh
+#   scripts/demo.sh robvigil   the tilting laser in geb079.bt among 20 simulated people
+#                              (docs/robvigil.md), outputs in build/demo-robvigil/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/setup.sh
 BUILD_DIR=${PM_BUILD_DIR:-build}
+
+if [ "${1:-}" = "robvigil" ]; then
+  shift
+  OUT=${PM_DEMO_DIR:-$BUILD_DIR/demo-robvigil}
+  BT=${PM_SHARED_DATASETS:-../shared/datasets}/octomap/geb079.bt
+  if [ ! -f "$BT" ]; then
+    echo "demo robvigil: $BT is missing (the shared datasets, or set PM_SHARED_DATASETS)" >&2
+    exit 1
+  fi
+  mkdir -p "$OUT"
+  echo "== pm-map-build: the OctoMap's band above 1.8 m -> 3D field (+ its slice at 1.8 m)"
+  "$BUILD_DIR/apps/pm-map-build/pm-map-build" "$BT" --out "$OUT/geb079.pmmap" \
+    --preview "$OUT/field.png" --preview-z 1.8,2.4
+  echo
+  echo "== pm-simulate robvigil: 60 s through the building with 20 people"
+  "$BUILD_DIR/apps/pm-simulate/pm-simulate" robvigil --map "$BT" --out "$OUT/run" \
+    --seconds 60 --people 20 --seed 1
+  echo
+  echo "== pm-localize: Position Tracking with the tilting laser, from the true first pose"
+  INIT=$(awk '!/^#/ {printf "%s,%s,%.4f", $2, $3, 2 * atan2($7, $8) * 180 / 3.14159265358979; exit}' \
+    "$OUT/run/truth.tum")
+  "$BUILD_DIR/apps/pm-localize/pm-localize" --map "$OUT/geb079.pmmap" \
+    --log "$OUT/run/log.rawlog" --config configs/robvigil.ini --init "$INIT" \
+    --out "$OUT/trajectory.tum" --reference "$OUT/run/truth.tum" \
+    --summary "$OUT/summary.ini" --report "$OUT/report" "$@"
+  echo
+  echo "Outputs in $OUT/: geb079.pmmap, field.png and field_z2.40.png (field slices),"
+  echo "run/log.rawlog and run/truth.tum (the simulated run), trajectory.tum, summary.ini,"
+  echo "report/ (the trajectory over the slice at 1.8 m, errors against the truth)."
+  echo "Try --global --compass log instead of --init (global localisation on the 3D map)."
+  exit 0
+fi
+
 OUT=${PM_DEMO_DIR:-$BUILD_DIR/demo}
 DATA=/usr/share/mrpt/datasets
 mkdir -p "$OUT"
