@@ -90,6 +90,18 @@ void lookupOn(benchmark::State& state, const pm::field::DistanceField& field) {
 void BM_Lookup765_3D(benchmark::State& state) { lookupOn(state, scene().map.field3d); }
 void BM_Lookup765_2D(benchmark::State& state) { lookupOn(state, scene().slice); }
 
+// Loading the geb079 .pmmap (4.8 MB): header peek, one read, CRC-32, checks.
+void BM_LoadGeb079(benchmark::State& state) {
+  scene();
+  const std::string path = (std::filesystem::temp_directory_path() / "pm_bench_geb079.pmmap").string();
+  for (auto _ : state) {
+    pm::mapfile::MapData m = pm::mapfile::readPmMap(path);
+    benchmark::DoNotOptimize(m.field3d.cells().data());
+  }
+  state.SetBytesProcessed(state.iterations() * std::filesystem::file_size(path));
+}
+
+BENCHMARK(BM_LoadGeb079)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PerfectMatch765_3D)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PerfectMatch765_2D)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Lookup765_3D)->Unit(benchmark::kMicrosecond);
