@@ -1,6 +1,8 @@
 # pm::mapbuild: synthetic unit tests (sources, the tool end to end on bad input) and
-# dataset checks against the radish corrected-map pictures and MRPT's demo maps.
+# dataset checks against the radish corrected-map pictures and MRPT's demo maps, and the
+# 3D field of geb079.bt against its OctoMap (with the OctoMap bad inputs).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(octomap REQUIRED)
 
 pm_add_test(mapbuild_unit_test
   SOURCES sources_test.cpp tool_test.cpp
@@ -8,15 +10,8 @@ pm_add_test(mapbuild_unit_test
   LABELS unit)
 
 pm_add_test(mapbuild_dataset_test
-  SOURCES dataset_test.cpp
-  DEPS pm::mapbuild opencv_core opencv_imgproc opencv_imgcodecs
+  SOURCES dataset_test.cpp octomap_test.cpp
+  DEPS pm::mapbuild opencv_core opencv_imgproc opencv_imgcodecs ${OCTOMAP_LIBRARIES}
   LABELS dataset
   TIMEOUT 120)
-
-find_package(octomap REQUIRED)
-pm_add_test(mapbuild_octomap_test
-  SOURCES octomap_test.cpp
-  DEPS pm::mapbuild ${OCTOMAP_LIBRARIES}
-  LABELS dataset
-  TIMEOUT 120)
-target_include_directories(mapbuild_octomap_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(mapbuild_dataset_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

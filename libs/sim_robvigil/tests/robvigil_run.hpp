@@ -92,8 +92,7 @@ struct RunResult {
 
 // Localises a simulated run: the tilting laser (TILT_LASER, above 1.8 m) or the planar
 // laser (LASER_2D); from the true first pose, or --global with or without the compass.
-inline RunResult localise(const std::string& dir, bool tilting, bool global, bool compass,
-                          bool trace = false) {
+inline RunResult localise(const std::string& dir, bool tilting, bool global, bool compass) {
   const config::LocalizeConfig& cfg = setup();
   const sensors::TiltingLaserParams& tilting_params = *cfg.tilting;
   mrpt_io::RawlogReadOptions opts;
@@ -154,23 +153,6 @@ inline RunResult localise(const std::string& dir, bool tilting, bool global, boo
       res.decision_right = dpos < 0.3 && dhead < 10;
     }
     if (dpos > 0.3) res.lost_s += dt;
-    if (trace) {
-      Eigen::Matrix3Xf w(3, pts.cols());
-      for (Eigen::Index c = 0; c < pts.cols(); ++c) {
-        const double u = pts(0, c), v = pts(1, c);
-        w.col(c) << float(gt.x + u * std::cos(gt.theta) - v * std::sin(gt.theta)),
-            float(gt.y + u * std::sin(gt.theta) + v * std::cos(gt.theta)), pts(2, c);
-      }
-      std::vector<field::Sample> smp(pts.cols());
-      map.matchField().sample(w, smp.data());
-      double md = 0, big = 0;
-      for (const auto& q : smp) md += q.d, big += q.d > 0.1;
-      std::printf("at truth: mean d %.4f, %.0f over 0.1 m\n", pts.cols() ? md / pts.cols() : 0.0, big);
-      std::printf("t %.1f pts %ld err %.3f %.3f %.2f  gt %.2f %.2f %.1f %s %s\n", e.scan.t - first_t,
-                  long(pts.cols()), p.x - gt.x, p.y - gt.y, (p.theta - gt.theta) * 180 / kPi, gt.x,
-                  gt.y, gt.theta * 180 / kPi, st.tracking ? track::toString(st.tracking->step_state) : "-",
-                  st.tracking ? st.tracking->note.c_str() : "");
-    }
     sum_pos += dpos;
     sum_head += dhead;
     res.max_pos_m = std::max(res.max_pos_m, dpos);
