@@ -1,6 +1,10 @@
 #include "pm/field/grid3d.hpp"
 
 #include <Eigen/Core>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#include <xmmintrin.h>
+#endif
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -173,7 +177,38 @@ GridField3D GridField3D::build(const OccupiedVoxels3D& occ, const FieldParams& p
   const std::size_t sz = dp > 1 ? static_cast<std::size_t>(w) * h : 0;
   const float ax = fx - x0, ay = fy - y0, az = fz - z0;
   const FieldCell3D* c = &cells_[geometry_.index(x0, y0, z0)];
-  // Weights of the 8 corners, then one weighted sum per channel.
+#if defined(__SSE2__)
+  if (sx == 1 && sy != 0 && sz != 0) {
+    // The 8 corners as two vectors of 4 records: each (y, z) row's two x neighbours are 8
+    // contiguous bytes. Per record d = low 16 bits, gx = byte 2, gy = byte 3 (signed).
+    auto pair = [](const FieldCell3D* p) {
+      return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+    };
+    const __m128i lo = _mm_unpacklo_epi64(pair(c), pair(c + sy));
+    const __m128i hi = _mm_unpacklo_epi64(pair(c + sz), pair(c + sz + sy));
+    const __m128i mask = _mm_set1_epi32(0xffff);
+    const __m128 wx = _mm_setr_ps(1.0f - ax, ax, 1.0f - ax, ax);
+    const __m128 wy = _mm_setr_ps(1.0f - ay, 1.0f - ay, ay, ay);
+    const __m128 wlo = _mm_mul_ps(_mm_mul_ps(wx, wy), _mm_set1_ps(1.0f - az));
+    const __m128 whi = _mm_mul_ps(_mm_mul_ps(wx, wy), _mm_set1_ps(az));
+    auto channel = [&](auto extract) {
+      return _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(extract(lo)), wlo),
+                        _mm_mul_ps(_mm_cvtepi32_ps(extract(hi)), whi));
+    };
+    __m128 vd = channel([&](__m128i v) { return _mm_and_si128(v, mask); });
+    __m128 vgx = channel([](__m128i v) { return _mm_srai_epi32(_mm_slli_epi32(v, 8), 24); });
+    __m128 vgy = channel([](__m128i v) { return _mm_srai_epi32(v, 24); });
+    __m128 zero = _mm_setzero_ps();
+    _MM_TRANSPOSE4_PS(vd, vgx, vgy, zero);
+    const __m128 sum = _mm_add_ps(_mm_add_ps(vd, vgx), _mm_add_ps(vgy, zero));
+    alignas(16) float r[4];
+    _mm_store_ps(r, sum);
+    *out = {r[0] * d_scale_, r[1] * kGradientQuantum, r[2] * kGradientQuantum};
+    return true;
+  }
+#endif
+  // Weights of the 8 corners, then one weighted sum per channel (also the path for a grid
+  // one cell wide on some axis).
   const float wx[2] = {1.0f - ax, ax}, wy[2] = {1.0f - ay, ay}, wz[2] = {1.0f - az, az};
   float d = 0.0f, gx = 0.0f, gy = 0.0f;
   for (int k = 0; k < 2; ++k) {

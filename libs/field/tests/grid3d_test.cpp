@@ -125,6 +125,38 @@ TEST(Field3D, VoxelCentresHoldTheExactDistanceWithinTheQuantum) {
   }
 }
 
+TEST(Field3D, LookupIsTheTrilinearFormulaOfTheVoxelValues) {
+  const OccupiedVoxels3D o = roomScene();
+  const GridGeometry3D& g = o.geometry;
+  const GridField3D f = GridField3D::build(o, {1.5});
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ux(g.cellCenterX(0), g.cellCenterX(g.width - 1));
+  std::uniform_real_distribution<double> uy(g.cellCenterY(0), g.cellCenterY(g.height - 1));
+  std::uniform_real_distribution<double> uz(g.cellCenterZ(0), g.cellCenterZ(g.depth - 1));
+  for (int k = 0; k < 2000; ++k) {
+    const double x = ux(rng), y = uy(rng), z = uz(rng);
+    const double fx = (x - g.origin_x) / g.resolution - 0.5, fy = (y - g.origin_y) / g.resolution - 0.5,
+                 fz = (z - g.origin_z) / g.resolution - 0.5;
+    const int x0 = std::min(int(fx), g.width - 2), y0 = std::min(int(fy), g.height - 2),
+              z0 = std::min(int(fz), g.depth - 2);
+    const double ax = fx - x0, ay = fy - y0, az = fz - z0;
+    double d = 0, gx = 0, gy = 0;
+    for (int c = 0; c < 8; ++c) {
+      const int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
+      const double w = (dx ? ax : 1 - ax) * (dy ? ay : 1 - ay) * (dz ? az : 1 - az);
+      const pm::field::FieldCell3D& cell = f.cell(x0 + dx, y0 + dy, z0 + dz);
+      d += w * cell.d * 1.5 / 65535;
+      gx += w * cell.gx / 127.0;
+      gy += w * cell.gy / 127.0;
+    }
+    Sample s;
+    ASSERT_TRUE(f.sampleAt(float(x), float(y), float(z), &s));
+    EXPECT_NEAR(s.d, d, 1e-5);
+    EXPECT_NEAR(s.gx, gx, 1e-5);
+    EXPECT_NEAR(s.gy, gy, 1e-5);
+  }
+}
+
 TEST(Field3D, TrilinearLookupIsWithinAQuarterCellOfTheExactDistance) {
   const OccupiedVoxels3D o = roomScene();
   const GridGeometry3D& g = o.geometry;
