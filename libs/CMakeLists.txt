@@ -25,6 +25,7 @@ set(PM_LIBS
   evaluation  # errors against a reference, relations, the reference compass (a test aid)
   config      # the localiser's INI file -> every stage's params
   report      # pm-localize's pictures
+  sim_robvigil # RobVigil simulator: OctoMap building, tilting laser, people (pm-simulate)
   localize_tool # pm-localize: load inputs, replay loop, evaluate, write outputs
   devices     # pm-robot's sources and hardware: UDP, serial, USB, Dynamixel, MRPT lasers, cameras
   robot       # pm-robot: datagrams, the fixed-period loop over the Localizer, outputs

@@ -1,3 +1,1 @@
-add_executable(pm-simulate main.cpp)
-target_compile_options(pm-simulate PRIVATE ${PM_WARNINGS})
-target_link_libraries(pm-simulate PRIVATE pm::sim_msl)
+pm_add_app(pm-simulate SOURCES main.cpp DEPS pm::sim_msl pm::sim_robvigil pm::buildinfo)
