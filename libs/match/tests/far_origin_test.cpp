@@ -9,13 +9,16 @@
 #include "pm/match/perfect_match.hpp"
 #include "pm/sim/world.hpp"
 
+#include <vector>
+
 namespace {
 
 pm::field::GridField2D shifted(const pm::field::GridField2D& f, double dx, double dy) {
   pm::field::GridGeometry2D g = f.geometry();
   g.origin_x += dx;
   g.origin_y += dy;
-  return pm::field::GridField2D(g, f.dMax(), f.cells());
+  return pm::field::GridField2D(
+      g, f.dMax(), std::vector<pm::field::FieldCell>(f.cells().begin(), f.cells().end()));
 }
 
 TEST(FarOrigin, MatchAt5e6MetresEqualsMatchAtZero) {
