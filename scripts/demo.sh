@@ -4,11 +4,42 @@
 # from the demo's simplemap, localises the demo's rawlog and prints where everything is.
 #   scripts/demo.sh            outputs in build/demo/
 #   PM_DEMO_DIR=out scripts/demo.sh
+#   scripts/demo.sh msl        the RoboCup MSL scenario (docs/msl.md), outputs in build/demo-msl/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/setup.sh
 BUILD_DIR=${PM_BUILD_DIR:-build}
+
+if [ "${1:-}" = msl ]; then
+  shift
+  OUT=${PM_DEMO_DIR:-$BUILD_DIR/demo-msl}
+  B=$BUILD_DIR/apps
+  mkdir -p "$OUT"
+  echo "== pm-map-build: the 18 x 12 m field's lines -> distance field"
+  "$B/pm-map-build/pm-map-build" configs/msl-field-18x12.ini --out "$OUT/field.pmmap" --preview "$OUT/field.png"
+  echo
+  echo "== pm-simulate msl: 8 s of a robot at up to 3 m/s, camera at 10 Hz, odometry, compass, truth"
+  "$B/pm-simulate/pm-simulate" msl --field configs/msl-field-18x12.ini --out "$OUT/run" --seconds 8 --seed 5 --rate 10
+  echo
+  echo "== pm-lut: the colour table from the simulator's labelled sample, checked on one frame"
+  "$B/pm-lut/pm-lut" build --config configs/msl.ini --out "$OUT/colours.lut" \
+    --sample "$OUT/run/sample_image.png:$OUT/run/sample_labels.png" --fill-from-boxes
+  "$B/pm-lut/pm-lut" info "$OUT/colours.lut"
+  "$B/pm-lut/pm-lut" apply --lut "$OUT/colours.lut" --image "$OUT/run/log_Images/img_000040.png" \
+    --out "$OUT/classes.png" --config configs/msl.ini --scan-png "$OUT/transitions.png" --points "$OUT/points.csv"
+  echo
+  echo "== pm-localize --global: image -> LUT -> transitions -> points -> Localizer, with the log's compass"
+  "$B/pm-localize/pm-localize" --map "$OUT/field.pmmap" --log "$OUT/run/log.rawlog" --config configs/msl.ini \
+    --lut "$OUT/colours.lut" --global --out "$OUT/trajectory.tum" --steps "$OUT/steps.csv" \
+    --summary "$OUT/summary.ini" --reference "$OUT/run/truth.tum" --report "$OUT/report" "$@"
+  echo
+  echo "Outputs in $OUT/: classes.png (the class image of frame 40), transitions.png (its scan lines,"
+  echo "transitions and points), report/ (the trajectory over the field, errors against the truth),"
+  echo "trajectory.tum, steps.csv, summary.ini, run/ (the simulated log)"
+  exit 0
+fi
+
 OUT=${PM_DEMO_DIR:-$BUILD_DIR/demo}
 DATA=/usr/share/mrpt/datasets
 mkdir -p "$OUT"

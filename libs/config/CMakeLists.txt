@@ -2,4 +2,4 @@
 # program), validated when read; unknown keys are errors.
 pm_add_library(config
   SOURCES src/config.cpp
-  PUBLIC_DEPS pm::localize pm::replay pm::evaluation pm::sensors pm::io)
+  PUBLIC_DEPS pm::localize pm::replay pm::evaluation pm::sensors pm::vision pm::io)

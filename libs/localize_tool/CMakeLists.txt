@@ -1,10 +1,12 @@
 # The pm-localize tool as a library function (CONVENTIONS §2): command line, then the
 # named steps load inputs -> replay loop -> evaluate -> write outputs, over pm::config,
 # pm::replay, pm::localize, pm::evaluation and pm::report.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 pm_add_library(localize_tool
   SOURCES src/options.cpp src/summary.cpp src/tool.cpp
   PUBLIC_DEPS pm::evaluation pm::global pm::common
-  PRIVATE_DEPS pm::config pm::replay pm::localize pm::report pm::mapfile pm::sensors pm::io)
+  PRIVATE_DEPS pm::config pm::replay pm::localize pm::report pm::mapfile pm::sensors pm::msl pm::io
+               opencv_imgcodecs)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -1,13 +1,13 @@
 # MRPT rawlogs -> plain odometry/scan events. MRPT stays private: rawlog.hpp includes no
 # MRPT header, so the localiser consumes the events without MRPT on its include path.
-find_package(MRPT 2.5 REQUIRED COMPONENTS io serialization poses obs maps)
+find_package(MRPT 2.5 REQUIRED COMPONENTS io serialization poses obs maps img)
 find_package(ZLIB REQUIRED)
 pm_add_library(mrpt_io
   SOURCES
     src/rawlog.cpp
     src/mrpt_convert.cpp
   PUBLIC_DEPS pm::common pm::sensors
-  PRIVATE_DEPS pm::io mrpt::io mrpt::serialization mrpt::poses mrpt::obs mrpt::maps
+  PRIVATE_DEPS pm::io mrpt::io mrpt::serialization mrpt::poses mrpt::obs mrpt::maps mrpt::img
                ZLIB::ZLIB)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)

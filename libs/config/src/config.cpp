@@ -36,6 +36,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.get("log", "carmen_range_max_m", lg.carmen_range_max_m);
   r.get("log", "max_time_backwards_s", lg.max_time_backwards_s);
   r.get("log", "compass_label", lg.compass_label);
+  r.get("log", "camera_label", lg.camera_label);
 
   r.get("laser", "range_min_m", c.laser.range_min_m);
   r.get("laser", "decimation", c.laser.decimation);
@@ -58,6 +59,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.get("odometry", "sigma_theta_per_rad", o.sigma_theta_per_rad);
   r.get("odometry", "q_floor_xy_m2", o.q_floor_xy_m2);
   r.get("odometry", "q_floor_theta_rad2", o.q_floor_theta_rad2);
+  r.get("odometry", "omnidirectional", o.omnidirectional);
 
   match::MatchParams& m = c.localizer.tracking.match;
   r.get("match", "lc_m", m.lc_m);
@@ -135,6 +137,18 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   std::string bursts;
   r.get("compass", "bursts", bursts);
   if (!bursts.empty()) rc.bursts = parseBursts(r, bursts);
+
+  const io::IniDocument& doc = r.document();
+  if (doc.hasSection("mirror")) {
+    vision::VisionParams v;
+    vision::readVisionParams(r, v);
+    c.vision = v;
+    lg.read_images = true;
+  } else if (doc.hasSection("lut") || doc.hasSection("scan")) {
+    const std::string s = doc.hasSection("lut") ? "lut" : "scan";
+    throw io::ConfigError(doc.name(), "line " + std::to_string(doc.section(s)->line),
+                          "[" + s + "] without a [mirror] section: the camera needs its mirror calibration");
+  }
 }
 
 LocalizeConfig loadLocalizeConfig(const std::string& path) {

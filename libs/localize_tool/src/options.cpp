@@ -25,6 +25,8 @@ const char* const kUsage =
     "                      one) | reference:REF (readings made from a reference with the\n"
     "                      [compass] noise, bias and bursts: a test aid)\n"
     "  --hypotheses FILE   per cycle and hypothesis: id, pose, cost, score, state\n"
+    "  --lut FILE          MSL camera: the colour table (pm-lut build); default: built\n"
+    "                      from the config's [lut] HSV boxes\n"
     "  --start-scan N      begin at the N-th laser scan of the log (0-based)\n"
     "  --sensor LABEL      which laser of a rawlog with several\n"
     "  --steps FILE        per-step CSV: times, pose, sigmas, cost, points, inliers,\n"
@@ -113,6 +115,8 @@ Options parseOptions(int argc, const char* const* argv) {
       }
     } else if (a == "--hypotheses") {
       o.hypotheses = value();
+    } else if (a == "--lut") {
+      o.lut = value();
     } else if (a == "--relations") {
       o.relations = value();
     } else if (a == "--report") {

@@ -9,7 +9,12 @@
 #include <optional>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "pm/config/config.hpp"
+#include "pm/msl/camera.hpp"
+#include "pm/msl/lut_file.hpp"
+#include "pm/msl/symmetry.hpp"
 #include "pm/evaluation/evaluate.hpp"
 #include "pm/evaluation/reference_compass.hpp"
 #include "pm/evaluation/relations.hpp"
@@ -63,6 +68,8 @@ struct RunRecord {
   double decision_log_s = 0.0, decision_cpu_s = 0.0;
   std::vector<global::HypothesisSnapshot> at_start, at_convergence, at_decision;
   std::vector<std::string> events;  // state changes, in order
+  std::size_t symmetry_ambiguous = 0;  // MSL decisions without a compass its twin fits as well
+  std::string symmetry_note;
 
   void record(const localize::LocalizerStep& st, const std::string& state, double t, double us) {
     ++steps;
@@ -157,7 +164,21 @@ struct Inputs {
   CompassSpec compass;
   bool use_compass = false;
   std::size_t total_scans = 0;
+  std::unique_ptr<msl::MslCamera> camera;  // an MSL camera's images -> points (docs/msl.md)
 };
+
+// An MSL camera frame from the log: the external file, or the pixels it holds.
+cv::Mat cameraFrame(const std::string& log, const ReplayEvent& e) {
+  if (e.image.file.empty()) {
+    return cv::Mat(e.image.height, e.image.width, CV_8UC3,
+                   const_cast<std::uint8_t*>(e.image.bgr.data())).clone();
+  }
+  cv::Mat m = cv::imread(e.image.file, cv::IMREAD_COLOR);
+  if (m.empty()) {
+    throw io::InputError(log, e.where, "camera image " + e.image.file + " is missing or not an image");
+  }
+  return m;
+}
 
 Inputs loadInputs(const Options& o) {
   Inputs in;
@@ -200,9 +221,23 @@ Inputs loadInputs(const Options& o) {
     throw io::InputError(o.log, "", "--compass log: the log holds no compass reading");
   }
   in.use_compass = in.log.has_compass && in.compass.kind != CompassSpec::Kind::kNone;
+  if (cfg.vision) {
+    in.camera = std::make_unique<msl::MslCamera>(
+        *cfg.vision, o.lut.empty() ? vision::ColourLut::fromHsvBoxes(cfg.vision->lut.boxes(),
+                                                                     cfg.vision->lut.bits_per_channel)
+                                   : msl::readLutFile(o.lut));
+  } else if (!o.lut.empty()) {
+    throw io::InputError(o.config.empty() ? o.lut : o.config, "",
+                         "--lut needs a config with the camera's [mirror] section (configs/msl.ini)");
+  }
+  const auto frame_type = in.camera ? ReplayEvent::Type::kImage : ReplayEvent::Type::kScan;
   in.total_scans = static_cast<std::size_t>(
       std::count_if(in.log.events.begin(), in.log.events.end(),
-                    [](const ReplayEvent& e) { return e.type == ReplayEvent::Type::kScan; }));
+                    [&](const ReplayEvent& e) { return e.type == frame_type; }));
+  if (in.camera && in.total_scans == 0) {
+    throw io::InputError(o.log, "", "the config describes a camera ([mirror]) but the log holds no "
+                                    "camera image (CObservationImage)");
+  }
   return in;
 }
 
@@ -256,6 +291,8 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
       if (in.use_compass && !before_start) localizer.addCompass(e.t, e.compass_heading_rad);
       continue;
     }
+    // With a camera its frames are the steps, without one the laser scans.
+    if ((e.type == ReplayEvent::Type::kImage) != bool(in.camera)) continue;
     const std::size_t this_scan = scan_index++;
     if (before_start) continue;
     if (!started) {
@@ -273,9 +310,33 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
       rec.first_t = e.t;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const PointCloud pts = sensors::laserScanToPoints(e.scan, in.cfg.laser);
+    PointCloud pts;
+    if (in.camera) {
+      try {
+        pts = in.camera->process(cameraFrame(o.log, e)).points;
+      } catch (const std::invalid_argument& bad) {  // size or type unlike the config's camera
+        throw io::InputError(o.log, e.where, bad.what());
+      }
+    } else {
+      pts = sensors::laserScanToPoints(e.scan, in.cfg.laser);
+    }
     const auto t1 = std::chrono::steady_clock::now();
     localize::LocalizerStep st = localizer.addScan(e.t, pts);
+    // The MSL field's half-turn symmetry: a decision without the compass that its twin
+    // explains as well is reported, not taken silently (docs/msl.md).
+    if (in.camera && st.global && st.global->decision && !st.global->with_compass) {
+      const msl::SymmetryCheck sym = msl::checkSymmetry(in.map.field, pts, st.global->decision->pose,
+                                                        in.cfg.localizer.global.score_ratio,
+                                                        in.cfg.localizer.tracking.match);
+      if (sym.ambiguous) {
+        ++rec.symmetry_ambiguous;
+        const std::string note = "field symmetry: the pose chosen without a compass fits as well turned "
+                                 "by 180 degrees (cost " + fmt("%.2e", sym.cost) + ", twin " +
+                                 fmt("%.2e", sym.twin_cost) + "); the half is not known, use the compass";
+        st.note = st.note.empty() ? note : st.note + "; " + note;
+        rec.symmetry_note = note;
+      }
+    }
     const auto t2 = std::chrono::steady_clock::now();
     const double match_us = std::chrono::duration<double, std::micro>(t2 - t1).count();
     const double step_us = std::chrono::duration<double, std::micro>(t2 - t0).count();
@@ -386,6 +447,10 @@ int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const
   }
   if (!o.summary.empty()) io::writeFileAtomically(o.summary, summaryIni(summary));
   writeSummaryText(out, summary);
+  if (rec.symmetry_ambiguous > 0) {
+    err << "pm-localize: warning: " << rec.symmetry_note << " (" << rec.symmetry_ambiguous
+        << " decision(s))\n";
+  }
   if (!summary.log_error.empty()) {
     err << "pm-localize: the log broke off: " << summary.log_error << "\n"
         << "pm-localize: the outputs hold the " << summary.poses

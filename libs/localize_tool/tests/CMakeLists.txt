@@ -12,3 +12,10 @@ pm_add_test(localize_tool_dataset_test
   DEPS pm::localize_tool pm::mapbuild pm::io
   LABELS dataset
   TIMEOUT 300)
+
+# MSL: simulated camera logs (pm-simulate msl) through pm-localize with configs/msl.ini.
+pm_add_test(localize_tool_msl_test
+  SOURCES msl_tool_test.cpp
+  DEPS pm::localize_tool pm::sim_msl pm::mapbuild pm::msl pm::io
+  LABELS unit
+  TIMEOUT 300)

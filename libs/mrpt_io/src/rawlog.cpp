@@ -6,6 +6,7 @@
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservationIMU.h>
+#include <mrpt/obs/CObservationImage.h>
 #include <mrpt/obs/CObservationOdometry.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/obs/registerAllClasses.h>
@@ -146,6 +147,23 @@ class Reader {
     } else if (const auto* odo = dynamic_cast<const CObservationOdometry*>(&obs)) {
       pushOdometry(mrpt::Clock::toDouble(odo->timestamp), odo->odometry, index,
                    OdometrySource::kObservation);
+    } else if (const auto* cam = dynamic_cast<const mrpt::obs::CObservationImage*>(&obs)) {
+      LogEvent ev;
+      ev.type = LogEvent::Type::kImage;
+      ev.index = index;
+      ev.image.t = mrpt::Clock::toDouble(cam->timestamp);
+      ev.image.label = cam->sensorLabel;
+      if (cam->image.isExternallyStored()) {
+        const std::string f = cam->image.getExternalStorageFile();
+        ev.image.file = (!f.empty() && f[0] == '/') ? f : imagesDir() + "/" + f;
+      } else {
+        embeddedImage(cam->image, ev.image);
+      }
+      if (std::find(out_.image_labels.begin(), out_.image_labels.end(), ev.image.label) ==
+          out_.image_labels.end()) {
+        out_.image_labels.push_back(ev.image.label);
+      }
+      push(std::move(ev), OdometrySource::kNone);
     } else if (const auto* imu = dynamic_cast<const CObservationIMU*>(&obs)) {
       if (!imu->has(mrpt::obs::IMU_YAW) || !std::isfinite(imu->get(mrpt::obs::IMU_YAW))) return;
       LogEvent ev;
@@ -159,6 +177,40 @@ class Reader {
         out_.compass_labels.push_back(ev.compass.label);
       }
       push(std::move(ev), OdometrySource::kNone);
+    }
+  }
+
+  // MRPT's folder of external images: "<rawlog name without extension>_Images".
+  std::string imagesDir() const {
+    const std::filesystem::path p(path_);
+    std::string stem = p.filename().string();
+    for (const char* ext : {".gz", ".rawlog"}) {
+      const std::string e(ext);
+      if (stem.size() > e.size() && stem.compare(stem.size() - e.size(), e.size(), e) == 0) {
+        stem.resize(stem.size() - e.size());
+      }
+    }
+    return (p.parent_path() / (stem + "_Images")).string();
+  }
+
+  // An embedded image's pixels as 8-bit BGR (grey images are expanded).
+  static void embeddedImage(const mrpt::img::CImage& img, pm::sensors::CameraImage& out) {
+    out.width = int(img.getWidth());
+    out.height = int(img.getHeight());
+    out.bgr.resize(std::size_t(out.width) * out.height * 3);
+    const bool colour = img.isColor();
+    for (int y = 0; y < out.height; ++y) {
+      for (int x = 0; x < out.width; ++x) {
+        std::uint8_t* o = &out.bgr[(std::size_t(y) * out.width + x) * 3];
+        if (colour) {
+          const auto* px = img.ptr<std::uint8_t>(x, y, 0);  // MRPT keeps OpenCV's BGR order
+          o[0] = px[0];
+          o[1] = px[1];
+          o[2] = px[2];
+        } else {
+          o[0] = o[1] = o[2] = *img.ptr<std::uint8_t>(x, y, 0);
+        }
+      }
     }
   }
 
@@ -211,6 +263,17 @@ class Reader {
                                    "'; the log has " + quotedList(compasses));
     }
 
+    const auto& cams = out_.image_labels;
+    if (opts.read_images && opts.image_label.empty() && cams.size() > 1) {
+      throw pm::io::InputError(path_, "", "several cameras in the log, choose one of " + quotedList(cams) +
+                                              " (camera_label in [log])");
+    }
+    if (opts.read_images && !opts.image_label.empty() &&
+        std::find(cams.begin(), cams.end(), opts.image_label) == cams.end()) {
+      throw pm::io::InputError(path_, "", "no camera labelled '" + opts.image_label + "'; the log has " +
+                                              quotedList(cams));
+    }
+
     std::vector<LogEvent> kept;
     kept.reserve(events_.size());
     for (std::size_t i = 0; i < events_.size(); ++i) {
@@ -219,6 +282,10 @@ class Reader {
       if (ev.type == LogEvent::Type::kCompass &&
           (!opts.read_compass ||
            (!opts.compass_label.empty() && ev.compass.label != opts.compass_label))) {
+        continue;
+      }
+      if (ev.type == LogEvent::Type::kImage &&
+          (!opts.read_images || (!opts.image_label.empty() && ev.image.label != opts.image_label))) {
         continue;
       }
       if (ev.type == LogEvent::Type::kScan && !opts.sensor_label.empty() &&

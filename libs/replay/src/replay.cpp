@@ -61,6 +61,8 @@ ReplayLog fromRawlog(const std::string& path, const ReplayParams& params,
   opts.sensor_label = params.sensor_label;
   opts.read_compass = compass.read;
   opts.compass_label = compass.label;
+  opts.read_images = params.read_images;
+  opts.image_label = params.camera_label;
   mrpt_io::RawlogContents raw = mrpt_io::readRawlog(path, opts);
   ReplayLog out;
   out.file = path;
@@ -79,6 +81,10 @@ ReplayLog fromRawlog(const std::string& path, const ReplayParams& params,
       r.t = r.t_logger = e.compass.t;
       r.compass_heading_rad = e.compass.heading_rad;
       out.has_compass = true;
+    } else if (e.type == mrpt_io::LogEvent::Type::kImage) {
+      r.type = ReplayEvent::Type::kImage;
+      r.t = r.t_logger = e.image.t;
+      r.image = std::move(e.image);
     } else {
       r.type = ReplayEvent::Type::kScan;
       r.t = r.t_logger = e.scan.t;
@@ -124,7 +130,9 @@ ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
           << params.max_time_backwards_s << " s of timestamp jitter is accepted";
       throw io::InputError(path, e.where, msg.str());
     }
-    if (e.t_logger < latest && e.type == ReplayEvent::Type::kScan) ++log.backwards;
+    if (e.t_logger < latest && (e.type == ReplayEvent::Type::kScan || e.type == ReplayEvent::Type::kImage)) {
+      ++log.backwards;
+    }
     latest = std::max(latest, e.t_logger);
   }
   return log;

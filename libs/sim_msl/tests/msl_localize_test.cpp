@@ -6,7 +6,7 @@
 
 #include "pm/common/pose.hpp"
 #include "pm/field/grid2d.hpp"
-#include "pm/global/localizer.hpp"
+#include "pm/localize/localizer.hpp"
 #include "pm/io/ini.hpp"
 #include "pm/mapbuild/msl_field.hpp"
 #include "pm/msl/camera.hpp"
@@ -37,8 +37,8 @@ const MslSetup& setup() {
   return s;
 }
 
-pm::global::FullLocalizerParams localizerParams() {
-  pm::global::FullLocalizerParams p;
+pm::localize::LocalizerParams localizerParams() {
+  pm::localize::LocalizerParams p;
   p.global.off_free_time_s = 0;  // lines are not walls (configs/msl.ini)
   p.tracking.odometry.omnidirectional = true;
   return p;
@@ -71,7 +71,7 @@ TEST(MslSimulatedRun, TrackingAtUpTo3MetresPerSecondMeetsThePaperTargets) {
   pm::sim_msl::MslSimulator sim(s.spec.field, s.vision.mirror, sp);
   pm::msl::MslCamera cam(s.vision, pm::vision::ColourLut::fromHsvBoxes(s.vision.lut.boxes(),
                                                                        s.vision.lut.bits_per_channel));
-  pm::global::Localizer loc(s.field, s.occupancy, localizerParams());
+  pm::localize::Localizer loc(s.field, s.occupancy, localizerParams());
   double sum_pos = 0, sum_head = 0, max_pos = 0, max_speed = 0;
   std::size_t n = 0, points = 0;
   for (std::size_t k = 0; k < sim.frameCount(); ++k) {
@@ -96,7 +96,7 @@ TEST(MslSimulatedRun, TrackingAtUpTo3MetresPerSecondMeetsThePaperTargets) {
   EXPECT_GT(max_speed, 2.9);
   EXPECT_LE(mean_pos, 0.03);
   EXPECT_LE(mean_head, 0.5);
-  EXPECT_EQ(loc.state(), pm::global::LocalizerState::kTracking);
+  EXPECT_EQ(loc.state(), pm::localize::LocalizerState::kTracking);
 }
 
 namespace {
@@ -118,7 +118,7 @@ GlobalRun runGlobal(unsigned seed, bool use_compass, double seconds) {
   pm::sim_msl::MslSimulator sim(s.spec.field, s.vision.mirror, sp);
   pm::msl::MslCamera cam(s.vision, pm::vision::ColourLut::fromHsvBoxes(s.vision.lut.boxes(),
                                                                        s.vision.lut.bits_per_channel));
-  pm::global::Localizer loc(s.field, s.occupancy, localizerParams());
+  pm::localize::Localizer loc(s.field, s.occupancy, localizerParams());
   loc.startGlobal(std::nullopt, use_compass);
   GlobalRun out;
   for (std::size_t k = 0; k < sim.frameCount() && !out.decided; ++k) {

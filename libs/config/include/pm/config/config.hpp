@@ -3,6 +3,7 @@
 // on-robot program: one section per stage, keys named as the params-struct fields
 // (CONVENTIONS §3-4), validated when read. Unknown keys and sections are errors.
 
+#include <optional>
 #include <string>
 
 #include "pm/evaluation/reference_compass.hpp"
@@ -10,6 +11,7 @@
 #include "pm/localize/localizer.hpp"
 #include "pm/replay/replay.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/vision/params.hpp"
 
 namespace pm::config {
 
@@ -20,10 +22,13 @@ struct LocalizeConfig {
   replay::ReplayParams replay;         // [log]
   // [compass]: the reference compass of --compass reference:REF, a test aid.
   evaluation::ReferenceCompassParams compass;
+  // [lut], [mirror], [scan]: an MSL camera (docs/msl.md). Present when the file has a
+  // [mirror] section; the log's camera images are then replayed (replay.read_images).
+  std::optional<vision::VisionParams> vision;
 };
 
 // Sections: [log], [laser], [tracking], [odometry], [match], [rprop], [global], [lost],
-// [compass].
+// [compass], and for an MSL camera [lut], [mirror], [scan].
 void readConfig(io::ConfigReader& reader, LocalizeConfig& config);
 LocalizeConfig loadLocalizeConfig(const std::string& path);
 

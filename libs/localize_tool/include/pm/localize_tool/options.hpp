@@ -19,7 +19,7 @@ CompassSpec parseCompassSpec(const std::string& text);
 
 struct Options {
   std::string map, log, out, config, steps, reference, sensor, summary, relations, report;
-  std::string compass, hypotheses;
+  std::string compass, hypotheses, lut;
   bool global = false;
   Pose2D init;
   long start_scan = 0;

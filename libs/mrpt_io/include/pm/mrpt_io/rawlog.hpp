@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pm/common/pose.hpp"
+#include "pm/sensors/camera_image.hpp"
 #include "pm/sensors/laser_scan.hpp"
 
 namespace pm::mrpt_io {
@@ -29,14 +30,16 @@ struct CompassEvent {
 };
 
 struct LogEvent {
-  enum class Type { kOdometry, kScan, kCompass };
+  enum class Type { kOdometry, kScan, kCompass, kImage };
   Type type = Type::kOdometry;
   OdometryEvent odometry;       // set when type == kOdometry
   pm::sensors::LaserScan scan;  // set when type == kScan
   CompassEvent compass;         // set when type == kCompass
+  pm::sensors::CameraImage image;  // set when type == kImage
   std::size_t index = 0;        // 0-based entry (serialized object) in the rawlog
 
   double time() const {
+    if (type == Type::kImage) return image.t;
     return type == Type::kOdometry ? odometry.t : (type == Type::kScan ? scan.t : compass.t);
   }
 };
@@ -49,12 +52,18 @@ struct RawlogReadOptions {
   // (empty: the only IMU with a yaw; several and none chosen is an InputError).
   bool read_compass = false;
   std::string compass_label;
+  // Camera images (CObservationImage) only when asked for, labelled image_label (empty:
+  // the only camera). An externally stored image's file is resolved in the folder MRPT
+  // keeps them in, "<rawlog name without extension>_Images" beside the rawlog.
+  bool read_images = false;
+  std::string image_label;
 };
 
 struct RawlogContents {
   std::vector<LogEvent> events;          // log order; backward timestamps are kept as read
   std::vector<std::string> laser_labels;  // every 2D laser label seen, in first-seen order
   std::vector<std::string> compass_labels;  // every IMU label with a valid yaw, likewise
+  std::vector<std::string> image_labels;    // every camera (CObservationImage) label
   std::size_t entries = 0;               // entries read completely
   // Empty when the whole file was read. Otherwise "FILE:entry N (byte B): ..." for a
   // truncated or corrupt rawlog; events then hold everything before entry N.

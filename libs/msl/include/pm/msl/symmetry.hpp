@@ -14,13 +14,17 @@ inline Pose2D twinPose(const Pose2D& p) { return {-p.x, -p.y, wrapAngle(p.theta 
 struct SymmetryCheck {
   double cost = 0.0;       // METHOD §2 E at the pose
   double twin_cost = 0.0;  // at the twin, after its own Perfect Match
+  std::size_t points = 0;
   // The pose is not told from its twin: the twin's cost is not above cost / score_ratio
-  // (METHOD §4.2.5's margin for choosing one hypothesis over another).
+  // (METHOD §4.2.5's margin for choosing one hypothesis over another), or the two differ
+  // by less than min_gap_per_point per point. The ratio alone means nothing when both fit
+  // (simulated points fit to ~1e-5 per point, and noise decides which is half the other):
+  // 0.002 per point is the cost of every point ~4.5 cm further from a line.
   bool ambiguous = true;
 };
 
 SymmetryCheck checkSymmetry(const field::DistanceField& field, const PointCloud& points,
                             const Pose2D& pose, double score_ratio = 0.5,
-                            const match::MatchParams& params = {});
+                            const match::MatchParams& params = {}, double min_gap_per_point = 0.002);
 
 }  // namespace pm::msl

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pm/common/pose.hpp"
+#include "pm/sensors/camera_image.hpp"
 #include "pm/sensors/laser_scan.hpp"
 
 namespace pm::replay {
@@ -23,15 +24,21 @@ struct ReplayParams {
   double max_time_backwards_s = 1.0;
   // Which compass of a rawlog (CObservationIMU with a yaw; empty: the only one).
   std::string compass_label;
+  // Which camera of a rawlog (CObservationImage; empty: the only one).
+  std::string camera_label;
+  // Camera images become kImage events (set by the config when it has the vision
+  // sections, docs/msl.md); off, a log's images are skipped.
+  bool read_images = false;
 };
 
 struct ReplayEvent {
-  enum class Type { kOdometry, kScan, kCompass };
+  enum class Type { kOdometry, kScan, kCompass, kImage };
   Type type = Type::kOdometry;
   double t = 0.0;         // the timestamp outputs use (CARMEN: ipc_ts of the line)
   double t_logger = 0.0;  // CARMEN logger_ts (the clock the corrected logs share); else = t
   Pose2D odometry;        // kOdometry: cumulative odometry pose
   sensors::LaserScan scan;  // kScan
+  sensors::CameraImage image;  // kImage: the camera frame (file or pixels)
   double compass_heading_rad = 0.0;  // kCompass: heading in the compass's frame
   std::string where;      // "line 123" / "entry 45", for messages
 };
