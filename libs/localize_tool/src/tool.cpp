@@ -448,8 +448,7 @@ int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const
   if (!o.summary.empty()) io::writeFileAtomically(o.summary, summaryIni(summary));
   writeSummaryText(out, summary);
   if (rec.symmetry_ambiguous > 0) {
-    err << "pm-localize: warning: " << rec.symmetry_note << " (" << rec.symmetry_ambiguous
-        << " decision(s))\n";
+    err << "pm-localize: warning: " << rec.symmetry_note << "\n";
   }
   if (!summary.log_error.empty()) {
     err << "pm-localize: the log broke off: " << summary.log_error << "\n"
@@ -464,7 +463,28 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   Inputs in = loadInputs(o);
   localize::Localizer localizer(in.map.field, in.map.occupancy, in.cfg.localizer);
   StepFiles files(o);
-  const RunRecord rec = replayLoop(o, in, localizer, files, bar_allowed);
+  RunRecord rec = replayLoop(o, in, localizer, files, bar_allowed);
+  // MSL without a compass and no decision: say when the hypotheses left are half-turn
+  // twins, i.e. the field's symmetry is what holds the decision back (docs/msl.md).
+  if (in.camera && o.global && !rec.decision && !in.use_compass) {
+    const auto& live = localizer.global().hypotheses();
+    for (std::size_t i = 0; i < live.size() && rec.symmetry_note.empty(); ++i) {
+      for (std::size_t j = i + 1; j < live.size(); ++j) {
+        const Pose2D twin = msl::twinPose(live[i].pose);
+        if (std::hypot(twin.x - live[j].pose.x, twin.y - live[j].pose.y) < 0.3 &&
+            std::abs(wrapAngle(twin.theta - live[j].pose.theta)) < deg2rad(10)) {
+          rec.symmetry_note = "field symmetry: no decision without a compass, the hypotheses left include "
+                              "half-turn twins " + fmt("(%.2f", live[i].pose.x) + fmt(", %.2f", live[i].pose.y) +
+                              fmt(", %.1f deg)", rad2deg(live[i].pose.theta)) + " and " +
+                              fmt("(%.2f", live[j].pose.x) + fmt(", %.2f", live[j].pose.y) +
+                              fmt(", %.1f deg)", rad2deg(live[j].pose.theta)) + "; use the compass";
+          rec.events.push_back(rec.symmetry_note);
+          ++rec.symmetry_ambiguous;
+          break;
+        }
+      }
+    }
+  }
   files.commit();
   Evaluation ev = evaluate(o, in, rec);
   RunSummary summary = summarize(o, in, rec, localizer, ev);

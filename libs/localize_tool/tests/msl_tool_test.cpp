@@ -79,17 +79,21 @@ TEST(LocalizeMsl, GlobalWithTheLogsCompassAndTheSymmetryReportWithout) {
   EXPECT_LE(iniValue(r.dir + "/g.ini", "accuracy", "position_max_m"), 0.1);
   EXPECT_EQ(run.err.find("field symmetry"), std::string::npos) << run.err;
 
-  // No compass: the halves cannot be told apart, and the tool says so.
-  run = pm::test::runTool(pm::localize_tool::runLocalizeTool, "pm-localize",
-                          {"--map", r.map, "--log", r.log, "--config", kConfig, "--global", "--compass", "none",
-                           "--out", r.dir + "/n.tum", "--quiet"});
-  ASSERT_EQ(run.code, 0) << run.err;
-  const bool decided = run.out.find("global localisation: decided") != std::string::npos;
-  if (decided) {
-    EXPECT_NE(run.err.find("warning: field symmetry: the pose chosen without a compass fits as well turned by "
-                           "180 degrees"),
+  // No compass: the halves cannot be told apart, and the tool says so, whether the
+  // global localiser decided (noise made one twin's cost half the other's) or not.
+  for (const std::string seconds : {"8", "4"}) {
+    const std::string log = seconds == "8" ? r.log : simulate("mslglobal4", seconds, "5", "10").log;
+    run = pm::test::runTool(pm::localize_tool::runLocalizeTool, "pm-localize",
+                            {"--map", r.map, "--log", log, "--config", kConfig, "--global", "--compass", "none",
+                             "--out", r.dir + "/n.tum", "--quiet"});
+    ASSERT_EQ(run.code, 0) << run.err;
+    const bool decided = run.out.find("global localisation: decided") != std::string::npos;
+    EXPECT_NE(run.err.find(decided ? "warning: field symmetry: the pose chosen without a compass fits as well "
+                                     "turned by 180 degrees"
+                                   : "warning: field symmetry: no decision without a compass, the hypotheses "
+                                     "left include half-turn twins"),
               std::string::npos)
-        << run.err;
+        << seconds << " s, decided " << decided << ": " << run.err << run.out;
   }
 }
 
