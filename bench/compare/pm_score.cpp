@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "pm/cli/command_line.hpp"
 #include "pm/common/pose.hpp"
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/carmen.hpp"
@@ -82,13 +83,7 @@ int run(const Options& o) {
   std::cout << "pm_score: " << rows.size() << " estimates (" << lasers.size() << " laser lines in "
             << o.log << "), " << c.position.n << " reference poses matched, " << c.unmatched
             << " unmatched\n"
-            << "  position error [m]: mean " << fmt("%.4f", c.position.mean) << ", median "
-            << fmt("%.4f", c.position.median) << ", rmse " << fmt("%.4f", c.position.rmse)
-            << ", p90 " << fmt("%.4f", c.position.p90) << ", max " << fmt("%.4f", c.position.max)
-            << "\n"
-            << "  heading error [deg]: mean " << fmt("%.3f", c.heading.mean) << ", median "
-            << fmt("%.3f", c.heading.median) << ", p90 " << fmt("%.3f", c.heading.p90) << ", max "
-            << fmt("%.3f", c.heading.max) << "\n";
+            << pm::evaluation::accuracyLines(c, "  ");
   if (converged) {
     std::cout << "  below " << o.converged_below_m << " m for good from reference pose " << first
               << " (" << fmt("%.1f", converged_t) << " s after the first): mean "
@@ -100,15 +95,9 @@ int run(const Options& o) {
     std::ostringstream ini;
     ini.precision(10);
     ini << "# pm_score summary (the [accuracy] keys of pm-localize --summary)\n[run]\nsteps = "
-        << rows.size() << "\n\n[accuracy]\nreference = " << o.reference
-        << "\nmatched = " << c.position.n << "\nunmatched = " << c.unmatched
-        << "\nposition_mean_m = " << c.position.mean
-        << "\nposition_median_m = " << c.position.median
-        << "\nposition_rmse_m = " << c.position.rmse << "\nposition_p90_m = " << c.position.p90
-        << "\nposition_max_m = " << c.position.max << "\nheading_mean_deg = " << c.heading.mean
-        << "\nheading_median_deg = " << c.heading.median << "\nheading_p90_deg = " << c.heading.p90
-        << "\nheading_max_deg = " << c.heading.max
-        << "\n\n[convergence]\nbelow_m = " << o.converged_below_m
+        << rows.size() << "\n\n"
+        << pm::evaluation::accuracyIniSection(o.reference, c)
+        << "\n[convergence]\nbelow_m = " << o.converged_below_m
         << "\nconverged = " << (converged ? "true" : "false") << "\nfrom_reference_pose = " << first
         << "\nafter_s = " << converged_t << "\nposition_mean_after_m = " << after.mean
         << "\nposition_max_after_m = " << after.max << "\n";
@@ -121,40 +110,31 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
+  bool help = false;
+  try {
+    pm::cli::CommandLine cl;
+    cl.flag("--help", &help, "-h")
+        .option("--estimate", &o.estimate)
+        .option("--log", &o.log)
+        .option("--reference", &o.reference)
+        .option("--summary", &o.summary)
+        .option("--converged-below-m", [&o](const std::string& v) {
+          o.converged_below_m = pm::cli::number("--converged-below-m", v);
+          if (!(o.converged_below_m > 0)) {
+            throw pm::cli::UsageError("--converged-below-m takes a distance > 0");
+          }
+        });
+    cl.parse(argc, argv);
+    if (!help && (o.estimate.empty() || o.log.empty() || o.reference.empty())) {
+      throw pm::cli::UsageError("--estimate, --log and --reference are required");
     }
-    if (i + 1 >= argc) {
-      std::cerr << "pm_score: " << a << " needs a value\n" << kUsage;
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (a == "--estimate") {
-      o.estimate = v;
-    } else if (a == "--log") {
-      o.log = v;
-    } else if (a == "--reference") {
-      o.reference = v;
-    } else if (a == "--summary") {
-      o.summary = v;
-    } else if (a == "--converged-below-m") {
-      char* end = nullptr;
-      o.converged_below_m = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(o.converged_below_m > 0)) {
-        std::cerr << "pm_score: --converged-below-m takes a distance > 0\n";
-        return 2;
-      }
-    } else {
-      std::cerr << "pm_score: unknown option '" << a << "'\n" << kUsage;
-      return 2;
-    }
-  }
-  if (o.estimate.empty() || o.log.empty() || o.reference.empty()) {
-    std::cerr << kUsage;
+  } catch (const pm::cli::UsageError& e) {
+    std::cerr << "pm_score: " << e.what() << "\n" << kUsage;
     return 2;
+  }
+  if (help) {
+    std::cout << kUsage;
+    return 0;
   }
   try {
     return run(o);

@@ -4,7 +4,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 pm_add_library(localize_tool
   SOURCES src/options.cpp src/summary.cpp src/tool.cpp
-  PUBLIC_DEPS pm::evaluation pm::global pm::common
+  PUBLIC_DEPS pm::cli pm::evaluation pm::global pm::common
   PRIVATE_DEPS pm::config pm::replay pm::localize pm::report pm::mapfile pm::sensors pm::msl pm::io
                opencv_imgcodecs)
 if(PM_BUILD_TESTS)

@@ -1,8 +1,11 @@
 #include "pm/config/config.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <sstream>
 
 #include "pm/io/error.hpp"
+#include "pm/io/number.hpp"
 
 namespace pm::config {
 namespace {
@@ -10,14 +13,23 @@ namespace {
 // "start_s:duration_s:offset_deg, ..." of [compass] bursts.
 std::vector<evaluation::CompassBurst> parseBursts(const io::ConfigReader& r, const std::string& text) {
   std::vector<evaluation::CompassBurst> out;
-  std::stringstream list(text);
+  std::string compact = text;  // "10:5:60, 40 : 2 : -30" -> "10:5:60,40:2:-30"
+  compact.erase(std::remove_if(compact.begin(), compact.end(),
+                               [](unsigned char c) { return std::isspace(c) != 0; }),
+                compact.end());
+  std::stringstream list(compact);
   std::string item;
   while (std::getline(list, item, ',')) {
-    double v[3];
-    char c1 = 0, c2 = 0, rest = 0;
-    std::istringstream one(item);
-    if (!(one >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ':' || c2 != ':' ||
-        (one >> rest) || !(v[1] >= 0)) {
+    double v[3] = {0.0, 0.0, 0.0};
+    std::stringstream fields(item);
+    std::string f;
+    int n = 0;
+    bool ok = true;
+    while (std::getline(fields, f, ':')) {
+      ok = ok && n < 3 && io::parseFinite(f, v[n]);
+      ++n;
+    }
+    if (!ok || n != 3 || !(v[1] >= 0)) {
       const io::IniDocument::Entry* e = r.document().find("compass", "bursts");
       throw io::ConfigError(r.document().name(), e ? std::to_string(e->line) : "",
                             "[compass] bursts: '" + item +

@@ -11,6 +11,7 @@
 #include "pm/io/carmen.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/file_kind.hpp"
 #include "pm/io/path.hpp"
 #include "pm/mapbuild/image_grid.hpp"
 #include "pm/mapbuild/msl_field.hpp"
@@ -18,16 +19,10 @@
 namespace pm::mapbuild {
 namespace {
 
-using io::endsWith;
 
 using pm::io::InputError;
 
 constexpr double kDefaultResolution = 0.05;
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string fileName(const std::string& path) {
   return std::filesystem::path(path).filename().string();
@@ -38,12 +33,6 @@ std::string num(double v) {
   o.precision(10);
   o << v;
   return o.str();
-}
-
-void requireFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
 }
 
 void requireNoOrigin(const BuildParams& p, SourceKind kind) {
@@ -71,8 +60,24 @@ pm::field::OccupancyGrid2D maybeResample(pm::field::OccupancyGrid2D grid, const 
   return placeLocalGrid(grid.state, g.width, g.height, g.resolution, origin, p.resolution_m);
 }
 
+// The one occupancy rule for range scans at known poses (CARMEN logs, simplemaps): each
+// beam ray-cast through the grid, hits against misses (scan_grid.hpp).
+SourceGrid gridFromScans(const std::vector<RangeScan>& scans, const BuildParams& p,
+                         const std::string& path, const ProgressFn& progress) {
+  const double res = p.resolution_m > 0 ? p.resolution_m : kDefaultResolution;
+  const pm::field::GridGeometry2D g = scanGridGeometry(scans, res, p.scans);
+  checkMemory(g, p, path, 8.0);  // hit and miss counters
+  SourceGrid out;
+  out.occupancy = occupancyFromScans(scans, g, p.scans, progress);
+  out.parameters = {{"scan_max_range_m", num(p.scans.max_range_m)},
+                    {"scan_free_range_m", num(p.scans.free_range_m)},
+                    {"scan_occupied_ratio", num(p.scans.occupied_ratio)},
+                    {"scan_min_hits", std::to_string(p.scans.min_hits)}};
+  return out;
+}
+
 SourceGrid loadCarmen(const std::string& path, const BuildParams& p, const ProgressFn& progress) {
-  requireFile(path);
+  io::requireFile(path);
   const pm::io::CarmenLog log = pm::io::readCarmenLog(path);
   if (!log.error.empty()) {
     // A map from half a log is a wrong map; refuse rather than build it.
@@ -89,23 +94,15 @@ SourceGrid loadCarmen(const std::string& path, const BuildParams& p, const Progr
   if (scans.empty()) {
     throw InputError(path, "", "no FLASER (or ROBOTLASER1) line with a pose: nothing to map");
   }
-  const double res = p.resolution_m > 0 ? p.resolution_m : kDefaultResolution;
-  const pm::field::GridGeometry2D g = scanGridGeometry(scans, res, p.scans);
-  checkMemory(g, p, path, 8.0);  // hit and miss counters
-  SourceGrid out;
-  out.occupancy = occupancyFromScans(scans, g, p.scans, progress);
+  SourceGrid out = gridFromScans(scans, p, path, progress);
   out.description = "CARMEN log " + fileName(path) + ": " + std::to_string(scans.size()) +
                     " laser keyframes at their logged (SLAM-corrected) poses, " +
                     std::to_string(scans.front().ranges.size()) + " beams in the first";
-  out.parameters = {{"scan_max_range_m", num(p.scans.max_range_m)},
-                    {"scan_free_range_m", num(p.scans.free_range_m)},
-                    {"scan_occupied_ratio", num(p.scans.occupied_ratio)},
-                    {"scan_min_hits", std::to_string(p.scans.min_hits)}};
   return out;
 }
 
 SourceGrid loadRosYaml(const std::string& path, const BuildParams& p) {
-  requireFile(path);
+  io::requireFile(path);
   const RosMapYaml y = parseRosMapYaml(pm::io::readWholeFile(path), path);
   const GreyImage im = loadGreyImage(y.image_path);
   const double res = p.resolution_m > 0 ? p.resolution_m : y.resolution;
@@ -144,7 +141,7 @@ SourceGrid loadPlainImage(const std::string& path, const BuildParams& p) {
 }
 
 SourceGrid loadMsl(const std::string& path, const BuildParams& p) {
-  requireFile(path);
+  io::requireFile(path);
   const MslMapSpec spec = loadMslFieldIni(path);
   const double res = p.resolution_m > 0 ? p.resolution_m : spec.resolution_m;
   checkMemory(mslFieldGeometry(spec.field, res), p, path);
@@ -171,15 +168,15 @@ SourceGrid loadMsl(const std::string& path, const BuildParams& p) {
 }  // namespace
 
 SourceKind sourceKindOf(const std::string& path) {
-  const std::string n = lower(fileName(path));
-  if (endsWith(n, ".simplemap") || endsWith(n, ".simplemap.gz")) return SourceKind::kMrptSimpleMap;
-  if (endsWith(n, ".gridmap") || endsWith(n, ".gridmap.gz")) return SourceKind::kMrptGridMap;
-  if (endsWith(n, ".yaml") || endsWith(n, ".yml")) return SourceKind::kRosYaml;
-  if (endsWith(n, ".png") || endsWith(n, ".pgm")) return SourceKind::kImage;
-  if (endsWith(n, ".ini")) return SourceKind::kMslField;
-  if (endsWith(n, ".bt") || endsWith(n, ".ot")) return SourceKind::kOctoMap;
-  if (endsWith(n, ".log") || endsWith(n, ".clf") || endsWith(n, ".gz") || endsWith(n, ".bz2")) {
-    return SourceKind::kCarmenLog;
+  switch (io::fileKind(path)) {
+    case io::FileKind::kMrptSimpleMap: return SourceKind::kMrptSimpleMap;
+    case io::FileKind::kMrptGridMap: return SourceKind::kMrptGridMap;
+    case io::FileKind::kRosYaml: return SourceKind::kRosYaml;
+    case io::FileKind::kImage: return SourceKind::kImage;
+    case io::FileKind::kIni: return SourceKind::kMslField;
+    case io::FileKind::kOctoMap: return SourceKind::kOctoMap;
+    case io::FileKind::kCarmenLog: return SourceKind::kCarmenLog;
+    default: break;
   }
   throw InputError(path, "",
                    "unknown input type (by extension); pm-map-build --help lists the types");
@@ -268,16 +265,15 @@ SourceGrid loadSourceGrid(const std::string& path, const BuildParams& p,
     }
     case SourceKind::kMrptSimpleMap: {
       std::size_t keyframes = 0;
-      const double res = p.resolution_m > 0 ? p.resolution_m : kDefaultResolution;
-      out.occupancy = loadMrptSimpleMap(path, res, thresholds(p), &keyframes);
-      checkMemory(out.occupancy.geometry, p, path);
+      const std::vector<RangeScan> scans = loadMrptSimpleMapScans(path, &keyframes);
+      out = gridFromScans(scans, p, path, progress);
       out.description = "MRPT simplemap " + fileName(path) + ": " + std::to_string(keyframes) +
-                        " keyframes inserted into a COccupancyGridMap2D";
-      out.parameters = thresholdParams(p);
+                        " keyframes, " + std::to_string(scans.size()) +
+                        " laser scans ray-cast like a CARMEN log's";
       break;
     }
     case SourceKind::kOctoMap:
-      requireFile(path);
+      io::requireFile(path);
       throw InputError(path, "",
                        "OctoMap (3D) maps are not supported yet: the .pmmap format has room for "
                        "them (docs/map-build.md), the builder does not");
