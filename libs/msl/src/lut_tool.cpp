@@ -4,12 +4,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "pm/cli/command_line.hpp"
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/ini.hpp"
@@ -39,36 +41,24 @@ const char* kUsage =
 
 using Args = std::map<std::string, std::vector<std::string>>;
 
-// "--key value" pairs and positionals (key ""); flags listed in `flags` take no value.
-bool parseArgs(int argc, const char* const* argv, const std::vector<std::string>& flags, Args& a,
-               std::ostream& err) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k.rfind("--", 0) != 0) {
-      a[""].push_back(k);
-    } else if (std::find(flags.begin(), flags.end(), k) != flags.end()) {
-      a[k].push_back("1");
-    } else if (i + 1 < argc) {
-      a[k].push_back(argv[++i]);
-    } else {
-      err << "pm-lut: " << k << " needs a value\n";
-      return false;
-    }
+// The subcommand's options through the shared parser: values collected per option
+// (--sample may repeat), positional words under "".
+void parseArgs(int argc, const char* const* argv, const std::vector<std::string>& options,
+               const std::vector<std::string>& flags, bool positional, Args& a) {
+  cli::CommandLine cl;
+  for (const std::string& o : options) cl.option(o, [&a, o](const std::string& v) { a[o].push_back(v); });
+  std::unique_ptr<bool[]> set(new bool[flags.size() + 1]());
+  for (std::size_t i = 0; i < flags.size(); ++i) cl.flag(flags[i], &set[i]);
+  if (positional) cl.positional([&a](const std::string& v) { a[""].push_back(v); });
+  cl.parse(argc, argv);
+  for (std::size_t i = 0; i < flags.size(); ++i) {
+    if (set[i]) a[flags[i]].push_back("1");
   }
-  return true;
 }
 
 std::string one(const Args& a, const std::string& k, const std::string& def = "") {
   const auto it = a.find(k);
   return it == a.end() || it->second.empty() ? def : it->second.back();
-}
-
-void checkKnown(const Args& a, const std::vector<std::string>& known) {
-  for (const auto& [k, v] : a) {
-    if (!k.empty() && std::find(known.begin(), known.end(), k) == known.end()) {
-      throw std::invalid_argument("unknown option " + k);
-    }
-  }
 }
 
 int intArg(const std::string& s, const std::string& name, int lo, int hi) {
@@ -106,7 +96,6 @@ void writePng(const std::string& path, const cv::Mat& img) {
 }
 
 int buildCmd(const Args& a, std::ostream& out) {
-  checkKnown(a, {"--config", "--out", "--bits", "--sample", "--min-votes", "--fill-from-boxes"});
   const std::string cfg = one(a, "--config"), dst = one(a, "--out");
   if (dst.empty()) throw std::invalid_argument("build needs --out TABLE.lut");
   vision::LutParams lp;
@@ -145,7 +134,6 @@ int buildCmd(const Args& a, std::ostream& out) {
 }
 
 int applyCmd(const Args& a, std::ostream& out) {
-  checkKnown(a, {"--lut", "--image", "--out", "--config", "--scan-png", "--points"});
   const std::string lutp = one(a, "--lut"), imgp = one(a, "--image"), dst = one(a, "--out");
   if (lutp.empty() || imgp.empty() || dst.empty()) throw std::invalid_argument("apply needs --lut, --image and --out");
   const vision::ColourLut lut = readLutFile(lutp);
@@ -183,7 +171,6 @@ int applyCmd(const Args& a, std::ostream& out) {
 }
 
 int infoCmd(const Args& a, std::ostream& out) {
-  checkKnown(a, {});
   if (!a.count("") || a.at("").size() != 1) throw std::invalid_argument("info takes one TABLE.lut");
   const std::string path = a.at("")[0];
   const vision::ColourLut lut = readLutFile(path);
@@ -200,7 +187,6 @@ int infoCmd(const Args& a, std::ostream& out) {
 }
 
 int calibrateCmd(const Args& a, std::ostream& out) {
-  checkKnown(a, {"--marks", "--degree", "--max-distance"});
   const std::string path = one(a, "--marks");
   if (path.empty()) throw std::invalid_argument("calibrate needs --marks MARKS.csv");
   std::ifstream in(path);
@@ -266,7 +252,22 @@ int runLutTool(int argc, const char* const* argv, std::ostream& out, std::ostrea
   }
   const std::string cmd = argv[1];
   Args a;
-  if (!parseArgs(argc - 1, argv + 1, {"--fill-from-boxes"}, a, err)) return 2;
+  try {
+    if (cmd == "build") {
+      parseArgs(argc - 1, argv + 1, {"--config", "--out", "--bits", "--sample", "--min-votes"},
+                {"--fill-from-boxes"}, false, a);
+    } else if (cmd == "apply") {
+      parseArgs(argc - 1, argv + 1, {"--lut", "--image", "--out", "--config", "--scan-png", "--points"}, {},
+                false, a);
+    } else if (cmd == "info") {
+      parseArgs(argc - 1, argv + 1, {}, {}, true, a);
+    } else if (cmd == "calibrate") {
+      parseArgs(argc - 1, argv + 1, {"--marks", "--degree", "--max-distance"}, {}, false, a);
+    }
+  } catch (const cli::UsageError& e) {
+    err << "pm-lut " << cmd << ": " << e.what() << "\n" << kUsage;
+    return 2;
+  }
   try {
     if (cmd == "build") return buildCmd(a, out);
     if (cmd == "apply") return applyCmd(a, out);

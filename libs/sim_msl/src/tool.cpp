@@ -1,9 +1,11 @@
 #include "pm/sim_msl/tool.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <string>
 
+#include "pm/cli/command_line.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/ini.hpp"
 #include "pm/io/progress.hpp"
@@ -24,76 +26,48 @@ const char* kUsage =
     "a pm-localize config (default: the simulated camera, as in configs/msl.ini).\n"
     "Defaults: 10 s, seed 1, 3 m/s, 25 Hz.\n";
 
-bool parseNumber(const std::string& s, double& v) {
-  try {
-    std::size_t used = 0;
-    v = std::stod(s, &used);
-    return used == s.size() && std::isfinite(v);
-  } catch (const std::exception&) {
-    return false;
-  }
+std::string fmtNum(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 }  // namespace
 
 int runSimulateMslTool(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   std::string field, dir, camera;
   MslSimParams p;
-  bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& v) {
-      if (i + 1 >= argc) return false;
-      v = argv[++i];
-      return true;
+  bool quiet = false, help = false;
+  // A number option within [lo, hi] (integer when asked), as UsageError otherwise.
+  auto ranged = [](const std::string& name, double lo, double hi, bool integer, const std::string& unit) {
+    return [=](const std::string& v) {
+      const double x = cli::number(name, v);
+      if (!(x > lo || (integer && x >= lo)) || x > hi || (integer && x != std::floor(x))) {
+        throw cli::UsageError(name + " must be " + (integer ? "an integer " : "") + "in " +
+                              (integer ? "[" : "(") + fmtNum(lo) + ", " + fmtNum(hi) + "]" + unit + ", got " + v);
+      }
+      return x;
     };
-    std::string v;
-    double num = 0;
-    if (a == "--help" || a == "-h") {
-      out << kUsage;
-      return 0;
-    } else if (a == "--field" && value(field)) {
-    } else if (a == "--out" && value(dir)) {
-    } else if (a == "--camera" && value(camera)) {
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if ((a == "--seconds" || a == "--seed" || a == "--max-speed" || a == "--rate") && value(v)) {
-      if (!parseNumber(v, num)) {
-        err << "pm-simulate msl: " << a << " expects a number, got '" << v << "'\n";
-        return 2;
-      }
-      if (a == "--seconds") {
-        if (!(num > 0 && num <= 3600)) {
-          err << "pm-simulate msl: --seconds must be in (0, 3600], got " << v << "\n";
-          return 2;
-        }
-        p.seconds = num;
-      } else if (a == "--seed") {
-        if (!(num >= 0 && num <= 4294967295.0) || num != std::floor(num)) {
-          err << "pm-simulate msl: --seed must be an integer in [0, 4294967295], got " << v << "\n";
-          return 2;
-        }
-        p.seed = unsigned(num);
-      } else if (a == "--max-speed") {
-        if (!(num > 0 && num <= 6)) {
-          err << "pm-simulate msl: --max-speed must be in (0, 6] m/s, got " << v << "\n";
-          return 2;
-        }
-        p.max_speed_mps = num;
-      } else {
-        if (!(num >= 1 && num <= 100)) {
-          err << "pm-simulate msl: --rate must be in [1, 100] Hz, got " << v << "\n";
-          return 2;
-        }
-        p.frame_rate_hz = num;
-      }
-    } else {
-      err << "pm-simulate msl: unknown or incomplete argument '" << a << "'\n" << kUsage;
-      return 2;
-    }
-  }
-  if (field.empty() || dir.empty()) {
-    err << "pm-simulate msl: --field and --out are required\n" << kUsage;
+  };
+  cli::CommandLine cl;
+  cl.flag("--help", &help, "-h")
+      .option("--field", &field)
+      .option("--out", &dir)
+      .option("--camera", &camera)
+      .flag("--quiet", &quiet)
+      .option("--seconds", [&](const std::string& v) { p.seconds = ranged("--seconds", 0, 3600, false, " s")(v); })
+      .option("--seed", [&](const std::string& v) { p.seed = unsigned(ranged("--seed", 0, 4294967295.0, true, "")(v)); })
+      .option("--max-speed", [&](const std::string& v) { p.max_speed_mps = ranged("--max-speed", 0, 6, false, " m/s")(v); })
+      .option("--rate", [&](const std::string& v) { p.frame_rate_hz = ranged("--rate", 0, 100, false, " Hz")(v); });
+  try {
+    cl.parse(argc, argv);
+    if (!help && (field.empty() || dir.empty())) throw cli::UsageError("--field and --out are required");
+  } catch (const cli::UsageError& e) {
+    err << "pm-simulate msl: " << e.what() << "\n" << kUsage;
     return 2;
+  }
+  if (help) {
+    out << kUsage;
+    return 0;
   }
   try {
     const auto spec = pm::mapbuild::loadMslFieldIni(field);

@@ -71,7 +71,7 @@ TEST(SimulateMslTool, BadCommandLinesAndFiles) {
   r = pm::test::runTool(pm::sim_msl::runSimulateMslTool, "msl",
                         {"--field", kField, "--out", dir, "--seconds", "-1"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--seconds must be in (0, 3600]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--seconds must be in (0, 3600] s, got -1"), std::string::npos) << r.err;
   r = pm::test::runTool(pm::sim_msl::runSimulateMslTool, "msl",
                         {"--field", dir + "/missing.ini", "--out", dir});
   EXPECT_EQ(r.code, 1);
