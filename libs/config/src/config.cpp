@@ -84,6 +84,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.get("log", "odom_topic", lg.odom_topic);
   r.get("log", "odom_frame", lg.odom_frame);
   r.get("log", "base_frame", lg.base_frame);
+  r.get("log", "camera_label", lg.camera_label);
 
   r.get("laser", "range_min_m", c.laser.range_min_m);
   r.get("laser", "decimation", c.laser.decimation);
@@ -107,6 +108,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.get("odometry", "sigma_theta_per_rad", o.sigma_theta_per_rad);
   r.get("odometry", "q_floor_xy_m2", o.q_floor_xy_m2);
   r.get("odometry", "q_floor_theta_rad2", o.q_floor_theta_rad2);
+  r.get("odometry", "omnidirectional", o.omnidirectional);
 
   // docs/odometry-faults.md
   track::OdometryCheckParams& oc = c.localizer.tracking.odometry_check;
@@ -206,6 +208,18 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   std::string bursts;
   r.get("compass", "bursts", bursts);
   if (!bursts.empty()) rc.bursts = parseBursts(r, bursts);
+
+  const io::IniDocument& doc = r.document();
+  if (doc.hasSection("mirror")) {
+    vision::VisionParams v;
+    vision::readVisionParams(r, v);
+    c.vision = v;
+    lg.read_images = true;
+  } else if (doc.hasSection("lut") || doc.hasSection("scan")) {
+    const std::string s = doc.hasSection("lut") ? "lut" : "scan";
+    throw io::ConfigError(doc.name(), "line " + std::to_string(doc.section(s)->line),
+                          "[" + s + "] without a [mirror] section: the camera needs its mirror calibration");
+  }
 }
 
 LocalizeConfig loadLocalizeConfig(const std::string& path) {

@@ -26,6 +26,8 @@ const char* const kUsage =
     "                      one) | reference:REF (readings made from a reference with the\n"
     "                      [compass] noise, bias and bursts: a test aid)\n"
     "  --hypotheses FILE   per cycle and hypothesis: id, pose, cost, score, state\n"
+    "  --lut FILE          MSL camera: the colour table (pm-lut build); default: built\n"
+    "                      from the config's [lut] HSV boxes\n"
     "  --start-scan N      begin at the N-th laser scan of the log (0-based)\n"
     "  --sensor LABEL      which laser of a rawlog with several\n"
     "  --scan-topic T      ROS bag: the LaserScan topic (default /scan, else the only one)\n"
@@ -91,6 +93,7 @@ Options parseOptions(int argc, const char* const* argv) {
                 }
               })
       .option("--hypotheses", &o.hypotheses)
+      .option("--lut", &o.lut)
       .option("--relations", &o.relations)
       .option("--report", &o.report)
       .option("--summary", &o.summary)

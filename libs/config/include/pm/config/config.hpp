@@ -12,6 +12,7 @@
 #include "pm/replay/replay.hpp"
 #include "pm/sensors/laser_scan.hpp"
 #include "pm/sensors/tilting_laser.hpp"
+#include "pm/vision/params.hpp"
 
 namespace pm::config {
 
@@ -25,10 +26,13 @@ struct LocalizeConfig {
   replay::ReplayParams replay;         // [log]
   // [compass]: the reference compass of --compass reference:REF, a test aid.
   evaluation::ReferenceCompassParams compass;
+  // [lut], [mirror], [scan]: an MSL camera (docs/msl.md). Present when the file has a
+  // [mirror] section; the log's camera images are then replayed (replay.read_images).
+  std::optional<vision::VisionParams> vision;
 };
 
 // Sections: [log], [laser], [tilting_laser], [tracking], [odometry], [match], [rprop],
-// [global], [lost], [compass].
+// [global], [lost], [compass], and for an MSL camera [lut], [mirror], [scan].
 void readConfig(io::ConfigReader& reader, LocalizeConfig& config);
 LocalizeConfig loadLocalizeConfig(const std::string& path);
 
