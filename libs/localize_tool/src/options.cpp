@@ -130,9 +130,11 @@ Options parseOptions(int argc, const char* const* argv) {
       if (v.size() != 3) throw UsageError("--init takes x,y,yaw_deg");
       o.init = {v[0], v[1], deg2rad(v[2])};
     } else if (a == "--start-scan") {
-      const auto v = parseNumbers(value(), "--start-scan");
-      if (v.size() != 1 || v[0] < 0 || v[0] != std::floor(v[0])) {
-        throw UsageError("--start-scan takes a scan index >= 0");
+      const std::string value_text = value();
+      const auto v = parseNumbers(value_text, "--start-scan");
+      // Range first: a float -> integer conversion out of range is UB (1e30).
+      if (v.size() != 1 || !(v[0] >= 0 && v[0] <= 1e12) || v[0] != std::floor(v[0])) {
+        throw UsageError("--start-scan takes a scan index in [0, 1e12] (0-based), got " + value_text);
       }
       o.start_scan = static_cast<long>(v[0]);
     } else {

@@ -208,6 +208,12 @@ Inputs loadInputs(const Options& o) {
   in.total_scans = static_cast<std::size_t>(
       std::count_if(in.log.events.begin(), in.log.events.end(),
                     [](const ReplayEvent& e) { return e.type == ReplayEvent::Type::kScan; }));
+  if (o.start_scan > 0 && static_cast<std::size_t>(o.start_scan) >= in.total_scans) {
+    throw UsageError("--start-scan " + std::to_string(o.start_scan) +
+                     " is past the end of the log: " + o.log + " has " +
+                     std::to_string(in.total_scans) + " scans (allowed 0.." +
+                     std::to_string(in.total_scans == 0 ? 0 : in.total_scans - 1) + ")");
+  }
   return in;
 }
 

@@ -361,6 +361,44 @@ TEST_F(LocalizeTool, UnknownConfigKeyNamesFileSectionAndKey) {
   EXPECT_TRUE(has(r.err, "min_point")) << r.err;
 }
 
+TEST_F(LocalizeTool, ConfigValuesOutOfRangeNameTheKeyAndTheRange) {
+  struct Case {
+    const char* text;
+    const char* expected;
+  };
+  for (const Case c : {Case{"[rprop]\neta_plus = 0.5\n", "[rprop] eta_plus = '0.5': expected a value in [1.0001, 10]"},
+                       Case{"[global]\npolish_radius_m = 100\n", "[global] polish_radius_m = '100': expected a value in [0, 5]"},
+                       Case{"[match]\nlc_m = -1\n", "[match] lc_m = '-1': expected a value in [0.01, 100]"},
+                       Case{"[tracking]\nmin_points = 0\n", "[tracking] min_points = '0': expected an integer in [1, 1000000]"},
+                       Case{"[odometry_check]\nmax_turn_rate_per_s_deg = 0\n",
+                            "max_turn_rate_per_s_deg = '0': expected a value in [1, 7200] degrees"}}) {
+    writeConfig("range.ini", c.text);
+    auto args = base(path("run.clf"));
+    args.push_back("--config");
+    args.push_back(path("range.ini"));
+    const ToolRun r = run(args);
+    EXPECT_EQ(r.code, localize_tool::kExitBadInput) << c.text;
+    EXPECT_TRUE(has(r.err, "range.ini:2")) << r.err;
+    EXPECT_TRUE(has(r.err, c.expected)) << r.err;
+  }
+}
+
+TEST_F(LocalizeTool, StartScanOutOfRangeIsAnError) {
+  auto huge = base(path("run.clf"));
+  huge.push_back("--start-scan");
+  huge.push_back("1e30");
+  const ToolRun h = run(huge);
+  EXPECT_EQ(h.code, localize_tool::kExitUsage);
+  EXPECT_TRUE(has(h.err, "--start-scan takes a scan index in [0, 1e12]")) << h.err;
+  auto past = base(path("run.clf"));
+  past.push_back("--start-scan");
+  past.push_back("100000");
+  const ToolRun p = run(past);
+  EXPECT_EQ(p.code, localize_tool::kExitBadInput);
+  EXPECT_TRUE(has(p.err, "--start-scan 100000 is past the end of the log")) << p.err;
+  EXPECT_FALSE(fileExists(path("traj.tum")));
+}
+
 TEST_F(LocalizeTool, CorruptMapIsRejected) {
   std::string bytes = readFile(path("map.pmmap"));
   bytes[bytes.size() / 2] ^= 0x5a;

@@ -67,9 +67,14 @@ double parseNumber(const std::string& opt, const std::string& text) {
   return v;
 }
 
-double parsePositive(const std::string& opt, const std::string& text) {
+// A number in [lo, hi]; the message names the option and the range.
+double parseInRange(const std::string& opt, const std::string& text, double lo, double hi) {
   const double v = parseNumber(opt, text);
-  if (!(v > 0)) throw UsageError(opt + " must be > 0, got " + text);
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream m;
+    m << opt << " must be in [" << lo << ", " << hi << "], got " << text;
+    throw UsageError(m.str());
+  }
   return v;
 }
 
@@ -99,11 +104,13 @@ Options parse(int argc, const char* const* argv) {
     } else if (a == "--preview") {
       o.preview = value();
     } else if (a == "--resolution") {
-      o.params.resolution_m = parsePositive(a, value());
+      // 0.1 mm .. 100 m per cell: beyond either end no map is meant (1e-12 would ask for
+      // 10^26 cells; the memory check would refuse it too, less clearly).
+      o.params.resolution_m = parseInRange(a, value(), 1e-4, 100.0);
     } else if (a == "--d-max") {
-      o.params.d_max_m = parsePositive(a, value());
+      o.params.d_max_m = parseInRange(a, value(), 1e-3, 100.0);
     } else if (a == "--max-memory-mb") {
-      o.params.max_memory_mb = parsePositive(a, value());
+      o.params.max_memory_mb = parseInRange(a, value(), 1.0, 1e7);
     } else if (a == "--origin") {
       const std::string v = value();
       const auto comma = v.find(',');

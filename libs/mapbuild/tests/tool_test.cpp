@@ -2,6 +2,8 @@
 // input of issue 3 giving a clear message and a non-zero exit code.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
@@ -89,6 +91,18 @@ TEST_F(MapBuildTool, BuildsAYamlMapAndInfoDescribesIt) {
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err, "");
+}
+
+TEST_F(MapBuildTool, NumbersOutOfRangeNameTheOptionAndTheRange) {
+  for (const auto& [opt, v, expected] :
+       {std::tuple<std::string, std::string, std::string>{"--resolution", "1e-12",
+                                                          "--resolution must be in [0.0001, 100]"},
+        {"--d-max", "1e9", "--d-max must be in [0.001, 100]"},
+        {"--max-memory-mb", "0", "--max-memory-mb must be in [1, 1e+07]"}}) {
+    const ToolRun r = run({"in.yaml", "--out", "x.pmmap", opt, v});
+    EXPECT_EQ(r.code, 2) << opt;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+  }
 }
 
 TEST_F(MapBuildTool, MissingFile) {
