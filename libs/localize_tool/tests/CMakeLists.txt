@@ -7,15 +7,10 @@ pm_add_test(localize_tool_unit_test
   DEPS pm::localize_tool pm::sim pm::mapfile pm::io mrpt::io mrpt::serialization mrpt::obs
   LABELS unit)
 
+# dataset_test: the accuracy targets; fault_dataset_test: odometry and sensor faults
+# injected into the Radish logs (docs/odometry-faults.md).
 pm_add_test(localize_tool_dataset_test
-  SOURCES dataset_test.cpp
-  DEPS pm::localize_tool pm::mapbuild pm::io
-  LABELS dataset
-  TIMEOUT 300)
-
-# Odometry and sensor faults injected into the Radish logs (docs/odometry-faults.md).
-pm_add_test(localize_fault_dataset_test
-  SOURCES fault_dataset_test.cpp
+  SOURCES dataset_test.cpp fault_dataset_test.cpp
   DEPS pm::localize_tool pm::mapbuild pm::io
   LABELS dataset
   TIMEOUT 300)
