@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "pm/common/pose.hpp"
+#include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
 #include "pm/mapbuild/build.hpp"
 #include "pm/mapfile/pmmap.hpp"
@@ -275,6 +277,47 @@ TEST(MrptMaps, GridmapLoadsAtItsOwnResolution) {
   const SourceGrid g = loadSourceGrid(path, BuildParams{});
   EXPECT_NEAR(g.occupancy.geometry.resolution, 0.08, 1e-6);
   EXPECT_GT(g.occupancy.count(pm::field::kOccupied), 1000u);
+}
+
+// Issue 13: the memory limit is checked before MRPT deserialises or builds a grid. A
+// gridmap whose header claims 100000 x 100000 cells (10 GB for MRPT alone) is refused
+// from its header; a simplemap gridded at 1 mm is refused from its keyframes' extent,
+// before COccupancyGridMap2D::loadFromSimpleMap allocates.
+TEST(MrptMaps, MemoryLimitIsCheckedBeforeMrptAllocates) {
+  const std::string dir = test::makeTempDir("mrptbig");
+  const std::string grid = "/usr/share/mrpt/datasets/2006-MalagaCampus.gridmap.gz";
+  if (requireFile(grid)) {
+    std::string bytes = io::readWholeFile(grid);
+    ASSERT_EQ(bytes.compare(1, 19, "COccupancyGridMap2D"), 0);
+    const auto put = [&bytes](std::size_t off, auto v) { std::memcpy(&bytes[off], &v, sizeof v); };
+    float x0, y0, res;
+    std::memcpy(&x0, &bytes[30], 4);
+    std::memcpy(&y0, &bytes[38], 4);
+    std::memcpy(&res, &bytes[46], 4);
+    put(22, std::uint32_t{100000});
+    put(26, std::uint32_t{100000});
+    put(34, static_cast<float>(x0 + 100000 * res));
+    put(42, static_cast<float>(y0 + 100000 * res));
+    test::writeFile(dir + "/huge.gridmap", bytes.substr(0, 4096));  // and cut short
+    try {
+      loadSourceGrid(dir + "/huge.gridmap", BuildParams{});
+      ADD_FAILURE() << "a gridmap of 10^10 cells was accepted";
+    } catch (const MemoryLimitError& e) {
+      EXPECT_NE(std::string(e.what()).find("100000 x 100000"), std::string::npos) << e.what();
+    }
+  }
+  const std::string sm = "/usr/share/mrpt/datasets/localization_demo.simplemap.gz";
+  if (requireFile(sm)) {
+    BuildParams p;
+    p.resolution_m = 0.001;
+    try {
+      loadSourceGrid(sm, p);
+      ADD_FAILURE() << "a simplemap at 1 mm was gridded";
+    } catch (const MemoryLimitError& e) {
+      EXPECT_NE(std::string(e.what()).find("more than --max-memory-mb"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(MrptMaps, TruncatedFilesAreInputErrors) {
