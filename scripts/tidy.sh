@@ -22,7 +22,7 @@ log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 start=$(date +%s)
 printf '%s\n' "${files[@]}" |
-  xargs -P "${PM_JOBS:-2}" -n 1 nice -n 19 clang-tidy -p "$BUILD_DIR" --quiet 2>/dev/null >"$log" || true
+  xargs -P "${PM_JOBS:-2}" -n 1 nice -n "${PM_NICE:-10}" clang-tidy -p "$BUILD_DIR" --quiet 2>/dev/null >"$log" || true
 n=$(grep -cE "(warning|error): " "$log" || true)
 if [ "$n" != 0 ]; then cat "$log"; fi
 echo "tidy: ${#files[@]} files, $n findings, $(( $(date +%s) - start )) s"
