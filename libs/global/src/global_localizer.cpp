@@ -1,5 +1,7 @@
 #include "pm/global/global_localizer.hpp"
 
+#include "pm/common/numeric.hpp"
+
 #include "pm/global/rules.hpp"
 
 #include <algorithm>
@@ -71,14 +73,16 @@ std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& 
   // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
   // depend on how the map was cropped.
   const double s = params.grid_spacing_m;
-  std::unordered_map<std::int64_t, BlockChoice> blocks;
-  std::vector<std::int64_t> order;  // first-seen order of the keys
+  std::unordered_map<std::uint64_t, BlockChoice> blocks;
+  std::vector<std::uint64_t> order;  // first-seen order of the keys
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     if (samples[i].d < params.min_clearance_m) continue;
     const Eigen::Vector2d& p = candidates[i];
-    const std::int64_t bx = static_cast<std::int64_t>(std::floor(p.x() / s));
-    const std::int64_t by = static_cast<std::int64_t>(std::floor(p.y() / s));
-    const std::int64_t key = (by << 32) ^ (bx & 0xffffffff);
+    const std::int64_t bx = saturatingFloor<std::int64_t>(p.x() / s);
+    const std::int64_t by = saturatingFloor<std::int64_t>(p.y() / s);
+    // CONVENTIONS §13: hash in unsigned arithmetic (a negative block shifted is UB).
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(by) << 32) ^ (static_cast<std::uint64_t>(bx) & 0xffffffffu);
     const Eigen::Vector2d c((bx + 0.5) * s, (by + 0.5) * s);
     auto [it, inserted] = blocks.try_emplace(key);
     if (inserted) order.push_back(key);
@@ -91,7 +95,7 @@ std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& 
     }
   }
   out.reserve(blocks.size());
-  for (std::int64_t key : order) out.push_back(blocks[key].p);
+  for (const std::uint64_t key : order) out.push_back(blocks[key].p);
   // Row-major, x fastest, whatever the input order.
   std::sort(out.begin(), out.end(), [s](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     const double ay = std::floor(a.y() / s), by = std::floor(b.y() / s);

@@ -1,5 +1,7 @@
 #include "pm/global/rules.hpp"
 
+#include "pm/common/numeric.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -33,15 +35,18 @@ std::vector<MergeRecord> mergeHypotheses(std::vector<Hypothesis>& live, const Gl
                    [&live](std::size_t a, std::size_t b) { return live[a].cost < live[b].cost; });
   const double cell = std::max(p.d_merge_m, 1e-6);
   const double d2max = p.d_merge_m * p.d_merge_m;
-  const auto key = [](std::int64_t cx, std::int64_t cy) { return (cy << 32) ^ (cx & 0xffffffff); };
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> kept;
+  // CONVENTIONS §13: hash in unsigned arithmetic (a negative cell shifted is UB).
+  const auto key = [](std::int64_t cx, std::int64_t cy) {
+    return (static_cast<std::uint64_t>(cy) << 32) ^ (static_cast<std::uint64_t>(cx) & 0xffffffffu);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> kept;
   std::vector<std::uint32_t> into(live.size(), 0);
   std::vector<std::size_t> rank(live.size());
   for (std::size_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
   for (std::size_t i : order) {
     const Hypothesis& h = live[i];
-    const std::int64_t cx = static_cast<std::int64_t>(std::floor(h.pose.x / cell));
-    const std::int64_t cy = static_cast<std::int64_t>(std::floor(h.pose.y / cell));
+    const std::int64_t cx = saturatingFloor<std::int64_t>(h.pose.x / cell);
+    const std::int64_t cy = saturatingFloor<std::int64_t>(h.pose.y / cell);
     // Of the kept hypotheses within reach, it joins the cheapest (the first kept).
     std::size_t found = live.size();
     for (std::int64_t dy = -1; dy <= 1; ++dy) {
