@@ -75,7 +75,7 @@ RosMapYaml parseRosMapYaml(const std::string& text, const std::string& name) {
     const auto colon = line.find(':');
     if (colon == std::string::npos) {
       throw InputError(name, "line " + std::to_string(line_no),
-                       "expected \"key: value\", got \"" + line + "\"");
+                       R"(expected "key: value", got ")" + line + "\"");
     }
     const std::string key = trim(line.substr(0, colon));
     if (kv.count(key)) {

@@ -14,9 +14,9 @@ template <typename Int>
 bool fitsIn(double v) {
   static_assert(std::is_integral_v<Int>);
   // Both bounds are exact in double for every integer type up to 64 bits: min is
-  // -2^k, and max + 1 is 2^k.
-  constexpr double lo = static_cast<double>(std::numeric_limits<Int>::min());
-  constexpr double hi_excl = static_cast<double>(std::numeric_limits<Int>::max() / 2 + 1) * 2.0;
+  // -2^digits (or 0), and max + 1 is 2^digits.
+  const double lo = static_cast<double>(std::numeric_limits<Int>::min());
+  const double hi_excl = std::ldexp(1.0, std::numeric_limits<Int>::digits);
   return v > lo - 1.0 && v < hi_excl;
 }
 
