@@ -260,6 +260,12 @@ Inputs loadInputs(const Options& o) {
     throw io::InputError(o.log, "", "the config describes a camera ([mirror]) but the log holds no "
                                     "camera image (CObservationImage)");
   }
+  if (o.start_scan > 0 && static_cast<std::size_t>(o.start_scan) >= in.total_scans) {
+    throw UsageError("--start-scan " + std::to_string(o.start_scan) +
+                     " is past the end of the log: " + o.log + " has " +
+                     std::to_string(in.total_scans) + " scans (allowed 0.." +
+                     std::to_string(in.total_scans == 0 ? 0 : in.total_scans - 1) + ")");
+  }
   return in;
 }
 

@@ -67,9 +67,14 @@ std::string help() {
          "\nExit codes: 0 ok, 1 bad input or failed build, 2 bad command line.\n";
 }
 
-double parsePositive(const std::string& opt, const std::string& text) {
+// A number in [lo, hi]; the message names the option and the range.
+double parseInRange(const std::string& opt, const std::string& text, double lo, double hi) {
   const double v = cli::number(opt, text);
-  if (!(v > 0)) throw UsageError(opt + " must be > 0, got " + text);
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream m;
+    m << opt << " must be in [" << lo << ", " << hi << "], got " << text;
+    throw UsageError(m.str());
+  }
   return v;
 }
 
@@ -89,12 +94,16 @@ Options parse(int argc, const char* const* argv) {
       .option("--out", &o.out, "-o")
       .option("--preview", &o.preview)
       .option("--resolution",
-              [&o](const std::string& v) { o.params.resolution_m = parsePositive("--resolution", v); })
+              [&o](const std::string& v) {
+                // 0.1 mm .. 100 m per cell: beyond either end no map is meant (1e-12 would
+                // ask for 10^26 cells; the memory check would refuse it too, less clearly).
+                o.params.resolution_m = parseInRange("--resolution", v, 1e-4, 100.0);
+              })
       .option("--d-max",
-              [&o](const std::string& v) { o.params.d_max_m = parsePositive("--d-max", v); })
+              [&o](const std::string& v) { o.params.d_max_m = parseInRange("--d-max", v, 1e-3, 100.0); })
       .option("--max-memory-mb",
               [&o](const std::string& v) {
-                o.params.max_memory_mb = parsePositive("--max-memory-mb", v);
+                o.params.max_memory_mb = parseInRange("--max-memory-mb", v, 1.0, 1e7);
               })
       .option("--z-min", octo(&o.params.octomap.z_min_m, "--z-min"))
       .option("--z-max", octo(&o.params.octomap.z_max_m, "--z-max"))
