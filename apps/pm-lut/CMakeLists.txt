@@ -1,3 +1,1 @@
-add_executable(pm-lut main.cpp)
-target_compile_options(pm-lut PRIVATE ${PM_WARNINGS})
-target_link_libraries(pm-lut PRIVATE pm::msl)
+pm_add_app(pm-lut SOURCES main.cpp DEPS pm::msl pm::buildinfo)

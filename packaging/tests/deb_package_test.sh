@@ -17,7 +17,8 @@ dev=$(ls "$out"/pm-localize-dev_*.deb 2>/dev/null | awk 'NR == 1') || true
 [ -f "$dev" ] || fail "no pm-localize-dev_*.deb in the CPack output: $(ls "$out")"
 
 contents=$(dpkg-deb -c "$runtime")
-for f in ./usr/bin/pm-localize ./usr/bin/pm-map-build ./usr/bin/pm-robot \
+for f in ./usr/bin/pm-localize ./usr/bin/pm-map-build ./usr/bin/pm-robot ./usr/bin/pm-simulate \
+         ./usr/bin/pm-lut \
          ./usr/share/pm-localize/configs/radish.ini ./usr/lib/systemd/system/pm-robot.service; do
   grep -q " $f\$" <<<"$contents" || fail "$(basename "$runtime") lacks $f"
 done

@@ -13,7 +13,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 cmake --install "$build" --prefix "$prefix" > "$work/install.log" ||
   { cat "$work/install.log" >&2; fail "cmake --install failed"; }
 
-for f in bin/pm-localize bin/pm-map-build share/pm-localize/configs/radish.ini \
+for f in bin/pm-localize bin/pm-map-build bin/pm-robot bin/pm-simulate bin/pm-lut \
+         share/pm-localize/configs/radish.ini share/pm-localize/configs/robvigil.ini \
          include/pm/localize/localizer.hpp include/pm/match/perfect_match.hpp \
          lib/systemd/system/pm-robot.service; do
   [ -e "$prefix/$f" ] || fail "the install lacks $f"
@@ -30,7 +31,13 @@ while IFS= read -r inc; do
 done < <(grep -rhoE '#include "pm/[^"]+"' "$prefix/include" | sed 's/#include "//; s/"$//' | sort -u)
 [ -z "$(find "$prefix/include" -path '*/src/*')" ] || fail "private headers installed"
 
-"$prefix/bin/pm-localize" --version | grep -q "^pm-localize " || fail "pm-localize --version"
+for tool in pm-localize pm-map-build pm-robot pm-simulate pm-lut; do
+  "$prefix/bin/$tool" --version > "$work/version.txt" || fail "$tool --version exited non-zero"
+  grep -q "^$tool [0-9]" "$work/version.txt" || fail "$tool --version: $(cat "$work/version.txt")"
+  grep -q "MRPT .*OpenCV .*OctoMap .*Ceres " "$work/version.txt" ||
+    fail "$tool --version lacks the dependency versions: $(cat "$work/version.txt")"
+done
+
 
 cmake -S "$src/examples/consumer" -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_PREFIX_PATH="$prefix" > "$work/consumer.log" 2>&1 ||
@@ -48,6 +55,12 @@ cmake --build "$work/consumer" > "$work/consumer-build.log" 2>&1 ||
 "$work/consumer/pm-consumer" "$work/map.pmmap" "$mrpt_data/localization_demo.rawlog" \
   3.4867 -10.2261 -28.70 > "$work/consumer.tum"
 grep -v '^#' "$work/tool.tum" > "$work/tool-poses.tum"
+# An installed tool finds a bare config name in the installed share/ and says which file.
+"$prefix/bin/pm-localize" --map "$work/map.pmmap" --log "$mrpt_data/localization_demo.rawlog" \
+  --config mrpt-demo --init 3.4867,-10.2261,-28.70 --out "$work/cfg.tum" --quiet \
+  > /dev/null 2> "$work/cfg.err" || { cat "$work/cfg.err" >&2; fail "pm-localize --config mrpt-demo"; }
+grep -q "config: $prefix/share/pm-localize/configs/mrpt-demo.ini" "$work/cfg.err" ||
+  fail "pm-localize did not use the installed mrpt-demo.ini: $(cat "$work/cfg.err")"
 [ -s "$work/consumer.tum" ] || fail "the consumer localised no scan"
 diff "$work/tool-poses.tum" "$work/consumer.tum" > "$work/diff.txt" ||
   { head "$work/diff.txt" >&2; fail "the consumer's trajectory differs from pm-localize's"; }
