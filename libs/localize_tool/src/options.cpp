@@ -110,8 +110,9 @@ Options parseOptions(int argc, const char* const* argv) {
                 o.init = {p[0], p[1], deg2rad(p[2])};
               })
       .option("--start-scan", [&o](const std::string& v) {
-        if (!io::parseInteger(v, o.start_scan) || o.start_scan < 0) {
-          throw UsageError("--start-scan takes a scan index >= 0, got '" + v + "'");
+        // An integer parse, not a float cast: 1e30 -> long would be undefined behaviour.
+        if (!io::parseInteger(v, o.start_scan) || o.start_scan < 0 || o.start_scan > 1000000000000L) {
+          throw UsageError("--start-scan takes a scan index in [0, 1e12] (0-based), got " + v);
         }
       });
   cl.parse(argc, argv);

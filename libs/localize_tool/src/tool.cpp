@@ -564,6 +564,17 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
         }
       }
     }
+    // Twins need not both survive: on a symmetric field their costs differ by noise only,
+    // so the cost pruning may keep one half's hypotheses alone. Those are no evidence for
+    // that half, and the user is told so all the same.
+    if (rec.symmetry_note.empty() && !live.empty()) {
+      rec.symmetry_note = "field symmetry: no decision without a compass, the " +
+                          std::to_string(live.size()) +
+                          " hypotheses left fit as well turned by 180 degrees (lines alone cannot "
+                          "tell the field's halves apart); use the compass";
+      rec.events.push_back(rec.symmetry_note);
+      ++rec.symmetry_ambiguous;
+    }
   }
   files.commit();
   Evaluation ev = evaluate(o, in, rec);

@@ -90,8 +90,7 @@ TEST(LocalizeMsl, GlobalWithTheLogsCompassAndTheSymmetryReportWithout) {
     const bool decided = run.out.find("global localisation: decided") != std::string::npos;
     EXPECT_NE(run.err.find(decided ? "warning: field symmetry: the pose chosen without a compass fits as well "
                                      "turned by 180 degrees"
-                                   : "warning: field symmetry: no decision without a compass, the hypotheses "
-                                     "left include half-turn twins"),
+                                   : "warning: field symmetry: no decision without a compass"),
               std::string::npos)
         << seconds << " s, decided " << decided << ": " << run.err << run.out;
   }
