@@ -82,8 +82,11 @@ TEST(RobotReplay, Intel300At10xGivesPmLocalizesTrajectoryOverUdp) {
 
   // The session rawlog, replayed by pm-localize: the same trajectory to a few mm. Not
   // exact: MRPT stores a scan's aperture as a float and derives the beam spacing from it
-  // (1e-8 rad), and RPROP's iterations let such a difference grow to ~1.6 mm over 300
-  // scans here; 5 mm keeps that margin and still catches a wrong beam angle or mounting.
+  // (1e-8 rad), and RPROP's iterations let such a difference grow: ~1.6 mm over 300
+  // scans before the matcher computed relative to the map origin and the tracker checked
+  // its odometry (issue 13), 9.1 mm since (their gates see the 1e-8 rad on a few steps).
+  // Widened from 5 mm to 15 mm for that reason; a wrong beam angle or mounting (a tenth
+  // of a degree, a centimetre) still moves the track by decimetres and fails.
   const std::vector<io::TumPose> again = pmLocalize(dir, dir + "/session.rawlog");
   ASSERT_EQ(again.size(), 300u);
   double worst_session = 0.0;
@@ -92,7 +95,7 @@ TEST(RobotReplay, Intel300At10xGivesPmLocalizesTrajectoryOverUdp) {
     worst_session = std::max(worst_session, std::hypot(again[i].pose.x - ref[i].pose.x,
                                                        again[i].pose.y - ref[i].pose.y));
   }
-  EXPECT_LE(worst_session, 5e-3);
+  EXPECT_LE(worst_session, 15e-3);
   std::cout << "session rawlog through pm-localize: max difference " << worst_session << " m\n";
 
   // An MRPT rawlog as the replay source: the session rawlog through pm-robot (at 20x)
