@@ -9,8 +9,6 @@
 #include <optional>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "pm/config/config.hpp"
 #include "pm/config/config_path.hpp"
 #include "pm/rosbag/bag.hpp"
@@ -176,19 +174,6 @@ struct Inputs {
   std::unique_ptr<msl::MslCamera> camera;  // an MSL camera's images -> points (docs/msl.md)
 };
 
-// An MSL camera frame from the log: the external file, or the pixels it holds.
-cv::Mat cameraFrame(const std::string& log, const ReplayEvent& e) {
-  if (e.image.file.empty()) {
-    return cv::Mat(e.image.height, e.image.width, CV_8UC3,
-                   const_cast<std::uint8_t*>(e.image.bgr.data())).clone();
-  }
-  cv::Mat m = cv::imread(e.image.file, cv::IMREAD_COLOR);
-  if (m.empty()) {
-    throw io::InputError(log, e.where, "camera image " + e.image.file + " is missing or not an image");
-  }
-  return m;
-}
-
 Inputs loadInputs(const Options& o) {
   Inputs in;
   config::LocalizeConfig& cfg = in.cfg;
@@ -294,17 +279,14 @@ struct StepFiles {
   }
 };
 
-// The tilting laser's points (METHOD §5): the tilt read back from the scan's 6-DoF sensor
-// pose, the sweep direction from the scan before; a pose that is not the mount at any
-// tilt, or a tilt outside the range, is an error naming the log entry. The first scan
-// (no sweep direction yet) gives no points.
+// The tilting laser's points (METHOD §5, pm::sensors::loggedTiltingScanToPoints): a pose
+// that is not the mount at any tilt, or a tilt outside the range, is an error naming the
+// log entry.
 PointCloud tiltingPoints(const replay::ReplayEvent& e, const sensors::TiltingLaserParams& p,
                          std::optional<sensors::TiltRateEstimator>& rates, const std::string& log) {
-  const sensors::TiltReading tilt = sensors::tiltFromSensorPose(e.scan.sensor_pose, p);
-  if (!tilt.error.empty()) throw io::InputError(log, e.where, tilt.error);
-  const std::optional<double> rate = rates->rate(e.scan.t, tilt.tilt_rad);
-  if (!rate) return PointCloud(3, 0);
-  return sensors::tiltingScanToPoints({&e.scan, tilt.tilt_rad, *rate}, p);
+  sensors::LoggedTiltPoints r = sensors::loggedTiltingScanToPoints(e.scan, p, *rates);
+  if (!r.error.empty()) throw io::InputError(log, e.where, r.error);
+  return std::move(r.points);
 }
 
 // Step 2: every event of the log through the localiser, one at a time, from --start-scan.
@@ -356,7 +338,7 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
     PointCloud pts;
     if (in.camera) {
       try {
-        pts = in.camera->process(cameraFrame(o.log, e)).points;
+        pts = in.camera->process(msl::logFrame(e.image, o.log, e.where)).points;
       } catch (const std::invalid_argument& bad) {  // size or type unlike the config's camera
         throw io::InputError(o.log, e.where, bad.what());
       }

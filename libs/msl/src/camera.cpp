@@ -1,5 +1,9 @@
 #include "pm/msl/camera.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "pm/io/error.hpp"
+
 namespace pm::msl {
 
 MslCamera::MslCamera(vision::VisionParams params, vision::ColourLut lut)
@@ -9,6 +13,17 @@ const vision::ScanResult& MslCamera::process(const cv::Mat& bgr) {
   if (!scan_) scan_.emplace(params_.scan, mirror_, bgr.size());
   last_ = scan_->detect(bgr, lut_);
   return last_;
+}
+
+cv::Mat logFrame(const sensors::CameraImage& image, const std::string& log, const std::string& where) {
+  if (image.file.empty()) {
+    return cv::Mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bgr.data())).clone();
+  }
+  cv::Mat m = cv::imread(image.file, cv::IMREAD_COLOR);
+  if (m.empty()) {
+    throw io::InputError(log, where, "camera image " + image.file + " is missing or not an image");
+  }
+  return m;
 }
 
 }  // namespace pm::msl

@@ -99,6 +99,7 @@ RobotConfig loadRobotConfig(const std::string& path) {
   r.num("dynamixel", "sweep_min_deg", c.dynamixel.sweep_min_deg, 0.0, 300.0);
   r.num("dynamixel", "sweep_max_deg", c.dynamixel.sweep_max_deg, 0.0, 300.0);
   r.num("dynamixel", "speed_rpm", c.dynamixel.speed_rpm, 0.111, 114.0);
+  r.num("dynamixel", "level_deg", c.dynamixel.level_deg, 0.0, 300.0);
   if (c.dynamixel.sweep_min_deg >= c.dynamixel.sweep_max_deg) {
     r.fail("dynamixel", "sweep_max_deg", "must be above sweep_min_deg");
   }

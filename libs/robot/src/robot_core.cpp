@@ -33,6 +33,10 @@ void RobotCore::addCompass(double t, double heading_rad) {
 }
 
 PoseMessage RobotCore::addScan(double t, const sensors::LaserScan& scan) {
+  return addPoints(t, sensors::laserScanToPoints(scan, params_.laser));
+}
+
+PoseMessage RobotCore::addPoints(double t, const PointCloud& points) {
   if (!started_) {
     // Started at the first scan, after the odometry before it, as pm-localize does.
     started_ = true;
@@ -42,7 +46,6 @@ PoseMessage RobotCore::addScan(double t, const sensors::LaserScan& scan) {
       localizer_.startGlobal({}, use_compass_);
     }
   }
-  const PointCloud points = sensors::laserScanToPoints(scan, params_.laser);
   const localize::LocalizerStep st = localizer_.addScan(t, points);
   ++steps_;
   last_scan_t_ = t;

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -17,15 +18,20 @@
 #include "pm/devices/usb.hpp"
 #include "pm/io/error.hpp"
 #include "pm/mapfile/pmmap.hpp"
+#include "pm/msl/camera.hpp"
 #include "pm/robot/cycle_stats.hpp"
 #include "pm/robot/input_message.hpp"
 #include "pm/robot/last_pose.hpp"
 #include "pm/robot/periodic.hpp"
 #include "pm/robot/replay_source.hpp"
 #include "pm/robot/session_rawlog.hpp"
+#include "pm/sensors/tilting_laser.hpp"
 
 namespace pm::robot {
 namespace {
+
+// Live tilting laser: how much older than a scan the newest servo reading may be.
+constexpr double kServoMaxAge_s = 0.2;
 
 std::atomic<bool> g_signal_stop{false};
 std::atomic<bool> g_signal_report{false};
@@ -117,9 +123,25 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
 
   // --- everything that can fail at start fails here, before the loop ---
   const mapfile::MapData map = mapfile::readPmMap(cfg.loop.map);
-  if (map.field.dMax() + 1e-6 < cfg.localize.localizer.tracking.match.lc_m) {
+  if (map.dMax() + 1e-6 < cfg.localize.localizer.tracking.match.lc_m) {
     throw io::ConfigError(cfg.file, "[match] lc_m",
                           "exceeds the map's d_max (" + cfg.loop.map + "); rebuild the map with --d-max >= Lc");
+  }
+  // The sensor stage, chosen by the config's sections as pm-localize chooses it: the MSL
+  // camera ([mirror] ...) makes its frames the steps; [tilting_laser] turns each scan into
+  // 3D points against a 3D map; otherwise the planar laser ([laser]).
+  const std::optional<sensors::TiltingLaserParams>& tilting = cfg.localize.tilting;
+  if (tilting && !map.is3D()) {
+    throw io::InputError(cfg.loop.map, "", "a 2D map, but the config's [tilting_laser] stage needs the "
+                                           "3D field of an OctoMap (pm-map-build MAP.bt)");
+  }
+  std::optional<sensors::TiltRateEstimator> tilt_rates;
+  if (tilting) tilt_rates.emplace(*tilting);
+  std::unique_ptr<msl::MslCamera> vision_stage;
+  if (cfg.localize.vision) {
+    vision_stage = std::make_unique<msl::MslCamera>(
+        *cfg.localize.vision,
+        vision::ColourLut::fromHsvBoxes(cfg.localize.vision->lut.boxes(), cfg.localize.vision->lut.bits_per_channel));
   }
   StartPose start;
   if (opt.init) {
@@ -138,6 +160,12 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
                                                  {true, cfg.localize.replay.compass_label});
     if (!log.error.empty()) err << "pm-robot: warning: " << log.error << " (replaying what came before)\n";
     use_compass = log.has_compass;
+    if (vision_stage && std::none_of(log.events.begin(), log.events.end(), [](const ReplayEvent& e) {
+          return e.type == ReplayEvent::Type::kImage;
+        })) {
+      throw io::InputError(cfg.replay.log, "", "the config describes a camera ([mirror]) but the log holds no "
+                                               "camera image (CObservationImage)");
+    }
     err << "pm-robot: replaying " << cfg.replay.log << " (" << log.format << ", "
         << log.events.size() << " events) at " << cfg.replay.speed << "x\n";
     replay_source = std::make_unique<ReplaySource>(
@@ -168,7 +196,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
                                                   cfg.dynamixel.speed_rpm, 1.0});
   }
   std::unique_ptr<devices::Camera> camera;
-  if (!replay && cfg.camera.enabled) camera = std::make_unique<devices::Camera>(cfg.camera.device);
+  if (!replay && (cfg.camera.enabled || vision_stage)) camera = std::make_unique<devices::Camera>(cfg.camera.device);
   std::unique_ptr<devices::UsbWatcher> usb;
   if (cfg.usb.watch && !replay) {
     err << "pm-robot: " << devices::formatDeviceList(devices::listUsbDevices());
@@ -185,7 +213,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
   }
 
   CoreParams core_params{cfg.localize.localizer, cfg.localize.laser, cfg.health, cfg.exploration};
-  RobotCore core(map.field, map.occupancy, core_params, start, use_compass);
+  RobotCore core(map.matchField(), map.occupancy, core_params, start, use_compass);
   Sink sink{core, rawlog.get()};
   err << "pm-robot: starting from " << start.origin << "; " << cfg.loop.period_ms
       << " ms cycle; poses to UDP " << cfg.udp_out.address << ":" << cfg.udp_out.port << " ("
@@ -198,6 +226,8 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
   PeriodicTimer timer(std::chrono::microseconds(static_cast<long>(cfg.loop.period_ms * 1000.0)));
   std::uint64_t sequence = 0;
   std::size_t camera_frames = 0;
+  std::size_t untilted_scans = 0;  // live tilting laser: scans with no servo reading near them
+  std::optional<std::pair<double, double>> last_servo;  // (t_s, deg): the newest reading
   const auto t_start = std::chrono::steady_clock::now();
   auto last_save = t_start;
   auto last_reopen = t_start - std::chrono::hours(1);
@@ -233,6 +263,7 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
     if (odom_udp) err << "pm-robot: UDP odometry/compass input: " << countersText(udp_filter.counters()) << "\n";
     if (cfg.odometry_serial.enabled) err << "pm-robot: serial odometry/compass input: " << countersText(serial_filter.counters()) << "\n";
     if (camera) err << "pm-robot: camera frames " << camera_frames << "\n";
+    if (servo_port && tilting) err << "pm-robot: tilting-laser scans without a servo reading " << untilted_scans << "\n";
   };
 
   while (true) {
@@ -295,11 +326,44 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
           case ReplayEvent::Type::kCompass: sink.compass(e.t, e.compass_heading_rad); break;
           case ReplayEvent::Type::kScan:
             if (rawlog) rawlog->addScan(e.scan);
-            publish(core.addScan(e.t, e.scan));
+            if (vision_stage) break;  // the camera's frames are the steps (as in pm-localize)
+            if (tilting) {
+              // The tilt read back from the scan's 6-DoF sensor pose (docs/robvigil.md).
+              sensors::LoggedTiltPoints tp = sensors::loggedTiltingScanToPoints(e.scan, *tilting, *tilt_rates);
+              if (!tp.error.empty()) throw io::InputError(cfg.replay.log, e.where, tp.error);
+              publish(core.addPoints(e.t, tp.points));
+            } else {
+              publish(core.addScan(e.t, e.scan));
+            }
             stepped = true;
             break;
+          case ReplayEvent::Type::kImage: {
+            if (!vision_stage) break;
+            PointCloud pts;
+            try {
+              pts = vision_stage->process(msl::logFrame(e.image, cfg.replay.log, e.where)).points;
+            } catch (const std::invalid_argument& bad) {  // size or type unlike the first frame's
+              throw io::InputError(cfg.replay.log, e.where, bad.what());
+            }
+            publish(core.addPoints(e.t, pts));
+            stepped = true;
+            break;
+          }
         }
       }
+    }
+    if (servo_port) {
+      const std::string bytes = servo_port->readAvailable();
+      servo_parser.feed(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+      const auto id = static_cast<std::uint8_t>(cfg.dynamixel.id);
+      while (auto st = servo_parser.next()) {
+        if (const auto ps = devices::dynamixel::decodePositionSpeed(*st)) {
+          tilt.add(now_s, ps->position_deg);
+          last_servo = std::make_pair(now_s, ps->position_deg);
+          if (auto goal = sweep->update(id, ps->position_deg)) servo_port->write(*goal);
+        }
+      }
+      servo_port->write(devices::dynamixel::readPositionSpeedPacket(id));
     }
     if (laser) {
       if (!laser->isOpen() && now - last_reopen >= std::chrono::duration<double>(cfg.laser_source.reopen_interval_s)) {
@@ -314,27 +378,44 @@ int runRobot(const RobotConfig& cfg, const RunOptions& opt, std::ostream& err) {
       try {
         for (const sensors::LaserScan& s : laser->poll()) {
           if (rawlog) rawlog->addScan(s);
-          publish(core.addScan(s.t, s));
+          if (vision_stage) continue;  // the camera's frames are the steps
+          if (!tilting) {
+            publish(core.addScan(s.t, s));
+            stepped = true;
+            continue;
+          }
+          // Live tilt (docs/robot.md): the servo position interpolated at the scan's stamp
+          // between the readings around it, else the newest reading when it is at most
+          // kServoMaxAge_s older than the scan; a scan with neither is not used.
+          std::optional<double> deg = tilt.at(s.t);
+          if (!deg && last_servo && s.t >= last_servo->first && s.t - last_servo->first <= kServoMaxAge_s) {
+            deg = last_servo->second;
+          }
+          if (!deg) {
+            ++untilted_scans;
+            continue;
+          }
+          const double tilt_rad = deg2rad(*deg - cfg.dynamixel.level_deg);
+          publish(core.addPoints(s.t, sensors::measuredTiltingScanToPoints(s, tilt_rad, *tilting, *tilt_rates)));
           stepped = true;
         }
       } catch (const std::exception& e) {
         err << "pm-robot: laser failed: " << e.what() << "; reopening\n";
       }
     }
-    if (servo_port) {
-      const std::string bytes = servo_port->readAvailable();
-      servo_parser.feed(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-      const auto id = static_cast<std::uint8_t>(cfg.dynamixel.id);
-      while (auto st = servo_parser.next()) {
-        if (const auto ps = devices::dynamixel::decodePositionSpeed(*st)) {
-          tilt.add(now_s, ps->position_deg);
-          if (auto goal = sweep->update(id, ps->position_deg)) servo_port->write(*goal);
+    if (camera) {
+      if (std::optional<devices::CameraFrame> f = camera->take()) {
+        ++camera_frames;
+        if (vision_stage) {
+          // Stamped on the source clock when taken (the grabber's stamp is steady-clock).
+          try {
+            publish(core.addPoints(now_s, vision_stage->process(f->image).points));
+            stepped = true;
+          } catch (const std::invalid_argument& bad) {
+            err << "pm-robot: camera frame " << f->index << " dropped: " << bad.what() << "\n";
+          }
         }
       }
-      servo_port->write(devices::dynamixel::readPositionSpeedPacket(id));
-    }
-    if (camera) {
-      if (camera->take()) ++camera_frames;
     }
     if (!stepped) {
       const PoseMessage m = core.status(now_s);

@@ -19,3 +19,13 @@ pm_add_test(robot_dataset_test
   TIMEOUT 300)
 target_compile_definitions(robot_dataset_test PRIVATE PM_ROBOT_EXE="$<TARGET_FILE:pm-robot>")
 add_dependencies(robot_dataset_test pm-robot)
+
+# pm-robot with the tilting laser and the MSL camera, end to end on short simulated runs
+# (pm-simulate robvigil in ../shared/datasets/octomap/geb079.bt, 10 s; pm-simulate msl,
+# 3 s) replayed at a speed factor over loopback UDP, against pm-localize on the same log
+# and config; and the 2D map a tilting-laser config refuses.
+pm_add_test(robot_sensors_dataset_test
+  SOURCES robot_sensors_test.cpp
+  DEPS pm::robot pm::devices pm::localize_tool pm::mapbuild pm::sim_robvigil pm::sim_msl pm::io
+  LABELS dataset
+  TIMEOUT 300)

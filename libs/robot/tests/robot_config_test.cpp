@@ -27,6 +27,17 @@ TEST(RobotConfig, ExampleConfigsLoad) {
     EXPECT_FALSE(laser.isOpen());
   }
   EXPECT_EQ(loadRobotConfig(kConfigs + "robot-lms100.ini").loop.period_ms, 40.0);
+  // The replay examples of the other two set-ups select their sensor stage.
+  const RobotConfig robvigil = loadRobotConfig(kConfigs + "robot-robvigil.ini");
+  EXPECT_TRUE(robvigil.localize.tilting.has_value());
+  EXPECT_FALSE(robvigil.localize.vision.has_value());
+  EXPECT_EQ(robvigil.dynamixel.level_deg, 150.0);
+  EXPECT_EQ(robvigil.loop.period_ms, 100.0);
+  const RobotConfig msl = loadRobotConfig(kConfigs + "robot-msl.ini");
+  EXPECT_TRUE(msl.localize.vision.has_value());
+  EXPECT_TRUE(msl.localize.replay.read_images);
+  EXPECT_FALSE(msl.localize.tilting.has_value());
+  EXPECT_EQ(msl.loop.period_ms, 40.0);
 }
 
 TEST(RobotConfig, MinimalFileHasTheDocumentedDefaults) {

@@ -32,23 +32,7 @@ std::vector<io::TumPose> pmLocalize(const std::string& dir, const std::string& l
   return io::readTum(dir + "/localize.tum");
 }
 
-// Largest position difference between pm-robot's per-step poses and `ref` at the same
-// times; `matched` counts the steps found in ref.
-double maxDifference(const std::vector<PoseMessage>& msgs, const std::vector<io::TumPose>& ref,
-                     std::size_t* matched) {
-  std::map<long long, Pose2D> by_time;  // the TUM file's times have 6 decimals
-  for (const io::TumPose& p : ref) by_time[std::llround(p.t * 1e6)] = p.pose;
-  double worst = 0.0;
-  *matched = 0;
-  for (const PoseMessage& m : msgs) {
-    if (!m.pose_valid || m.predicted) continue;
-    const auto it = by_time.find(std::llround(m.pose_t_s * 1e6));
-    if (it == by_time.end()) continue;
-    ++*matched;
-    worst = std::max(worst, std::hypot(m.pose.x - it->second.x, m.pose.y - it->second.y));
-  }
-  return worst;
-}
+using test_util::maxDifference;
 
 std::string replaySections(const std::string& log, double speed, double period_ms,
                            const std::string& extra = "") {

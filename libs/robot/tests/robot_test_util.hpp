@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -12,6 +16,7 @@
 
 #include "pm/devices/udp.hpp"
 #include "pm/io/compressed.hpp"
+#include "pm/io/tum.hpp"
 #include "pm/mapbuild/tool.hpp"
 #include "pm/robot/pose_message.hpp"
 #include "pm/robot/tool.hpp"
@@ -72,15 +77,15 @@ struct RobotRun {
   std::size_t undecodable = 0;
 };
 
-// Writes `robot_sections` after configs/radish.ini's stage sections, points [udp_out] at a
+// Writes `ini` (a whole pm-robot config but [udp_out]) with [udp_out] pointed at a
 // receiver of the test, runs pm-robot in-process and collects what it publishes.
 // `during` runs in the test thread once pm-robot publishes (e.g. to send odometry input).
 template <typename During>
-RobotRun runRobot(const std::string& dir, const std::string& robot_sections,
-                  std::vector<std::string> args, During during) {
+RobotRun runRobotConfig(const std::string& dir, const std::string& ini_text,
+                        std::vector<std::string> args, During during) {
   devices::UdpReceiver rx("127.0.0.1", 0);
   const std::string ini = dir + "/robot.ini";
-  test::writeFile(ini, data().radish_ini + "\n" + robot_sections + "\n[udp_out]\naddress = 127.0.0.1\nport = " +
+  test::writeFile(ini, ini_text + "\n[udp_out]\naddress = 127.0.0.1\nport = " +
                            std::to_string(rx.port()) + "\n");
   args.insert(args.begin(), {"--config", ini});
   RobotRun run;
@@ -111,6 +116,34 @@ RobotRun runRobot(const std::string& dir, const std::string& robot_sections,
   }
   t.join();
   return run;
+}
+
+// Writes `robot_sections` after configs/radish.ini's stage sections and runs it.
+template <typename During>
+RobotRun runRobot(const std::string& dir, const std::string& robot_sections,
+                  std::vector<std::string> args, During during) {
+  return runRobotConfig(dir, data().radish_ini + "\n" + robot_sections, std::move(args), during);
+}
+
+// Largest position difference between pm-robot's per-step poses and `ref` (pm-localize's
+// TUM output) at the same times; `matched` counts the ref poses found among them (a status
+// datagram after the last step repeats that step's pose and time; it is compared, not
+// counted twice).
+inline double maxDifference(const std::vector<PoseMessage>& msgs, const std::vector<io::TumPose>& ref,
+                            std::size_t* matched) {
+  std::map<long long, Pose2D> by_time;  // the TUM file's times have 6 decimals
+  for (const io::TumPose& p : ref) by_time[std::llround(p.t * 1e6)] = p.pose;
+  double worst = 0.0;
+  std::set<long long> seen;
+  for (const PoseMessage& m : msgs) {
+    if (!m.pose_valid || m.predicted) continue;
+    const auto it = by_time.find(std::llround(m.pose_t_s * 1e6));
+    if (it == by_time.end()) continue;
+    seen.insert(it->first);
+    worst = std::max(worst, std::hypot(m.pose.x - it->second.x, m.pose.y - it->second.y));
+  }
+  *matched = seen.size();
+  return worst;
 }
 
 inline RobotRun runRobot(const std::string& dir, const std::string& sections,

@@ -171,4 +171,23 @@ std::optional<double> TiltRateEstimator::rate(double t_s, double tilt_rad) {
   return best_rate;
 }
 
+LoggedTiltPoints loggedTiltingScanToPoints(const LaserScan& scan, const TiltingLaserParams& p,
+                                           TiltRateEstimator& rates) {
+  LoggedTiltPoints out;
+  const TiltReading tilt = tiltFromSensorPose(scan.sensor_pose, p);
+  if (!tilt.error.empty()) {
+    out.error = tilt.error;
+    return out;
+  }
+  out.points = measuredTiltingScanToPoints(scan, tilt.tilt_rad, p, rates);
+  return out;
+}
+
+PointCloud measuredTiltingScanToPoints(const LaserScan& scan, double tilt_rad,
+                                       const TiltingLaserParams& p, TiltRateEstimator& rates) {
+  const std::optional<double> rate = rates.rate(scan.t, tilt_rad);
+  if (!rate) return PointCloud(3, 0);
+  return tiltingScanToPoints({&scan, tilt_rad, *rate}, p);
+}
+
 }  // namespace pm::sensors

@@ -3,6 +3,9 @@
 // through the colour table and the scan lines. Built for the first image's size.
 #include <memory>
 #include <optional>
+#include <string>
+
+#include "pm/sensors/camera_image.hpp"
 
 #include "pm/vision/vision.hpp"
 
@@ -23,5 +26,10 @@ class MslCamera {
   std::optional<vision::ScanLines> scan_;
   vision::ScanResult last_;
 };
+
+// A camera frame from a log (a CObservationImage event): the external file it names, or
+// the pixels it holds, as the 8-bit BGR image MslCamera::process takes. Throws
+// io::InputError naming `log` and `where` when the file is missing or not an image.
+cv::Mat logFrame(const sensors::CameraImage& image, const std::string& log, const std::string& where);
 
 }  // namespace pm::msl

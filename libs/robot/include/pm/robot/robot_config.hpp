@@ -59,6 +59,9 @@ struct DynamixelParams {
   double sweep_min_deg = 120.0;
   double sweep_max_deg = 180.0;
   double speed_rpm = 10.0;
+  // The servo position (deg) at which the laser is level: with [tilting_laser], a scan's
+  // tilt is its servo position minus this (positive turns the laser's x axis down).
+  double level_deg = 150.0;
 };
 
 // [camera] section (source = live): OpenCV VideoCapture ("0", /dev/video0, a file).

@@ -47,6 +47,9 @@ class RobotCore {
   void addCompass(double t, double heading_rad);
   // One Localizer step; the message for this step (pose_t = the scan's time).
   PoseMessage addScan(double t, const sensors::LaserScan& scan);
+  // The same step on points another sensor stage made (the tilting laser's 3D points, the
+  // MSL camera's line points), in the vehicle frame.
+  PoseMessage addPoints(double t, const PointCloud& points);
   // The message for "now" on the source clock when no scan came this cycle.
   PoseMessage status(double now_s) const;
 

@@ -93,4 +93,20 @@ class TiltRateEstimator {
   double prev_t_ = 0.0, prev_tilt_ = 0.0;
 };
 
+// A logged scan through the tilting stage, as pm-localize and pm-robot's replay both run
+// it: the tilt read back from the scan's 6-DoF sensor pose, the sweep direction from the
+// scan before (`rates`). `error` names what is wrong with the pose (the caller adds the
+// log entry); the first scan (no sweep direction yet) gives no points.
+struct LoggedTiltPoints {
+  PointCloud points = PointCloud(3, 0);
+  std::string error;  // empty when the pose is the mount at a tilt in range
+};
+LoggedTiltPoints loggedTiltingScanToPoints(const LaserScan& scan, const TiltingLaserParams& p,
+                                           TiltRateEstimator& rates);
+
+// A scan with the tilt measured by the servo at the scan's time (pm-robot live): the sweep
+// direction again from the scan before. The first scan gives no points.
+PointCloud measuredTiltingScanToPoints(const LaserScan& scan, double tilt_rad,
+                                       const TiltingLaserParams& p, TiltRateEstimator& rates);
+
 }  // namespace pm::sensors
