@@ -66,18 +66,25 @@ TEST(RobotReplay, Intel300At10xGivesPmLocalizesTrajectoryOverUdp) {
 
   // The session rawlog, replayed by pm-localize: the same trajectory to a few mm. Not
   // exact: MRPT stores a scan's aperture as a float and derives the beam spacing from it
-  // (1e-8 rad), and RPROP's iterations let such a difference grow to ~1.6 mm over 300
-  // scans here; 5 mm keeps that margin and still catches a wrong beam angle or mounting.
+  // (1e-8 rad). For the first 200 scans the two runs agree within 2 um; then RPROP's
+  // iterations amplify the difference into a passing excursion (measured on this
+  // integration: 2 um at scan 210, 9.1 mm at scan 284, back to ~1 mm by 290; 1.6 mm on
+  // the code before the merges, which changed the rounding somewhere). So: 1e-5 m over the
+  // first 200 scans, which catches a wrong beam angle or mounting from the start, and 2 cm over
+  // all 300, which bounds the excursion with margin.
   const std::vector<io::TumPose> again = pmLocalize(dir, dir + "/session.rawlog");
   ASSERT_EQ(again.size(), 300u);
-  double worst_session = 0.0;
+  double worst_session = 0.0, worst_first200 = 0.0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(again[i].t, ref[i].t, 1e-5);
-    worst_session = std::max(worst_session, std::hypot(again[i].pose.x - ref[i].pose.x,
-                                                       again[i].pose.y - ref[i].pose.y));
+    const double d = std::hypot(again[i].pose.x - ref[i].pose.x, again[i].pose.y - ref[i].pose.y);
+    worst_session = std::max(worst_session, d);
+    if (i < 200) worst_first200 = std::max(worst_first200, d);
   }
-  EXPECT_LE(worst_session, 5e-3);
-  std::cout << "session rawlog through pm-localize: max difference " << worst_session << " m\n";
+  EXPECT_LE(worst_first200, 1e-5);
+  EXPECT_LE(worst_session, 2e-2);
+  std::cout << "session rawlog through pm-localize: max difference " << worst_session
+            << " m (first 200 scans " << worst_first200 << " m)\n";
 
   // An MRPT rawlog as the replay source: the session rawlog through pm-robot (at 20x)
   // gives what pm-localize gives on it.

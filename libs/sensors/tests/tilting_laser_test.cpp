@@ -163,6 +163,42 @@ TEST(TiltingLaser, RateSignFollowsTheSweepAcrossReversals) {
   }
 }
 
+// The logged-scan step pm-localize and pm-robot share: the tilt from the sensor pose,
+// the first scan without points, the first beam where MRPT's chain puts it, a bad pose
+// named and without points; and the same step from a servo-measured tilt.
+TEST(TiltingLaser, LoggedAndMeasuredScansGoThroughTheSameStage) {
+  std::mt19937 rng(31);
+  const TiltingLaserParams p = randomMount(rng);
+  LaserScan first = hokuyoScan(rng), second = hokuyoScan(rng);
+  first.t = 0.0;
+  second.t = 0.1;
+  first.sensor_pose = vehicleFromLaser(p, -40 * kDeg);
+  second.sensor_pose = vehicleFromLaser(p, -35 * kDeg);  // going up at 50 deg/s
+  TiltRateEstimator rates(p);
+  const LoggedTiltPoints a = loggedTiltingScanToPoints(first, p, rates);
+  EXPECT_TRUE(a.error.empty()) << a.error;
+  EXPECT_EQ(a.points.cols(), 0);  // no sweep direction yet
+  const LoggedTiltPoints b = loggedTiltingScanToPoints(second, p, rates);
+  EXPECT_TRUE(b.error.empty()) << b.error;
+  ASSERT_EQ(b.points.cols(), static_cast<Eigen::Index>(second.ranges.size()));
+  const mrpt::math::TPoint3D q = mrptPoint(p, -35 * kDeg, second.ranges[0], second.angle_start_rad);
+  EXPECT_NEAR(b.points(0, 0), q.x, 1e-9);
+  EXPECT_NEAR(b.points(1, 0), q.y, 1e-9);
+  EXPECT_NEAR(b.points(2, 0), q.z, 1e-9);
+
+  TiltRateEstimator measured(p);
+  EXPECT_EQ(measuredTiltingScanToPoints(first, -40 * kDeg, p, measured).cols(), 0);
+  const PointCloud m = measuredTiltingScanToPoints(second, -35 * kDeg, p, measured);
+  ASSERT_EQ(m.cols(), b.points.cols());
+  EXPECT_LE((m - b.points).cwiseAbs().maxCoeff(), 1e-12);
+
+  LaserScan planar = second;
+  planar.sensor_pose = Eigen::Isometry3d::Identity();
+  const LoggedTiltPoints bad = loggedTiltingScanToPoints(planar, p, rates);
+  EXPECT_NE(bad.error.find("not the tilting laser's mount"), std::string::npos) << bad.error;
+  EXPECT_EQ(bad.points.cols(), 0);
+}
+
 TEST(TiltingLaser, ValidateNamesTheKey) {
   TiltingLaserParams p;
   EXPECT_FALSE(validate(p).has_value());
