@@ -182,9 +182,9 @@ TEST(TiltingLaser, LoggedAndMeasuredScansGoThroughTheSameStage) {
   EXPECT_TRUE(b.error.empty()) << b.error;
   ASSERT_EQ(b.points.cols(), static_cast<Eigen::Index>(second.ranges.size()));
   const mrpt::math::TPoint3D q = mrptPoint(p, -35 * kDeg, second.ranges[0], second.angle_start_rad);
-  EXPECT_NEAR(b.points(0, 0), q.x, 1e-9);
-  EXPECT_NEAR(b.points(1, 0), q.y, 1e-9);
-  EXPECT_NEAR(b.points(2, 0), q.z, 1e-9);
+  EXPECT_NEAR(b.points(0, 0), q.x, 1e-6);  // the point cloud holds floats (~1e-7 m here)
+  EXPECT_NEAR(b.points(1, 0), q.y, 1e-6);
+  EXPECT_NEAR(b.points(2, 0), q.z, 1e-6);
 
   TiltRateEstimator measured(p);
   EXPECT_EQ(measuredTiltingScanToPoints(first, -40 * kDeg, p, measured).cols(), 0);
