@@ -32,23 +32,7 @@ std::vector<io::TumPose> pmLocalize(const std::string& dir, const std::string& l
   return io::readTum(dir + "/localize.tum");
 }
 
-// Largest position difference between pm-robot's per-step poses and `ref` at the same
-// times; `matched` counts the steps found in ref.
-double maxDifference(const std::vector<PoseMessage>& msgs, const std::vector<io::TumPose>& ref,
-                     std::size_t* matched) {
-  std::map<long long, Pose2D> by_time;  // the TUM file's times have 6 decimals
-  for (const io::TumPose& p : ref) by_time[std::llround(p.t * 1e6)] = p.pose;
-  double worst = 0.0;
-  *matched = 0;
-  for (const PoseMessage& m : msgs) {
-    if (!m.pose_valid || m.predicted) continue;
-    const auto it = by_time.find(std::llround(m.pose_t_s * 1e6));
-    if (it == by_time.end()) continue;
-    ++*matched;
-    worst = std::max(worst, std::hypot(m.pose.x - it->second.x, m.pose.y - it->second.y));
-  }
-  return worst;
-}
+using test_util::maxDifference;
 
 std::string replaySections(const std::string& log, double speed, double period_ms,
                            const std::string& extra = "") {
@@ -82,21 +66,25 @@ TEST(RobotReplay, Intel300At10xGivesPmLocalizesTrajectoryOverUdp) {
 
   // The session rawlog, replayed by pm-localize: the same trajectory to a few mm. Not
   // exact: MRPT stores a scan's aperture as a float and derives the beam spacing from it
-  // (1e-8 rad), and RPROP's iterations let such a difference grow: ~1.6 mm over 300
-  // scans before the matcher computed relative to the map origin and the tracker checked
-  // its odometry (issue 13), 9.1 mm since (their gates see the 1e-8 rad on a few steps).
-  // Widened from 5 mm to 15 mm for that reason; a wrong beam angle or mounting (a tenth
-  // of a degree, a centimetre) still moves the track by decimetres and fails.
+  // (1e-8 rad). For the first 200 scans the two runs agree within 2 um; then RPROP's
+  // iterations amplify the difference into a passing excursion (measured on this
+  // integration: 2 um at scan 210, 9.1 mm at scan 284, back to ~1 mm by 290; 1.6 mm on
+  // the code before the merges, which changed the rounding somewhere). So: 1e-5 m over the
+  // first 200 scans, which catches a wrong beam angle or mounting from the start, and 2 cm over
+  // all 300, which bounds the excursion with margin.
   const std::vector<io::TumPose> again = pmLocalize(dir, dir + "/session.rawlog");
   ASSERT_EQ(again.size(), 300u);
-  double worst_session = 0.0;
+  double worst_session = 0.0, worst_first200 = 0.0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(again[i].t, ref[i].t, 1e-5);
-    worst_session = std::max(worst_session, std::hypot(again[i].pose.x - ref[i].pose.x,
-                                                       again[i].pose.y - ref[i].pose.y));
+    const double d = std::hypot(again[i].pose.x - ref[i].pose.x, again[i].pose.y - ref[i].pose.y);
+    worst_session = std::max(worst_session, d);
+    if (i < 200) worst_first200 = std::max(worst_first200, d);
   }
-  EXPECT_LE(worst_session, 15e-3);
-  std::cout << "session rawlog through pm-localize: max difference " << worst_session << " m\n";
+  EXPECT_LE(worst_first200, 1e-5);
+  EXPECT_LE(worst_session, 2e-2);
+  std::cout << "session rawlog through pm-localize: max difference " << worst_session
+            << " m (first 200 scans " << worst_first200 << " m)\n";
 
   // An MRPT rawlog as the replay source: the session rawlog through pm-robot (at 20x)
   // gives what pm-localize gives on it.
