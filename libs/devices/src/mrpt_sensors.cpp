@@ -94,6 +94,19 @@ mrpt::hwdrivers::CGenericSensor::Ptr loadDriver(const std::string& ini_path, con
   return sensor;
 }
 
+// initialize() of an MRPT driver; `open` says whether it started. A failure names the
+// config section and the driver.
+void startDriver(mrpt::hwdrivers::CGenericSensor& sensor, const std::string& section,
+                 const std::string& driver, bool* open) {
+  try {
+    sensor.initialize();
+    *open = true;
+  } catch (const std::exception& e) {
+    *open = false;
+    throw std::runtime_error("[" + section + "] " + driver + " cannot start: " + firstLines(e.what()));
+  }
+}
+
 }  // namespace
 
 MrptLaser::MrptLaser(const std::string& ini_path, const std::string& section)
@@ -103,15 +116,7 @@ MrptLaser::MrptLaser(const std::string& ini_path, const std::string& section)
 
 MrptLaser::~MrptLaser() = default;
 
-void MrptLaser::open() {
-  try {
-    impl_->sensor->initialize();
-    open_ = true;
-  } catch (const std::exception& e) {
-    open_ = false;
-    throw std::runtime_error("[" + section_ + "] " + driver_ + " cannot start: " + firstLines(e.what()));
-  }
-}
+void MrptLaser::open() { startDriver(*impl_->sensor, section_, driver_, &open_); }
 
 std::vector<sensors::LaserScan> MrptLaser::poll() {
   std::vector<sensors::LaserScan> out;
@@ -147,15 +152,7 @@ MrptImu::MrptImu(const std::string& ini_path, const std::string& section)
 
 MrptImu::~MrptImu() = default;
 
-void MrptImu::open() {
-  try {
-    impl_->sensor->initialize();
-    open_ = true;
-  } catch (const std::exception& e) {
-    open_ = false;
-    throw std::runtime_error("[" + section_ + "] " + driver_ + " cannot start: " + firstLines(e.what()));
-  }
-}
+void MrptImu::open() { startDriver(*impl_->sensor, section_, driver_, &open_); }
 
 std::vector<std::pair<double, double>> MrptImu::poll() {
   std::vector<std::pair<double, double>> out;

@@ -65,4 +65,17 @@ class ByteCursor {
 static_assert(sizeof(float) == 4 && sizeof(double) == 8);
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the readers assume a little-endian host");
 
+// Reads a decompressed chunk (MCAP, ROS 1) with `records`; an error inside it names the
+// chunk's data offset in the file and the byte within the uncompressed data.
+template <typename Records>
+void readChunk(const std::string& plain, std::size_t data_at, Records&& records) {
+  ByteCursor inner(plain, 0);
+  try {
+    records(inner);
+  } catch (const ByteError& e) {
+    throw ByteError{data_at, "inside the chunk at uncompressed byte " + std::to_string(e.offset) +
+                                 ": " + e.what};
+  }
+}
+
 }  // namespace pm::rosbag::detail

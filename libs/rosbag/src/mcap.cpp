@@ -99,13 +99,7 @@ struct McapReader {
     } catch (const ByteError& e) {
       throw ByteError{data_at + e.offset, e.what};
     }
-    ByteCursor inner(plain, 0);
-    try {
-      records(inner, true);
-    } catch (const ByteError& e) {
-      throw ByteError{data_at, "inside the chunk at uncompressed byte " +
-                                   std::to_string(e.offset) + ": " + e.what};
-    }
+    readChunk(plain, data_at, [this](ByteCursor& inner) { records(inner, true); });
   }
 };
 

@@ -97,13 +97,7 @@ struct Ros1Reader {
         } catch (const ByteError& e) {
           throw ByteError{data_at + e.offset, e.what};
         }
-        ByteCursor inner(plain, 0);
-        try {
-          records(inner, true);
-        } catch (const ByteError& e) {
-          throw ByteError{data_at, "inside the chunk at uncompressed byte " +
-                                       std::to_string(e.offset) + ": " + e.what};
-        }
+        readChunk(plain, data_at, [this](ByteCursor& inner) { records(inner, true); });
       } else if (op == 0x03 || op == 0x04 || op == 0x06) {
         // bag header, index data, chunk info: the file is read in order, no index needed
       } else {
