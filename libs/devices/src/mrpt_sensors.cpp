@@ -107,6 +107,22 @@ void startDriver(mrpt::hwdrivers::CGenericSensor& sensor, const std::string& sec
   }
 }
 
+// One doProcess() of a started driver and what it observed; a failure closes it
+// (`open` false, so the caller reopens it) and names the section and the driver.
+mrpt::hwdrivers::CGenericSensor::TListObservations processDriver(
+    mrpt::hwdrivers::CGenericSensor& sensor, const std::string& section, const std::string& driver,
+    bool* open) {
+  try {
+    sensor.doProcess();
+  } catch (const std::exception& e) {
+    *open = false;
+    throw std::runtime_error("[" + section + "] " + driver + ": " + firstLines(e.what()));
+  }
+  mrpt::hwdrivers::CGenericSensor::TListObservations obs;
+  sensor.getObservations(obs);
+  return obs;
+}
+
 }  // namespace
 
 MrptLaser::MrptLaser(const std::string& ini_path, const std::string& section)
@@ -121,15 +137,7 @@ void MrptLaser::open() { startDriver(*impl_->sensor, section_, driver_, &open_);
 std::vector<sensors::LaserScan> MrptLaser::poll() {
   std::vector<sensors::LaserScan> out;
   if (!open_) return out;
-  try {
-    impl_->sensor->doProcess();
-  } catch (const std::exception& e) {
-    open_ = false;
-    throw std::runtime_error("[" + section_ + "] " + driver_ + ": " + firstLines(e.what()));
-  }
-  mrpt::hwdrivers::CGenericSensor::TListObservations obs;
-  impl_->sensor->getObservations(obs);
-  for (const auto& [t, o] : obs) {
+  for (const auto& [t, o] : processDriver(*impl_->sensor, section_, driver_, &open_)) {
     const auto scan = std::dynamic_pointer_cast<mrpt::obs::CObservation2DRangeScan>(o);
     if (scan) out.push_back(mrpt_io::toLaserScan(*scan));
   }
@@ -157,15 +165,7 @@ void MrptImu::open() { startDriver(*impl_->sensor, section_, driver_, &open_); }
 std::vector<std::pair<double, double>> MrptImu::poll() {
   std::vector<std::pair<double, double>> out;
   if (!open_) return out;
-  try {
-    impl_->sensor->doProcess();
-  } catch (const std::exception& e) {
-    open_ = false;
-    throw std::runtime_error("[" + section_ + "] " + driver_ + ": " + firstLines(e.what()));
-  }
-  mrpt::hwdrivers::CGenericSensor::TListObservations obs;
-  impl_->sensor->getObservations(obs);
-  for (const auto& [t, o] : obs) {
+  for (const auto& [t, o] : processDriver(*impl_->sensor, section_, driver_, &open_)) {
     const auto imu = std::dynamic_pointer_cast<mrpt::obs::CObservationIMU>(o);
     if (imu && imu->has(mrpt::obs::IMU_YAW)) {
       out.emplace_back(mrpt::Clock::toDouble(imu->timestamp), imu->get(mrpt::obs::IMU_YAW));
