@@ -217,59 +217,130 @@ void carmenDefaultGeometry(std::size_t beams, double& angle_start_rad, double& a
   angle_step_rad = spans > 0 ? pm::kPi / static_cast<double>(spans) : 0.0;
 }
 
+namespace {
+
+// One line of the log: a record into `item` (true), or PARAM / ignored / comment / a bad
+// line (false; a bad line fills log.error and sets *stop when the options say so).
+bool parseLine(std::string_view line, std::size_t line_no, CarmenLog& log,
+               const CarmenReadOptions& opts, Tokens& tok, CarmenItem& item, bool* stop) {
+  log.lines_read = line_no;
+  detail::splitWhitespace(line, tok);
+  if (tok.empty() || tok[0].front() == '#') return false;
+  const std::string_view type = tok[0];
+  try {
+    if (type == "ODOM") {
+      item.type = CarmenRecord::Type::kOdom;
+      item.odom = parseOdom(tok);
+      item.odom.line = line_no;
+      return true;
+    }
+    if (type == "FLASER" || type == "RLASER" || type == "ROBOTLASER1" ||
+        startsWith(type, "RAWLASER")) {
+      item.type = CarmenRecord::Type::kLaser;
+      item.laser = type == "FLASER"        ? parseFlaser(tok, true, log, opts)
+                   : type == "RLASER"      ? parseFlaser(tok, false, log, opts)
+                   : type == "ROBOTLASER1" ? parseLaserWithConfig(tok, true)
+                                           : parseLaserWithConfig(tok, false);
+      item.laser.line = line_no;
+      return true;
+    }
+    if (type == "PARAM") {
+      if (tok.size() < 3) throw LineError{"PARAM: expected 'PARAM name value ...'"};
+      log.params[std::string(tok[1])] = std::string(tok[2]);
+    } else if (isMessageName(type)) {
+      ++log.ignored[std::string(type)];
+    } else {
+      throw LineError{"expected a message name (ODOM, FLASER, PARAM, ...) or '#', got " +
+                      detail::quoted(type)};
+    }
+  } catch (const LineError& e) {
+    if (log.error.empty()) log.error = log.file + ":" + std::to_string(line_no) + ": " + e.message;
+    if (opts.stop_at_first_error) *stop = true;
+  }
+  return false;
+}
+
+void keep(CarmenLog& log, CarmenItem& item) {
+  if (item.type == CarmenRecord::Type::kOdom) {
+    log.records.push_back({CarmenRecord::Type::kOdom, log.odometry.size()});
+    log.odometry.push_back(item.odom);
+  } else {
+    log.records.push_back({CarmenRecord::Type::kLaser, log.lasers.size()});
+    log.lasers.push_back(std::move(item.laser));
+  }
+}
+
+}  // namespace
+
 CarmenLog parseCarmenLog(const std::string& text, const std::string& name,
                          const CarmenReadOptions& opts) {
   CarmenLog log;
   log.file = name;
   Tokens tok;
+  CarmenItem item;
   std::size_t pos = 0;
   std::string_view line;
   std::size_t line_no = 0;
-  while (detail::nextLine(text, pos, line)) {
-    ++line_no;
-    log.lines_read = line_no;
-    detail::splitWhitespace(line, tok);
-    if (tok.empty() || tok[0].front() == '#') continue;
-    const std::string_view type = tok[0];
-    try {
-      if (type == "ODOM") {
-        CarmenOdom o = parseOdom(tok);
-        o.line = line_no;
-        log.records.push_back({CarmenRecord::Type::kOdom, log.odometry.size()});
-        log.odometry.push_back(o);
-      } else if (type == "FLASER" || type == "RLASER" || type == "ROBOTLASER1" ||
-                 startsWith(type, "RAWLASER")) {
-        CarmenLaser l = type == "FLASER"        ? parseFlaser(tok, true, log, opts)
-                        : type == "RLASER"      ? parseFlaser(tok, false, log, opts)
-                        : type == "ROBOTLASER1" ? parseLaserWithConfig(tok, true)
-                                                : parseLaserWithConfig(tok, false);
-        l.line = line_no;
-        log.records.push_back({CarmenRecord::Type::kLaser, log.lasers.size()});
-        log.lasers.push_back(std::move(l));
-      } else if (type == "PARAM") {
-        if (tok.size() < 3) throw LineError{"PARAM: expected 'PARAM name value ...'"};
-        log.params[std::string(tok[1])] = std::string(tok[2]);
-      } else if (isMessageName(type)) {
-        ++log.ignored[std::string(type)];
-      } else {
-        throw LineError{"expected a message name (ODOM, FLASER, PARAM, ...) or '#', got " +
-                        detail::quoted(type)};
-      }
-    } catch (const LineError& e) {
-      if (log.error.empty()) log.error = name + ":" + std::to_string(line_no) + ": " + e.message;
-      if (opts.stop_at_first_error) break;
-    }
+  bool stop = false;
+  while (!stop && detail::nextLine(text, pos, line)) {
+    if (parseLine(line, ++line_no, log, opts, tok, item, &stop)) keep(log, item);
   }
   return log;
 }
 
-CarmenLog readCarmenLog(const std::string& path, const CarmenReadOptions& opts) {
-  CarmenLog log = parseCarmenLog(readWholeFile(path), path, opts);
-  if (log.records.empty()) {
-    throw InputError(path, log.error.empty() ? "" : std::to_string(log.lines_read),
-                     "no ODOM or laser record (expected a CARMEN log)" +
-                         (log.error.empty() ? std::string() : "; first error: " + log.error));
+CarmenStream::CarmenStream(const std::string& path, const CarmenReadOptions& opts)
+    : CarmenStream(TextStream(path), path, opts) {}
+
+CarmenStream::CarmenStream(TextStream text, const std::string& name, const CarmenReadOptions& opts)
+    : text_(std::move(text)), opts_(opts) {
+  info_.file = name;
+}
+
+bool CarmenStream::nextLine(std::string_view& line) {
+  for (;;) {
+    const std::size_t end = buffer_.find('\n', pos_);
+    if (end != std::string::npos || eof_) {
+      if (pos_ >= buffer_.size()) return false;
+      const std::size_t stop = end == std::string::npos ? buffer_.size() : end;
+      line = std::string_view(buffer_).substr(pos_, stop - pos_);
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      pos_ = stop + 1;
+      return true;
+    }
+    buffer_.erase(0, pos_);  // the lines handed out are done with
+    pos_ = 0;
+    eof_ = !text_.next(buffer_);
   }
+}
+
+bool CarmenStream::next(CarmenItem& item) {
+  std::string_view line;
+  while (!stopped_ && nextLine(line)) {
+    if (parseLine(line, ++line_no_, info_, opts_, tok_, item, &stopped_)) {
+      ++records_;
+      return true;
+    }
+  }
+  stopped_ = true;
+  if (records_ == 0) {
+    throw InputError(info_.file, info_.error.empty() ? "" : std::to_string(info_.lines_read),
+                     "no ODOM or laser record (expected a CARMEN log)" +
+                         (info_.error.empty() ? std::string() : "; first error: " + info_.error));
+  }
+  return false;
+}
+
+CarmenLog readCarmenLog(const std::string& path, const CarmenReadOptions& opts) {
+  CarmenStream stream(path, opts);
+  CarmenItem item;
+  CarmenLog log;
+  while (stream.next(item)) keep(log, item);
+  const CarmenLog& info = stream.info();
+  log.file = info.file;
+  log.params = info.params;
+  log.error = info.error;
+  log.lines_read = info.lines_read;
+  log.ignored = info.ignored;
   return log;
 }
 

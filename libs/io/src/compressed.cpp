@@ -7,6 +7,8 @@
 #include <climits>
 #include <cstring>
 #include <fstream>
+#include <memory>
+#include <utility>
 #include <sstream>
 
 #include "pm/io/error.hpp"
@@ -36,110 +38,164 @@ bool allZero(const std::string& b, std::size_t from) {
 
 std::string byteAt(std::size_t offset) { return "byte " + std::to_string(offset); }
 
-// gzip members are concatenated (as `cat a.gz b.gz` makes and gzip -d accepts); zero padding
+// One decoder for both formats, fed from the compressed bytes in memory and drained a
+// piece at a time, so a reader can parse the text while the rest is still compressed.
+// gzip members are concatenated (as `cat a.gz b.gz` makes and gzip -d accepts); bzip2
+// files may hold several streams back to back (pbzip2, `cat a.bz2 b.bz2`). Zero padding
 // after the last member is tolerated like gzip does.
-std::string gunzip(const std::string& in, const std::string& name) {
-  std::string out;
-  std::size_t pos = 0;
-  std::string buf(kChunk, '\0');
-  while (pos < in.size()) {
-    if (!hasGzipMagic(in, pos)) {
-      if (pos > 0 && allZero(in, pos)) break;
-      throw InputError(name, byteAt(pos),
-                       pos == 0 ? "not a gzip stream (expected magic bytes 1f 8b)"
-                                : "trailing garbage after gzip member (expected another "
-                                  "member starting with 1f 8b, or end of file)");
-    }
-    const std::size_t member_start = pos;
-    z_stream zs{};
-    if (inflateInit2(&zs, 15 + 16) != Z_OK) {
-      throw InputError(name, "", "zlib initialisation failed");
-    }
-    int rc = Z_OK;
-    while (rc != Z_STREAM_END) {
-      if (pos >= in.size()) {
-        inflateEnd(&zs);
-        throw InputError(name, byteAt(pos),
-                         "truncated gzip stream: the file ends inside the member that "
-                         "starts at byte " + std::to_string(member_start) +
-                             " (expected more compressed data and the 8-byte trailer)");
-      }
-      const std::size_t avail = std::min<std::size_t>(in.size() - pos, UINT_MAX);
-      zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data() + pos));
-      zs.avail_in = static_cast<uInt>(avail);
-      do {
-        zs.next_out = reinterpret_cast<Bytef*>(buf.data());
-        zs.avail_out = static_cast<uInt>(buf.size());
-        rc = inflate(&zs, Z_NO_FLUSH);
-        if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_MEM_ERROR ||
-            rc == Z_STREAM_ERROR) {
-          const std::size_t at = pos + (avail - zs.avail_in);
-          const std::string why = zs.msg ? zs.msg : "invalid data";
-          inflateEnd(&zs);
-          throw InputError(name, byteAt(at), "corrupt gzip data: " + why);
-        }
-        out.append(buf.data(), buf.size() - zs.avail_out);
-      } while (rc != Z_STREAM_END && zs.avail_out == 0);
-      if (rc != Z_STREAM_END && zs.avail_in != 0 && zs.avail_out != 0) {
-        // inflate made no progress with input left: cannot happen with valid data
-        inflateEnd(&zs);
-        throw InputError(name, byteAt(pos + (avail - zs.avail_in)), "corrupt gzip data");
-      }
-      pos += avail - zs.avail_in;
-    }
-    inflateEnd(&zs);
-  }
-  return out;
-}
+class Decoder {
+ public:
+  Decoder(std::string in, std::string name, Compression c)
+      : in_(std::move(in)), name_(std::move(name)), kind_(c) {}
+  Decoder(const Decoder&) = delete;
+  Decoder& operator=(const Decoder&) = delete;
+  ~Decoder() { endMember(); }
 
-// bzip2 files may hold several streams back to back (pbzip2, `cat a.bz2 b.bz2`).
-std::string bunzip2(const std::string& in, const std::string& name) {
-  std::string out;
-  std::size_t pos = 0;
-  std::string buf(kChunk, '\0');
-  while (pos < in.size()) {
-    if (!hasBzip2Magic(in, pos)) {
-      if (pos > 0 && allZero(in, pos)) break;
-      throw InputError(name, byteAt(pos),
-                       pos == 0 ? "not a bzip2 stream (expected magic bytes 'BZh')"
-                                : "trailing garbage after bzip2 stream (expected another "
-                                  "stream starting with 'BZh', or end of file)");
+  // Appends the next piece (at most kChunk bytes) to out; false once everything is out.
+  bool next(std::string& out) {
+    if (kind_ == Compression::kNone) {
+      if (pos_ >= in_.size()) return false;
+      const std::size_t n = std::min(kChunk, in_.size() - pos_);
+      out.append(in_, pos_, n);
+      pos_ += n;
+      return true;
     }
-    const std::size_t stream_start = pos;
-    bz_stream bz{};
-    if (BZ2_bzDecompressInit(&bz, 0, 0) != BZ_OK) {
-      throw InputError(name, "", "libbz2 initialisation failed");
-    }
-    int rc = BZ_OK;
-    while (rc != BZ_STREAM_END) {
-      if (pos >= in.size()) {
-        BZ2_bzDecompressEnd(&bz);
-        throw InputError(name, byteAt(pos),
-                         "truncated bzip2 stream: the file ends inside the stream that "
-                         "starts at byte " + std::to_string(stream_start) +
-                             " (expected more compressed data and the end-of-stream marker)");
+    const std::size_t before = out.size();
+    while (out.size() == before) {
+      if (!active_ && !beginMember()) return false;
+      if (pos_ >= in_.size()) truncated();
+      if (kind_ == Compression::kGzip) {
+        inflateSome(out);
+      } else {
+        bunzipSome(out);
       }
-      const std::size_t avail = std::min<std::size_t>(in.size() - pos, UINT_MAX);
-      bz.next_in = const_cast<char*>(in.data() + pos);
-      bz.avail_in = static_cast<unsigned>(avail);
-      do {
-        bz.next_out = buf.data();
-        bz.avail_out = static_cast<unsigned>(buf.size());
-        rc = BZ2_bzDecompress(&bz);
-        if (rc != BZ_OK && rc != BZ_STREAM_END) {
-          const std::size_t at = pos + (avail - bz.avail_in);
-          BZ2_bzDecompressEnd(&bz);
-          const char* why = rc == BZ_DATA_ERROR_MAGIC ? "bad stream header"
-                            : rc == BZ_DATA_ERROR     ? "data integrity error (CRC or block)"
-                            : rc == BZ_MEM_ERROR      ? "out of memory"
-                                                      : "decompression error";
-          throw InputError(name, byteAt(at), std::string("corrupt bzip2 data: ") + why);
-        }
-        out.append(buf.data(), buf.size() - bz.avail_out);
-      } while (rc != BZ_STREAM_END && bz.avail_out == 0);
-      pos += avail - bz.avail_in;
     }
-    BZ2_bzDecompressEnd(&bz);
+    return true;
+  }
+  std::size_t consumed() const { return pos_; }
+  std::size_t size() const { return in_.size(); }
+
+ private:
+  bool beginMember() {
+    if (pos_ >= in_.size()) return false;
+    const bool gz = kind_ == Compression::kGzip;
+    if (!(gz ? hasGzipMagic(in_, pos_) : hasBzip2Magic(in_, pos_))) {
+      if (pos_ > 0 && allZero(in_, pos_)) {
+        pos_ = in_.size();
+        return false;
+      }
+      if (gz) {
+        throw InputError(name_, byteAt(pos_),
+                         pos_ == 0 ? "not a gzip stream (expected magic bytes 1f 8b)"
+                                   : "trailing garbage after gzip member (expected another "
+                                     "member starting with 1f 8b, or end of file)");
+      }
+      throw InputError(name_, byteAt(pos_),
+                       pos_ == 0 ? "not a bzip2 stream (expected magic bytes 'BZh')"
+                                 : "trailing garbage after bzip2 stream (expected another "
+                                   "stream starting with 'BZh', or end of file)");
+    }
+    member_start_ = pos_;
+    if (gz) {
+      zs_ = z_stream{};
+      if (inflateInit2(&zs_, 15 + 16) != Z_OK) {
+        throw InputError(name_, "", "zlib initialisation failed");
+      }
+    } else {
+      bz_ = bz_stream{};
+      if (BZ2_bzDecompressInit(&bz_, 0, 0) != BZ_OK) {
+        throw InputError(name_, "", "libbz2 initialisation failed");
+      }
+    }
+    active_ = true;
+    return true;
+  }
+
+  void endMember() {
+    if (!active_) return;
+    if (kind_ == Compression::kGzip) {
+      inflateEnd(&zs_);
+    } else {
+      BZ2_bzDecompressEnd(&bz_);
+    }
+    active_ = false;
+  }
+
+  [[noreturn]] void truncated() {
+    endMember();
+    if (kind_ == Compression::kGzip) {
+      throw InputError(name_, byteAt(pos_),
+                       "truncated gzip stream: the file ends inside the member that "
+                       "starts at byte " + std::to_string(member_start_) +
+                           " (expected more compressed data and the 8-byte trailer)");
+    }
+    throw InputError(name_, byteAt(pos_),
+                     "truncated bzip2 stream: the file ends inside the stream that "
+                     "starts at byte " + std::to_string(member_start_) +
+                         " (expected more compressed data and the end-of-stream marker)");
+  }
+
+  void inflateSome(std::string& out) {
+    const std::size_t avail = std::min<std::size_t>(in_.size() - pos_, UINT_MAX);
+    const std::size_t at = out.size();
+    out.resize(at + kChunk);
+    zs_.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in_.data() + pos_));
+    zs_.avail_in = static_cast<uInt>(avail);
+    zs_.next_out = reinterpret_cast<Bytef*>(&out[at]);
+    zs_.avail_out = static_cast<uInt>(kChunk);
+    const int rc = inflate(&zs_, Z_NO_FLUSH);
+    out.resize(at + kChunk - zs_.avail_out);
+    const std::size_t used = avail - zs_.avail_in;
+    if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_MEM_ERROR || rc == Z_STREAM_ERROR) {
+      const std::string why = zs_.msg ? zs_.msg : "invalid data";
+      endMember();
+      throw InputError(name_, byteAt(pos_ + used), "corrupt gzip data: " + why);
+    }
+    if (rc != Z_STREAM_END && zs_.avail_in != 0 && zs_.avail_out != 0) {
+      // inflate made no progress with input left: cannot happen with valid data
+      endMember();
+      throw InputError(name_, byteAt(pos_ + used), "corrupt gzip data");
+    }
+    pos_ += used;
+    if (rc == Z_STREAM_END) endMember();
+  }
+
+  void bunzipSome(std::string& out) {
+    const std::size_t avail = std::min<std::size_t>(in_.size() - pos_, UINT_MAX);
+    const std::size_t at = out.size();
+    out.resize(at + kChunk);
+    bz_.next_in = const_cast<char*>(in_.data() + pos_);
+    bz_.avail_in = static_cast<unsigned>(avail);
+    bz_.next_out = &out[at];
+    bz_.avail_out = static_cast<unsigned>(kChunk);
+    const int rc = BZ2_bzDecompress(&bz_);
+    out.resize(at + kChunk - bz_.avail_out);
+    const std::size_t used = avail - bz_.avail_in;
+    if (rc != BZ_OK && rc != BZ_STREAM_END) {
+      endMember();
+      const char* why = rc == BZ_DATA_ERROR_MAGIC ? "bad stream header"
+                        : rc == BZ_DATA_ERROR     ? "data integrity error (CRC or block)"
+                        : rc == BZ_MEM_ERROR      ? "out of memory"
+                                                  : "decompression error";
+      throw InputError(name_, byteAt(pos_ + used), std::string("corrupt bzip2 data: ") + why);
+    }
+    pos_ += used;
+    if (rc == BZ_STREAM_END) endMember();
+  }
+
+  std::string in_;
+  std::string name_;
+  Compression kind_;
+  std::size_t pos_ = 0;
+  std::size_t member_start_ = 0;
+  bool active_ = false;
+  z_stream zs_{};
+  bz_stream bz_{};
+};
+
+std::string drain(Decoder& d) {
+  std::string out;
+  while (d.next(out)) {
   }
   return out;
 }
@@ -168,17 +224,43 @@ Compression detectCompression(const std::string& path, const std::string& head) 
 }
 
 std::string decompress(const std::string& bytes, const std::string& name) {
-  switch (detectCompression(name, bytes)) {
-    case Compression::kGzip:
-      return gunzip(bytes, name);
-    case Compression::kBzip2:
-      return bunzip2(bytes, name);
-    case Compression::kNone:
-      break;
-  }
-  return bytes;
+  const Compression c = detectCompression(name, bytes);
+  if (c == Compression::kNone) return bytes;
+  Decoder d(bytes, name, c);
+  return drain(d);
 }
 
-std::string readWholeFile(const std::string& path) { return decompress(readRaw(path), path); }
+std::string readWholeFile(const std::string& path) {
+  std::string raw = readRaw(path);
+  const Compression c = detectCompression(path, raw);
+  if (c == Compression::kNone) return raw;
+  Decoder d(std::move(raw), path, c);
+  return drain(d);
+}
+
+struct TextStream::Impl {
+  Decoder decoder;
+  Impl(std::string raw, const std::string& path, Compression c)
+      : decoder(std::move(raw), path, c) {}
+};
+
+TextStream::TextStream(const std::string& path) {
+  std::string raw = readRaw(path);
+  const Compression c = detectCompression(path, raw);
+  impl_ = std::make_unique<Impl>(std::move(raw), path, c);
+}
+
+TextStream::TextStream(std::string bytes, const std::string& name) {
+  const Compression c = detectCompression(name, bytes);
+  impl_ = std::make_unique<Impl>(std::move(bytes), name, c);
+}
+
+TextStream::~TextStream() = default;
+TextStream::TextStream(TextStream&&) noexcept = default;
+TextStream& TextStream::operator=(TextStream&&) noexcept = default;
+
+bool TextStream::next(std::string& out) { return impl_->decoder.next(out); }
+std::size_t TextStream::bytesConsumed() const { return impl_->decoder.consumed(); }
+std::size_t TextStream::bytesTotal() const { return impl_->decoder.size(); }
 
 }  // namespace pm::io

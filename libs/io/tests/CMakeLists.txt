@@ -11,6 +11,7 @@ pm_add_test(io_unit_test
     ini_test.cpp
     tum_test.cpp
     file_kind_number_test.cpp
+    stream_test.cpp
   DEPS pm::io ZLIB::ZLIB BZip2::BZip2
   LABELS unit)
 

@@ -215,5 +215,29 @@ TEST(CarmenDataset, TruncatedRealLogKeepsWhatCameBefore) {
   }
 }
 
+// readCarmenLog streams the file (CarmenStream: decompressing and parsing a piece at a
+// time); the whole text parsed in one go must give the same log.
+TEST(CarmenDataset, StreamedReadIsTheWholeTextParsed) {
+  for (const char* name : {"intel.clf.bz2", "fr079.clf.bz2"}) {
+    const CarmenLog whole = parseCarmenLog(readWholeFile(kRadish + name), kRadish + name);
+    const CarmenLog* streamed = load(name);
+    ASSERT_NE(streamed, nullptr);
+    ASSERT_EQ(streamed->records.size(), whole.records.size()) << name;
+    ASSERT_EQ(streamed->lasers.size(), whole.lasers.size()) << name;
+    for (std::size_t i = 0; i < whole.lasers.size(); ++i) {
+      ASSERT_EQ(streamed->lasers[i].line, whole.lasers[i].line) << name << " " << i;
+      ASSERT_EQ(streamed->lasers[i].ranges, whole.lasers[i].ranges) << name << " " << i;
+      ASSERT_EQ(streamed->lasers[i].logger_ts, whole.lasers[i].logger_ts) << name << " " << i;
+    }
+    for (std::size_t i = 0; i < whole.odometry.size(); ++i) {
+      ASSERT_EQ(streamed->odometry[i].line, whole.odometry[i].line) << name << " " << i;
+    }
+    EXPECT_EQ(streamed->error, whole.error);
+    EXPECT_EQ(streamed->params, whole.params);
+    EXPECT_EQ(streamed->ignored, whole.ignored);
+    EXPECT_EQ(streamed->lines_read, whole.lines_read);
+  }
+}
+
 }  // namespace
 }  // namespace pm::io

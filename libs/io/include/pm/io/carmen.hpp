@@ -5,9 +5,11 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pm/common/pose.hpp"
+#include "pm/io/compressed.hpp"
 
 namespace pm::io {
 
@@ -82,6 +84,49 @@ struct CarmenReadOptions {
 CarmenLog readCarmenLog(const std::string& path, const CarmenReadOptions& opts = {});
 CarmenLog parseCarmenLog(const std::string& text, const std::string& name,
                          const CarmenReadOptions& opts = {});
+
+// One record as CarmenStream hands it out.
+struct CarmenItem {
+  CarmenRecord::Type type = CarmenRecord::Type::kOdom;
+  CarmenOdom odom;    // kOdom
+  CarmenLaser laser;  // kLaser
+};
+
+// The same reader a record at a time, decompressing and parsing as it goes, so that a
+// consumer can work on the first records while the rest of the file is still compressed
+// (readCarmenLog is this stream collected). The same records, params, errors and line
+// numbers as readCarmenLog.
+class CarmenStream {
+ public:
+  explicit CarmenStream(const std::string& path, const CarmenReadOptions& opts = {});
+  CarmenStream(TextStream text, const std::string& name, const CarmenReadOptions& opts = {});
+
+  // The next ODOM or laser record in file order; false at the end of the log, or at the
+  // first bad line when opts.stop_at_first_error (info().error then says which). Throws
+  // InputError as readCarmenLog does: a file that cannot be decompressed (when next()
+  // reaches the bad byte), or a log that ends without a single record.
+  bool next(CarmenItem& item);
+  // The log without its records: file, params so far, error, lines_read, ignored
+  // (complete once next() returned false).
+  const CarmenLog& info() const { return info_; }
+  // Progress through the file (compressed bytes).
+  std::size_t bytesConsumed() const { return text_.bytesConsumed(); }
+  std::size_t bytesTotal() const { return text_.bytesTotal(); }
+
+ private:
+  bool nextLine(std::string_view& line);
+
+  TextStream text_;
+  CarmenReadOptions opts_;
+  CarmenLog info_;
+  std::string buffer_;  // decompressed text not yet split into lines, from pos_
+  std::size_t pos_ = 0;
+  bool eof_ = false;
+  bool stopped_ = false;
+  std::size_t line_no_ = 0;
+  std::size_t records_ = 0;
+  std::vector<std::string_view> tok_;
+};
 
 // FLASER/RLASER beam geometry from the beam count (no PARAM override): 180° field of
 // view starting at -90°; step = 180°/n for even n, 180°/(n-1) for odd n.

@@ -1,6 +1,8 @@
 #pragma once
-// Whole-file reading with transparent gzip / bzip2 decompression.
+// Whole-file and streamed reading with transparent gzip / bzip2 decompression.
 
+#include <cstddef>
+#include <memory>
 #include <string>
 
 namespace pm::io {
@@ -18,5 +20,28 @@ std::string readWholeFile(const std::string& path);
 
 // Same on bytes already in memory; name is used in error messages.
 std::string decompress(const std::string& bytes, const std::string& name);
+
+// The same text a piece at a time (plain, .gz or .bz2), for a reader that parses while the
+// rest is still compressed: the compressed bytes are read at once (they are small), the
+// text is decompressed as it is asked for, so it is never in memory whole. Errors as
+// readWholeFile's, thrown by the next() that reaches the bad byte.
+class TextStream {
+ public:
+  explicit TextStream(const std::string& path);
+  TextStream(std::string bytes, const std::string& name);  // bytes already in memory
+  ~TextStream();
+  TextStream(TextStream&&) noexcept;
+  TextStream& operator=(TextStream&&) noexcept;
+
+  // Appends the next piece (up to 256 KB) to out; false at the end of the text.
+  bool next(std::string& out);
+  // Progress: bytes of the file consumed so far, out of bytesTotal().
+  std::size_t bytesConsumed() const;
+  std::size_t bytesTotal() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace pm::io
