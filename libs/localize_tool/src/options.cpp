@@ -50,6 +50,8 @@ const char* const kUsage =
     "                      travelled (the paper's Figs. 16-17 / 24-25)\n"
     "  --summary FILE      the summary as an INI file ([run], [timing], [accuracy],\n"
     "                      [relations]) for scripts\n"
+    "  --whole-log         read the whole log before the first step (CARMEN logs are\n"
+    "                      otherwise read on a second thread while tracking runs)\n"
     "  --quiet             no progress bar\n"
     "  --help              this text\n"
     "exit codes: 0 done, 1 bad input (file, config, reference), 2 bad command line,\n"
@@ -104,6 +106,7 @@ Options parseOptions(int argc, const char* const* argv) {
       .option("--base-frame", &o.base_frame)
       .flag("--list-topics", &o.list_topics)
       .flag("--quiet", &o.quiet)
+      .flag("--whole-log", &o.whole_log)
       .option("--init",
               [&o](const std::string& v) {
                 const std::vector<double> p = cli::numbers("--init", v, 3, "x,y,yaw_deg");

@@ -97,7 +97,11 @@ std::string summaryIni(const RunSummary& s) {
     }
   }
   ini << "\n[timing]\nstep_median_us = " << s.step_median_us
-      << "\nstep_p99_us = " << s.step_p99_us << "\n";
+      << "\nstep_p99_us = " << s.step_p99_us << "\nlog_streamed = "
+      << (s.log_streamed ? "true" : "false") << "\nmap_load_s = " << s.map_load_s
+      << "\nlog_wait_s = " << s.log_wait_s << "\nto_first_step_s = " << s.to_first_step_s
+      << "\nsteps_s = " << s.steps_s << "\nloop_s = " << s.loop_s
+      << "\ncommit_s = " << s.commit_s << "\n";
   if (s.accuracy) {
     ini << "\n" << evaluation::accuracyIniSection(s.reference, *s.accuracy);
   }

@@ -58,6 +58,18 @@ std::string csvText(std::string s) {
   return q + "\"";
 }
 
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Where the wall time went (RunSummary's [timing] fields).
+struct RunTimes {
+  Clock::time_point start = Clock::now();
+  double map_load_s = 0.0, log_wait_s = 0.0, steps_s = 0.0, to_first_step_s = 0.0;
+  double loop_s = 0.0, commit_s = 0.0;
+};
+
 // What the replay loop gathers for the summary and the report.
 struct RunRecord {
   std::vector<evaluation::EstimatedPose> estimates;  // steps with a pose
@@ -166,13 +178,29 @@ void writeHypothesisRows(std::ostream& os, std::size_t step, std::size_t scan,
 struct Inputs {
   config::LocalizeConfig cfg;
   mapfile::MapData map;
+  // The log's events come from `source`: a CARMEN log is read on a thread of its own while
+  // tracking runs (streamed), other logs are loaded whole into `log` first. `log` holds
+  // the log's fields (format, error, ...); when streamed they are final at the end
+  // (finishStream).
   replay::ReplayLog log;
+  std::unique_ptr<replay::LogSource> source;
+  bool streamed = false;
   std::string config_file;  // the file --config named (docs/install.md), or empty
   CompassSpec compass;
   bool use_compass = false;
   std::size_t total_scans = 0;
   std::unique_ptr<msl::MslCamera> camera;  // an MSL camera's images -> points (docs/msl.md)
+  RunTimes times;
 };
+
+void checkStartScan(const Options& o, std::size_t total_scans) {
+  if (o.start_scan > 0 && static_cast<std::size_t>(o.start_scan) >= total_scans) {
+    throw UsageError("--start-scan " + std::to_string(o.start_scan) +
+                     " is past the end of the log: " + o.log + " has " +
+                     std::to_string(total_scans) + " scans (allowed 0.." +
+                     std::to_string(total_scans == 0 ? 0 : total_scans - 1) + ")");
+  }
+}
 
 Inputs loadInputs(const Options& o) {
   Inputs in;
@@ -187,8 +215,25 @@ Inputs loadInputs(const Options& o) {
   if (!o.odom_frame.empty()) cfg.replay.odom_frame = o.odom_frame;
   if (!o.base_frame.empty()) cfg.replay.base_frame = o.base_frame;
   const match::MatchParams& match = cfg.localizer.tracking.match;
+  in.compass = parseCompassSpec(o.compass.empty() ? "log" : o.compass);
 
+  // Streamed: the reader thread starts before the map is read, so opening and
+  // decompressing the log overlap the map load. A reference compass needs the whole log
+  // (its readings are made from it), a camera config is checked against the whole log.
+  in.streamed = !o.whole_log && replay::streamable(o.log) && !cfg.vision &&
+                in.compass.kind != CompassSpec::Kind::kReference;
+  if (in.streamed) {
+    in.source = std::make_unique<replay::ThreadedLogSource>(
+        [path = o.log, params = cfg.replay]() -> std::unique_ptr<replay::LogSource> {
+          return std::make_unique<replay::CarmenLogSource>(path, params);
+        });
+    in.log.file = o.log;
+    in.log.format = "CARMEN";  // a CARMEN log has no compass (has_compass stays false)
+  }
+
+  const Clock::time_point map_t0 = Clock::now();
   in.map = mapfile::readPmMap(o.map);
+  in.times.map_load_s = secondsSince(map_t0);
   const mapfile::MapData& map = in.map;
   // The field is capped at d_max; METHOD §1 needs d_max >= Lc for the cost to be right.
   if (map.dMax() + 1e-6 < match.lc_m) {
@@ -216,9 +261,12 @@ Inputs loadInputs(const Options& o) {
 
   // Compass: from the log (rawlog IMU yaw), made from a reference (a test aid), or none.
   // Without --compass a log's own compass is used when it has one.
-  in.compass = parseCompassSpec(o.compass.empty() ? "log" : o.compass);
-  in.log = replay::loadReplayLog(
-      o.log, cfg.replay, {in.compass.kind == CompassSpec::Kind::kLog, cfg.replay.compass_label});
+  if (!in.streamed) {
+    const Clock::time_point log_t0 = Clock::now();
+    in.log = replay::loadReplayLog(
+        o.log, cfg.replay, {in.compass.kind == CompassSpec::Kind::kLog, cfg.replay.compass_label});
+    in.times.log_wait_s = secondsSince(log_t0);
+  }
   if (in.compass.kind == CompassSpec::Kind::kReference) {
     evaluation::insertCompassEvents(
         in.log, evaluation::referenceCompass(in.log, evaluation::loadReference(in.compass.reference),
@@ -237,6 +285,7 @@ Inputs loadInputs(const Options& o) {
     throw io::InputError(o.config.empty() ? o.lut : o.config, "",
                          "--lut needs a config with the camera's [mirror] section (configs/msl.ini)");
   }
+  if (in.streamed) return in;  // the scans are counted as they come (finishStream)
   const auto frame_type = in.camera ? ReplayEvent::Type::kImage : ReplayEvent::Type::kScan;
   in.total_scans = static_cast<std::size_t>(
       std::count_if(in.log.events.begin(), in.log.events.end(),
@@ -245,13 +294,20 @@ Inputs loadInputs(const Options& o) {
     throw io::InputError(o.log, "", "the config describes a camera ([mirror]) but the log holds no "
                                     "camera image (CObservationImage)");
   }
-  if (o.start_scan > 0 && static_cast<std::size_t>(o.start_scan) >= in.total_scans) {
-    throw UsageError("--start-scan " + std::to_string(o.start_scan) +
-                     " is past the end of the log: " + o.log + " has " +
-                     std::to_string(in.total_scans) + " scans (allowed 0.." +
-                     std::to_string(in.total_scans == 0 ? 0 : in.total_scans - 1) + ")");
-  }
+  checkStartScan(o, in.total_scans);
   return in;
+}
+
+// A streamed log at its end: its fields as the reader left them, the scans counted by the
+// replay loop, and --start-scan checked as a loaded log checks it before the first step
+// (no output is written either way: the files are committed after this).
+void finishStream(const Options& o, Inputs& in, std::size_t scans) {
+  if (!in.streamed) return;
+  const auto* threaded = static_cast<const replay::ThreadedLogSource*>(in.source.get());
+  const auto* carmen = static_cast<const replay::CarmenLogSource*>(threaded->inner());
+  in.log = carmen->info();
+  in.total_scans = scans;
+  checkStartScan(o, in.total_scans);
 }
 
 // The per-step files, each written atomically: committed once the replay is over.
@@ -296,11 +352,17 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
   std::optional<sensors::TiltRateEstimator> tilt_rates;
   if (in.cfg.tilting) tilt_rates.emplace(*in.cfg.tilting);
   RunRecord rec;
+  // A loaded log is handed out from here (in.log stays where it is from now on).
+  if (!in.source) in.source = std::make_unique<replay::ReplayLogSource>(in.log);
   std::size_t scan_index = 0;
   std::optional<Pose2D> odometry_before_start;
   bool started = false;
-  replay::ReplayLogSource source(in.log);
-  while (std::optional<ReplayEvent> next = source.next()) {
+  const Clock::time_point loop_t0 = Clock::now();
+  for (;;) {
+    const Clock::time_point wait_t0 = Clock::now();
+    std::optional<ReplayEvent> next = in.source->next();
+    if (in.streamed) in.times.log_wait_s += secondsSince(wait_t0);
+    if (!next) break;
     const ReplayEvent& e = *next;
     const bool before_start = static_cast<long>(scan_index) < o.start_scan;
     if (e.type == ReplayEvent::Type::kOdometry) {
@@ -333,6 +395,7 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
         localizer.startTracking(o.init, in.use_compass);
       }
       rec.first_t = e.t;
+      in.times.to_first_step_s = secondsSince(in.times.start);
     }
     const auto t0 = std::chrono::steady_clock::now();
     PointCloud pts;
@@ -369,6 +432,7 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
     const double step_us = std::chrono::duration<double, std::micro>(t2 - t0).count();
     const std::string state = stateName(st);
     rec.record(st, state, e.t, step_us);
+    in.times.steps_s += step_us * 1e-6;
     if (st.pose_valid) {
       const Pose2D& p = st.estimate.pose;
       rec.estimates.push_back({e.t, e.t_logger, p, sensors::planarMount(e.scan),
@@ -383,6 +447,8 @@ RunRecord replayLoop(const Options& o, Inputs& in, localize::Localizer& localize
     bar.update(scan_index);
   }
   bar.finish();
+  in.times.loop_s = secondsSince(loop_t0);
+  finishStream(o, in, scan_index);
   return rec;
 }
 
@@ -477,6 +543,13 @@ RunSummary summarize(const Options& o, const Inputs& in, const RunRecord& rec,
   s.events = rec.events;
   s.step_median_us = evaluation::quantile(rec.step_us, 0.5);
   s.step_p99_us = evaluation::quantile(rec.step_us, 0.99);
+  s.log_streamed = in.streamed;
+  s.map_load_s = in.times.map_load_s;
+  s.log_wait_s = in.times.log_wait_s;
+  s.steps_s = in.times.steps_s;
+  s.to_first_step_s = in.times.to_first_step_s;
+  s.loop_s = in.times.loop_s;
+  s.commit_s = in.times.commit_s;
   s.reference = o.reference;
   s.accuracy = std::move(ev.comparison);
   s.relations = std::move(ev.relations);
@@ -520,7 +593,9 @@ int writeOutputs(const Options& o, const Inputs& in, const RunRecord& rec, const
 }
 
 int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed) {
+  const Clock::time_point start = Clock::now();
   Inputs in = loadInputs(o);
+  in.times.start = start;
   err << "pm-localize: config: "
       << (in.config_file.empty() ? "none given, built-in defaults" : in.config_file) << "\n";
   localize::Localizer localizer(in.map.matchField(), in.map.occupancy, in.cfg.localizer);
@@ -558,7 +633,9 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
       ++rec.symmetry_ambiguous;
     }
   }
+  const Clock::time_point commit_t0 = Clock::now();
   files.commit();
+  in.times.commit_s = secondsSince(commit_t0);
   Evaluation ev = evaluate(o, in, rec);
   RunSummary summary = summarize(o, in, rec, localizer, ev);
   return writeOutputs(o, in, rec, ev, summary, out, err);

@@ -3,9 +3,11 @@
 find_package(MRPT 2.5 REQUIRED COMPONENTS io serialization obs)
 
 # The ROS bag tests read the bags libs/rosbag's fixture writes (scripts/make-test-bags.py).
+find_package(ZLIB REQUIRED)
 pm_add_test(localize_tool_unit_test
-  SOURCES tool_test.cpp options_test.cpp rosbag_tool_test.cpp
+  SOURCES tool_test.cpp options_test.cpp rosbag_tool_test.cpp stream_test.cpp
   DEPS pm::localize_tool pm::sim pm::mapfile pm::io mrpt::io mrpt::serialization mrpt::obs
+       ZLIB::ZLIB
   LABELS unit
   FIXTURES rosbag_test_bags)
 target_compile_definitions(localize_tool_unit_test PRIVATE PM_TEST_BAGS="${PM_TEST_BAGS}")

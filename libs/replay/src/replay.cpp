@@ -1,7 +1,13 @@
 #include "pm/replay/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include "pm/io/carmen.hpp"
@@ -16,43 +22,83 @@ namespace {
 // CARMEN: each laser line carries the odometry pose at its own time, which is exactly
 // what the prediction needs, so that pose becomes an odometry event just before the scan.
 // ODOM lines are counted by the reader but not replayed (their poses are in the same
-// frame and would only add an interpolation).
-ReplayLog fromCarmen(const std::string& path, const ReplayParams& params) {
+// frame and would only add an interpolation). False for a RAWLASER line (no pose fields).
+bool carmenEvents(io::CarmenLaser& l, ReplayEvent& odo, ReplayEvent& scan) {
+  if (l.kind == io::CarmenLaser::Kind::kRawLaser) return false;
+  odo = ReplayEvent{};
+  odo.type = ReplayEvent::Type::kOdometry;
+  odo.t = l.ipc_ts;
+  odo.t_logger = l.logger_ts;
+  odo.odometry = l.robot_pose;
+  odo.where = "line " + std::to_string(l.line);
+  scan = odo;
+  scan.type = ReplayEvent::Type::kScan;
+  sensors::LaserScan& s = scan.scan;
+  s.t = l.ipc_ts;
+  s.t_logger = l.logger_ts;
+  s.label = l.type_name;
+  s.ranges = std::move(l.ranges);
+  s.angle_start_rad = l.angle_start_rad;
+  s.angle_step_rad = l.angle_step_rad;
+  s.range_max_m = l.range_max_m;
+  // Laser mounting = laser pose relative to the robot pose of the same line.
+  const Pose2D mount = between(l.robot_pose, l.laser_pose);
+  s.sensor_pose = Eigen::Translation3d(mount.x, mount.y, 0.0) *
+                  Eigen::AngleAxisd(mount.theta, Eigen::Vector3d::UnitZ());
+  return true;
+}
+
+io::CarmenReadOptions carmenOptions(const ReplayParams& params) {
   io::CarmenReadOptions opts;
   opts.default_range_max_m = params.carmen_range_max_m;
-  io::CarmenLog log = io::readCarmenLog(path, opts);
+  return opts;
+}
+
+ReplayLog fromCarmen(const std::string& path, const ReplayParams& params) {
+  io::CarmenLog log = io::readCarmenLog(path, carmenOptions(params));
   ReplayLog out;
   out.file = path;
   out.format = "CARMEN";
   out.error = log.error;
+  ReplayEvent odo, scan;
   for (io::CarmenLaser& l : log.lasers) {
-    if (l.kind == io::CarmenLaser::Kind::kRawLaser) continue;  // no pose fields
-    ReplayEvent odo;
-    odo.type = ReplayEvent::Type::kOdometry;
-    odo.t = l.ipc_ts;
-    odo.t_logger = l.logger_ts;
-    odo.odometry = l.robot_pose;
-    odo.where = "line " + std::to_string(l.line);
-    ReplayEvent scan = odo;
-    scan.type = ReplayEvent::Type::kScan;
-    sensors::LaserScan& s = scan.scan;
-    s.t = l.ipc_ts;
-    s.t_logger = l.logger_ts;
-    s.label = l.type_name;
-    s.ranges = std::move(l.ranges);
-    s.angle_start_rad = l.angle_start_rad;
-    s.angle_step_rad = l.angle_step_rad;
-    s.range_max_m = l.range_max_m;
-    // Laser mounting = laser pose relative to the robot pose of the same line.
-    const Pose2D mount = between(l.robot_pose, l.laser_pose);
-    s.sensor_pose = Eigen::Translation3d(mount.x, mount.y, 0.0) *
-                    Eigen::AngleAxisd(mount.theta, Eigen::Vector3d::UnitZ());
+    if (!carmenEvents(l, odo, scan)) continue;
     out.events.push_back(std::move(odo));
     out.events.push_back(std::move(scan));
   }
   out.has_odometry = !out.events.empty();
   return out;
 }
+
+// Records are replayed in file order. The CARMEN logs' timestamps jitter (the Intel log
+// has 631 laser lines stamped up to 0.9 s before the line above them, while their
+// odometry poses are in file order), so sorting by time would make the odometry run
+// back and forth. A small step back is counted; a real jump back is an error.
+class TimeOrderCheck {
+ public:
+  void check(const ReplayEvent& e, const std::string& path, const ReplayParams& params,
+             std::size_t& backwards) {
+    if (!std::isfinite(e.t_logger)) {
+      throw io::InputError(path, e.where, "timestamp is not finite");
+    }
+    if (e.t_logger < latest_ - params.max_time_backwards_s) {
+      std::ostringstream msg;
+      msg.precision(15);
+      msg << "timestamp goes backwards by " << (latest_ - e.t_logger) << " s (from " << latest_
+          << " to " << e.t_logger << "); at most max_time_backwards_s = "
+          << params.max_time_backwards_s << " s of timestamp jitter is accepted";
+      throw io::InputError(path, e.where, msg.str());
+    }
+    if (e.t_logger < latest_ &&
+        (e.type == ReplayEvent::Type::kScan || e.type == ReplayEvent::Type::kImage)) {
+      ++backwards;
+    }
+    latest_ = std::max(latest_, e.t_logger);
+  }
+
+ private:
+  double latest_ = -INFINITY;
+};
 
 ReplayLog fromRawlog(const std::string& path, const ReplayParams& params,
                      const ReplayCompassOptions& compass) {
@@ -148,34 +194,160 @@ ReplayLog loadReplayLog(const std::string& path, const ReplayParams& params,
     throw io::InputError(path, "", "unknown log type (expected .rawlog, .clf or .log, "
                                    "optionally .gz or .bz2, or a ROS bag)");
   }
-  // Records are replayed in file order. The CARMEN logs' timestamps jitter (the Intel log
-  // has 631 laser lines stamped up to 0.9 s before the line above them, while their
-  // odometry poses are in file order), so sorting by time would make the odometry run
-  // back and forth. A small step back is counted; a real jump back is an error.
-  double latest = -INFINITY;
-  for (const ReplayEvent& e : log.events) {
-    if (!std::isfinite(e.t_logger)) {
-      throw io::InputError(path, e.where, "timestamp is not finite");
-    }
-    if (e.t_logger < latest - params.max_time_backwards_s) {
-      std::ostringstream msg;
-      msg.precision(15);
-      msg << "timestamp goes backwards by " << (latest - e.t_logger) << " s (from " << latest
-          << " to " << e.t_logger << "); at most max_time_backwards_s = "
-          << params.max_time_backwards_s << " s of timestamp jitter is accepted";
-      throw io::InputError(path, e.where, msg.str());
-    }
-    if (e.t_logger < latest && (e.type == ReplayEvent::Type::kScan || e.type == ReplayEvent::Type::kImage)) {
-      ++log.backwards;
-    }
-    latest = std::max(latest, e.t_logger);
-  }
+  TimeOrderCheck order;
+  for (const ReplayEvent& e : log.events) order.check(e, path, params, log.backwards);
   return log;
 }
 
 std::optional<ReplayEvent> ReplayLogSource::next() {
   if (next_ >= log_->events.size()) return std::nullopt;
   return std::move(log_->events[next_++]);
+}
+
+bool streamable(const std::string& path) {
+  return io::fileKind(path) == io::FileKind::kCarmenLog && !rosbag::looksLikeBag(path);
+}
+
+struct CarmenLogSource::Impl {
+  io::CarmenStream stream;
+  std::string path;
+  ReplayParams params;
+  TimeOrderCheck order;
+  io::CarmenItem item;
+  std::optional<ReplayEvent> pending;  // the scan after the odometry just handed out
+  Impl(const std::string& p, const ReplayParams& par)
+      : stream(p, carmenOptions(par)), path(p), params(par) {}
+};
+
+CarmenLogSource::CarmenLogSource(const std::string& path, const ReplayParams& params)
+    : impl_(std::make_unique<Impl>(path, params)) {
+  info_.file = path;
+  info_.format = "CARMEN";
+}
+
+CarmenLogSource::~CarmenLogSource() = default;
+
+std::optional<ReplayEvent> CarmenLogSource::next() {
+  Impl& m = *impl_;
+  if (m.pending) {
+    std::optional<ReplayEvent> e = std::move(m.pending);
+    m.pending.reset();
+    return e;
+  }
+  while (m.stream.next(m.item)) {
+    if (m.item.type != io::CarmenRecord::Type::kLaser) continue;
+    ReplayEvent odo, scan;
+    if (!carmenEvents(m.item.laser, odo, scan)) continue;
+    m.order.check(odo, m.path, m.params, info_.backwards);
+    m.order.check(scan, m.path, m.params, info_.backwards);
+    info_.has_odometry = true;
+    m.pending = std::move(scan);
+    return odo;
+  }
+  info_.error = m.stream.info().error;
+  return std::nullopt;
+}
+
+struct ThreadedLogSource::Shared {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::vector<ReplayEvent>> batches;
+  std::size_t queued_events = 0;
+  std::size_t capacity = 0;
+  bool stop = false;      // the consumer has gone
+  bool finished = false;  // the reader has gone
+  std::exception_ptr error;
+  std::unique_ptr<LogSource> inner;
+  std::thread reader;
+  std::vector<ReplayEvent> current;  // consumer side: the batch being handed out
+  std::size_t current_pos = 0;
+};
+
+namespace {
+// Events go over in batches, so that the lock is taken once per batch, not per event.
+constexpr std::size_t kBatchEvents = 32;
+}  // namespace
+
+ThreadedLogSource::ThreadedLogSource(Open open, std::size_t capacity_events)
+    : shared_(std::make_shared<Shared>()) {
+  Shared& sh = *shared_;
+  sh.capacity = std::max(capacity_events, kBatchEvents);
+  sh.reader = std::thread([&sh, open = std::move(open)] {
+    std::exception_ptr error;
+    try {
+      std::unique_ptr<LogSource> src = open();
+      LogSource* s = src.get();
+      {
+        std::lock_guard<std::mutex> lock(sh.mutex);
+        sh.inner = std::move(src);
+      }
+      for (bool more = true; more;) {
+        std::vector<ReplayEvent> batch;
+        batch.reserve(kBatchEvents);
+        try {
+          while (batch.size() < kBatchEvents) {
+            std::optional<ReplayEvent> e = s->next();
+            if (!e) {
+              more = false;
+              break;
+            }
+            batch.push_back(std::move(*e));
+          }
+        } catch (...) {  // the events before the error go first
+          error = std::current_exception();
+          more = false;
+        }
+        std::unique_lock<std::mutex> lock(sh.mutex);
+        sh.changed.wait(lock, [&] { return sh.stop || sh.queued_events < sh.capacity; });
+        if (sh.stop) break;
+        sh.queued_events += batch.size();
+        if (!batch.empty()) sh.batches.push_back(std::move(batch));
+        sh.changed.notify_all();
+      }
+    } catch (...) {
+      error = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(sh.mutex);
+    sh.error = error;
+    sh.finished = true;
+    sh.changed.notify_all();
+  });
+}
+
+ThreadedLogSource::~ThreadedLogSource() {
+  {
+    std::lock_guard<std::mutex> lock(shared_->mutex);
+    shared_->stop = true;
+  }
+  shared_->changed.notify_all();
+  if (shared_->reader.joinable()) shared_->reader.join();
+}
+
+std::optional<ReplayEvent> ThreadedLogSource::next() {
+  Shared& sh = *shared_;
+  if (sh.current_pos >= sh.current.size()) {
+    std::unique_lock<std::mutex> lock(sh.mutex);
+    sh.changed.wait(lock, [&] { return !sh.batches.empty() || sh.finished; });
+    if (sh.batches.empty()) {
+      if (sh.error) {
+        std::exception_ptr e = sh.error;
+        sh.error = nullptr;
+        std::rethrow_exception(e);
+      }
+      return std::nullopt;
+    }
+    sh.current = std::move(sh.batches.front());
+    sh.batches.pop_front();
+    sh.queued_events -= sh.current.size();
+    sh.current_pos = 0;
+    sh.changed.notify_all();
+  }
+  return std::move(sh.current[sh.current_pos++]);
+}
+
+const LogSource* ThreadedLogSource::inner() const {
+  std::lock_guard<std::mutex> lock(shared_->mutex);
+  return shared_->inner.get();
 }
 
 }  // namespace pm::replay

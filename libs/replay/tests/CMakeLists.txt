@@ -5,8 +5,8 @@ pm_add_test(replay_unit_test
   DEPS pm::replay pm::mrpt_io pm::io mrpt::io mrpt::serialization mrpt::obs
   LABELS unit)
 pm_add_test(replay_source_test
-  SOURCES log_source_test.cpp
-  DEPS pm::replay
+  SOURCES log_source_test.cpp stream_test.cpp
+  DEPS pm::replay pm::io
   LABELS unit)
 
 # The Radish logs as ROS bags (libs/rosbag's fixture) replay as the CARMEN logs do.

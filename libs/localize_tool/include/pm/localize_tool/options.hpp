@@ -28,6 +28,7 @@ struct Options {
   long start_scan = 0;
   bool quiet = false;
   bool help = false;
+  bool whole_log = false;  // read the whole log before the first step (no streaming)
 };
 
 // A command line that cannot be run: exit code 2 with the usage.

@@ -39,6 +39,13 @@ struct RunSummary {
   std::vector<std::string> events;  // state changes, "t = ...: note"
   // [timing]
   double step_median_us = 0.0, step_p99_us = 0.0;
+  // Where the run's wall time went (docs/performance.md "Whole process"): reading the map
+  // (with its checksum); waiting for the log (loaded whole: the load; streamed: the time
+  // the steps waited for the reader thread); the steps themselves (sum of step times);
+  // from the start to the first step; the replay loop; committing the per-step files.
+  double map_load_s = 0.0, log_wait_s = 0.0, steps_s = 0.0, to_first_step_s = 0.0;
+  double loop_s = 0.0, commit_s = 0.0;
+  bool log_streamed = false;
   // [accuracy], with a reference
   std::string reference;
   std::optional<evaluation::Comparison> accuracy;

@@ -4,6 +4,8 @@
 // on-robot program's replay source and a streaming reader use the same LogSource.
 
 #include <cstddef>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -101,6 +103,50 @@ class ReplayLogSource : public LogSource {
  private:
   ReplayLog* log_;
   std::size_t next_ = 0;
+};
+
+// A CARMEN log read while it is replayed: loadReplayLog's events, in the same order and
+// with the same checks (a timestamp jump back is an InputError from the next() that meets
+// it), made as they are asked for, so the whole log is never in memory. Other formats
+// are read whole (loadReplayLog); streamable() says which ones stream.
+class CarmenLogSource : public LogSource {
+ public:
+  // Opens the file (InputError when it cannot be read or decompressed at its start).
+  CarmenLogSource(const std::string& path, const ReplayParams& params);
+  ~CarmenLogSource() override;
+  std::optional<ReplayEvent> next() override;
+  // The log's fields without its events (format, has_odometry, backwards, error): final
+  // once next() returned nothing.
+  const ReplayLog& info() const { return info_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  ReplayLog info_;
+};
+
+// True for a log CarmenLogSource reads (a CARMEN .clf/.log, optionally .gz/.bz2).
+bool streamable(const std::string& path);
+
+// Another source read on a thread of its own: the reader runs ahead of the consumer
+// by at most `capacity_events` events (a bounded queue, so memory stays bounded), so that
+// decompressing and parsing overlap the consumer's work. The source is made on the reader
+// thread by `open` (so opening overlaps the consumer's start-up too); an exception there
+// or in its next() is rethrown by the consumer's next() after the events before it.
+class ThreadedLogSource : public LogSource {
+ public:
+  using Open = std::function<std::unique_ptr<LogSource>()>;
+  explicit ThreadedLogSource(Open open, std::size_t capacity_events = 2048);
+  ~ThreadedLogSource() override;  // stops the reader and waits for it
+  ThreadedLogSource(const ThreadedLogSource&) = delete;
+  ThreadedLogSource& operator=(const ThreadedLogSource&) = delete;
+  std::optional<ReplayEvent> next() override;
+  // The source `open` made; valid to read once next() returned nothing.
+  const LogSource* inner() const;
+
+ private:
+  struct Shared;
+  std::shared_ptr<Shared> shared_;
 };
 
 }  // namespace pm::replay
