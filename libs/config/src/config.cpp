@@ -189,6 +189,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getInRange("global", "prune_time_s", g.prune_time_s, 0, 3600);
   r.getInRange("global", "off_free_time_s", g.off_free_time_s, 0, 3600);
   r.getInRange("global", "compass_attempt_timeout_s", g.compass_attempt_timeout_s, 0, 1000000);
+  r.getInRange("global", "threads", g.threads, 0, 256);
 
   localize::LostParams& l = c.localizer.lost;
   r.get("lost", "enabled", l.enabled);

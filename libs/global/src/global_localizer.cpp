@@ -5,9 +5,12 @@
 #include "pm/global/rules.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 
 namespace pm::global {
@@ -104,6 +107,48 @@ std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& 
   return out;
 }
 
+std::size_t resolveThreads(int threads) {
+  if (threads > 0) return static_cast<std::size_t>(threads);
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// fn(i, worker) for every i in [0, n), on up to `workers` threads (worker 0 is the calling
+// thread), each taking blocks of kBlock indices in turn. The caller writes results by
+// index, so the outcome does not depend on which thread did what. A thread is started
+// only for every `min_per_worker` items: a start costs tens of microseconds.
+constexpr std::size_t kBlock = 4;
+
+template <typename Fn>
+void parallelFor(std::size_t n, std::size_t workers, std::size_t min_per_worker, Fn&& fn) {
+  workers = std::min(workers, std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_per_worker)));
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < n; ++i) fn(i, std::size_t{0});
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(workers);
+  const auto run = [&](std::size_t w) {
+    try {
+      for (;;) {
+        const std::size_t b = next.fetch_add(kBlock);
+        if (b >= n) break;
+        for (std::size_t i = b; i < std::min(n, b + kBlock); ++i) fn(i, w);
+      }
+    } catch (...) {
+      errors[w] = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(run, w);
+  run(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
 HypothesisSnapshot snapshot(const Hypothesis& h) {
   HypothesisSnapshot s;
   s.id = h.id;
@@ -144,14 +189,12 @@ std::vector<Eigen::Vector2d> gridPositions(const std::vector<Eigen::Vector2d>& f
 
 GlobalLocalizer::GlobalLocalizer(const field::DistanceField& field, GlobalParams params,
                                  match::MatchParams match, track::OdometryModelParams odometry)
-    : field_(&field),
-      params_(params),
-      matcher_(match),
-      polish_matcher_(match),
-      odometry_params_(odometry) {
+    : field_(&field), params_(params), odometry_params_(odometry) {
   match::MatchParams m = match;
   m.rprop.max_iterations = std::max(1, params_.max_iterations_per_cycle);
-  matcher_.setParams(m);
+  const std::size_t n = resolveThreads(params_.threads);
+  matchers_.assign(n, match::PerfectMatcher(m));
+  polish_matchers_.assign(n, match::PerfectMatcher(match));
 }
 
 void GlobalLocalizer::start(const field::OccupancyGrid2D& occ, std::optional<Pose2D> seed,
@@ -300,17 +343,24 @@ bool GlobalLocalizer::polish(Hypothesis& w, const PointCloud& points, GlobalDeci
       params_.polish_heading_step_rad > 0 ? params_.polish_heading_step_rad : std::max(hr, 1.0);
   const int nxy = static_cast<int>(std::floor(r / step + 1e-9));
   const int nth = static_cast<int>(std::floor(hr / hstep + 1e-9));
-  std::vector<match::MatchResult> results;
+  std::vector<Pose2D> starts;
   for (int iy = -nxy; iy <= nxy; ++iy) {
     for (int ix = -nxy; ix <= nxy; ++ix) {
       const double dx = ix * step, dy = iy * step;
       if (dx * dx + dy * dy > r * r + 1e-9) continue;
       for (int it = -nth; it <= nth; ++it) {
-        const Pose2D start{w.pose.x + dx, w.pose.y + dy, wrapAngle(w.pose.theta + it * hstep)};
-        match::MatchResult m = polish_matcher_.match(*field_, points, start);
-        if (m.ok()) results.push_back(std::move(m));
+        starts.push_back({w.pose.x + dx, w.pose.y + dy, wrapAngle(w.pose.theta + it * hstep)});
       }
     }
+  }
+  // Each start matched alone (all points, a full match each: worth a thread).
+  std::vector<match::MatchResult> all(starts.size());
+  parallelFor(starts.size(), polish_matchers_.size(), 1, [&](std::size_t i, std::size_t t) {
+    all[i] = polish_matchers_[t].match(*field_, points, starts[i]);
+  });
+  std::vector<match::MatchResult> results;
+  for (match::MatchResult& m : all) {
+    if (m.ok()) results.push_back(std::move(m));
   }
   if (results.empty()) return true;
   const auto best = std::min_element(
@@ -457,28 +507,27 @@ void GlobalLocalizer::choosePoints(const PointCloud& points, GlobalCycle& out) {
 // Per hypothesis: the compass rule (METHOD §4.2.1), odometry propagation with the model
 // of METHOD §3 (its covariance is not kept: the match result is the hypothesis' new
 // pose), Perfect Match (METHOD §4.2.2), then the off-free rule.
+//
+// The hypotheses are independent, so they are updated on the matchers' threads, each
+// its own; the kills are then reported in the hypotheses' order, as one thread would.
 void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
                                        const track::OdometryIncrement& inc, bool empty_scan,
                                        CycleKills& kills) {
   const CompassRule compass_rule{&params_};
   const OffFreeRule off_free_rule{&params_, &free_};
   const double a_cost = lowPassGain(cycle.dt, params_.cost_filter_tau_s);
-  for (Hypothesis& h : live_) {
+  const auto update = [&](Hypothesis& h, match::PerfectMatcher& matcher) -> KillReason {
     if (const KillReason why = compass_rule.check(h, cycle); why != KillReason::kNone) {
-      kills(h, why);
-      continue;
+      return why;
     }
     track::EkfState s;
     s.pose = h.pose;
     track::predict(s, inc, odometry_params_);
     h.pose = s.pose;
-    if (empty_scan) continue;
-    const match::MatchResult r = matcher_.match(*field_, subset_, h.pose);
-    if (r.status == match::MatchStatus::kOutsideMap) {
-      kills(h, KillReason::kOutsideMap);
-      continue;
-    }
-    if (!r.ok()) continue;
+    if (empty_scan) return KillReason::kNone;
+    const match::MatchResult r = matcher.match(*field_, subset_, h.pose);
+    if (r.status == match::MatchStatus::kOutsideMap) return KillReason::kOutsideMap;
+    if (!r.ok()) return KillReason::kNone;
     h.pose = r.pose;
     h.cost = r.cost;
     h.inlier_fraction = static_cast<float>(r.inlier_fraction);
@@ -488,9 +537,16 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
     } else {
       h.mean_cost_filtered += static_cast<float>(a_cost * (mean - h.mean_cost_filtered));
     }
-    if (const KillReason why = off_free_rule.check(h, cycle); why != KillReason::kNone) {
-      kills(h, why);
-    }
+    return off_free_rule.check(h, cycle);
+  };
+  std::vector<KillReason> why(live_.size(), KillReason::kNone);
+  // A hypothesis' match takes about 10 us (24 points, up to 25 iterations): a thread is
+  // worth starting for 32 of them.
+  parallelFor(live_.size(), matchers_.size(), 32, [&](std::size_t i, std::size_t t) {
+    why[i] = update(live_[i], matchers_[t]);
+  });
+  for (std::size_t i = 0; i < live_.size(); ++i) {
+    if (why[i] != KillReason::kNone) kills(live_[i], why[i]);
   }
 }
 

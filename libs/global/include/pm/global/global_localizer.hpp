@@ -59,6 +59,8 @@ class GlobalLocalizer {
   const std::vector<Hypothesis>& hypotheses() const { return live_; }
   const GlobalParams& params() const { return params_; }
   std::size_t gridSize() const { return positions_.size(); }
+  // The threads a cycle's matches may use (GlobalParams::threads, 0 resolved).
+  std::size_t threads() const { return matchers_.size(); }
 
  private:
   void begin(std::vector<Eigen::Vector2d> positions, std::optional<Pose2D> seed, bool use_compass);
@@ -81,8 +83,9 @@ class GlobalLocalizer {
 
   const field::DistanceField* field_;
   GlobalParams params_;
-  match::PerfectMatcher matcher_;         // hypotheses: max_iterations_per_cycle
-  match::PerfectMatcher polish_matcher_;  // the decision: the tracker's own budget
+  // One matcher per thread (their scratch buffers are not shared).
+  std::vector<match::PerfectMatcher> matchers_;         // hypotheses: max_iterations_per_cycle
+  std::vector<match::PerfectMatcher> polish_matchers_;  // the decision: the tracker's budget
   track::OdometryModelParams odometry_params_;
 
   std::vector<Eigen::Vector2d> positions_;  // the grid of METHOD §4.1

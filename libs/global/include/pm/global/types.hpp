@@ -111,6 +111,12 @@ struct GlobalParams {
   // compass (a compass wrong all the time then cannot hold the robot hostage). An attempt
   // whose hypotheses all died restarts at once.
   double compass_attempt_timeout_s = 30.0;
+
+  // Speed: the hypotheses of a cycle (and the polish's starts) are independent, so their
+  // matches run on this many threads, one matcher each; 0 = one per core
+  // (std::thread::hardware_concurrency). The result is the same bit for bit whatever the
+  // count: each hypothesis is matched alone, and the cycle's rules then run in order.
+  int threads = 0;
 };
 
 enum class HypothesisState : std::uint8_t { kAlive, kKilled, kMerged, kChosen };
