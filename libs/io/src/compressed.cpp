@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <sstream>
 
@@ -238,29 +239,66 @@ std::string readWholeFile(const std::string& path) {
   return drain(d);
 }
 
+// A plain file is read a piece at a time from the file itself (a text log can be tens of
+// MB); compressed bytes are read at once and decompressed a piece at a time.
 struct TextStream::Impl {
-  Decoder decoder;
-  Impl(std::string raw, const std::string& path, Compression c)
-      : decoder(std::move(raw), path, c) {}
+  std::optional<Decoder> decoder;
+  std::ifstream file;
+  std::string path;
+  std::size_t size = 0, read = 0;
 };
 
-TextStream::TextStream(const std::string& path) {
-  std::string raw = readRaw(path);
-  const Compression c = detectCompression(path, raw);
-  impl_ = std::make_unique<Impl>(std::move(raw), path, c);
+TextStream::TextStream(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.file.open(path, std::ios::binary | std::ios::ate);
+  if (!m.file) throw InputError(path, "", std::string("cannot open file: ") + std::strerror(errno));
+  m.path = path;
+  const std::streamoff end = m.file.tellg();
+  m.size = end > 0 ? static_cast<std::size_t>(end) : 0;
+  m.file.seekg(0);
+  std::string head(std::min<std::size_t>(m.size, 4), '\0');
+  m.file.read(head.data(), static_cast<std::streamsize>(head.size()));
+  const Compression c = detectCompression(path, head);
+  m.file.seekg(0);
+  if (c != Compression::kNone) {
+    m.file.close();
+    m.decoder.emplace(readRaw(path), path, c);
+  }
 }
 
-TextStream::TextStream(std::string bytes, const std::string& name) {
+TextStream::TextStream(std::string bytes, const std::string& name)
+    : impl_(std::make_unique<Impl>()) {
   const Compression c = detectCompression(name, bytes);
-  impl_ = std::make_unique<Impl>(std::move(bytes), name, c);
+  impl_->decoder.emplace(std::move(bytes), name, c);
 }
 
 TextStream::~TextStream() = default;
 TextStream::TextStream(TextStream&&) noexcept = default;
 TextStream& TextStream::operator=(TextStream&&) noexcept = default;
 
-bool TextStream::next(std::string& out) { return impl_->decoder.next(out); }
-std::size_t TextStream::bytesConsumed() const { return impl_->decoder.consumed(); }
-std::size_t TextStream::bytesTotal() const { return impl_->decoder.size(); }
+bool TextStream::next(std::string& out) {
+  Impl& m = *impl_;
+  if (m.decoder) return m.decoder->next(out);
+  if (m.read >= m.size) return false;
+  const std::size_t at = out.size();
+  const std::size_t n = std::min(kChunk, m.size - m.read);
+  out.resize(at + n);
+  m.file.read(&out[at], static_cast<std::streamsize>(n));
+  const auto got = static_cast<std::size_t>(m.file.gcount());
+  out.resize(at + got);
+  if (got == 0) {
+    if (m.file.bad()) throw InputError(m.path, "byte " + std::to_string(m.read), "read error");
+    m.size = m.read;  // the file shrank while it was read: its end is here
+    return false;
+  }
+  m.read += got;
+  return true;
+}
+std::size_t TextStream::bytesConsumed() const {
+  return impl_->decoder ? impl_->decoder->consumed() : impl_->read;
+}
+std::size_t TextStream::bytesTotal() const {
+  return impl_->decoder ? impl_->decoder->size() : impl_->size;
+}
 
 }  // namespace pm::io
