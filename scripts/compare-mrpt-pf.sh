@@ -10,9 +10,14 @@
 #   scripts/compare-mrpt-pf.sh --global-only  global localisation only (and pm's tracking runs,
 #                                             the reference between keyframes): ~2 min
 #   scripts/compare-mrpt-pf.sh --out DIR      outputs elsewhere
+#   scripts/compare-mrpt-pf.sh --logs intel   only these logs (comma list of demo, intel, fr079)
+#   scripts/compare-mrpt-pf.sh --pm-only      rerun pm's side only: the PF runs already in
+#                                             the output folder are reused (their results do
+#                                             not depend on pm's code), so pm can be
+#                                             re-measured in a minute after a change
 #
 # Idempotent: converted inputs and maps are made once and reused; every run is redone and
-# its outputs overwritten. Needs ../shared/datasets beside the checkout (PM_SHARED_DATASETS
+# its outputs overwritten (with --pm-only, every pm run). Needs ../shared/datasets beside the checkout (PM_SHARED_DATASETS
 # overrides) and MRPT's datasets (mrpt-common). PM_BUILD_DIR (default build) picks the build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,14 +25,18 @@ ROOT=$(pwd)
 
 QUICK=0
 GLOBAL_ONLY=0
+PM_ONLY=0
+ONLY_LOGS=""
 BUILD_DIR=${PM_BUILD_DIR:-build}
 OUT=""
 while (($#)); do
   case "$1" in
     --quick) QUICK=1 ;;
     --global-only) GLOBAL_ONLY=1 ;;
+    --pm-only) PM_ONLY=1 ;;
+    --logs) ONLY_LOGS=${2:?--logs needs a list, e.g. intel,fr079}; shift ;;
     --out) OUT=${2:?--out needs a folder}; shift ;;
-    -h|--help) sed -n 2,16p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
     *) echo "compare-mrpt-pf: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -98,6 +107,15 @@ if ((QUICK && GLOBAL_ONLY)); then
   exit 2
 fi
 ((!GLOBAL_ONLY)) || TRACK_PF=()
+if [ -n "$ONLY_LOGS" ]; then
+  LOGS=()
+  for name in ${ONLY_LOGS//,/ }; do
+    case "$name" in
+      demo|intel|fr079) LOGS+=("$name") ;;
+      *) echo "compare-mrpt-pf: --logs: unknown log '$name' (demo, intel, fr079)" >&2; exit 2 ;;
+    esac
+  done
+fi
 # MRPT's own unit test expects the demo to end near this pose; the demo has no reference.
 DEMO_FINAL="15.89 -10.0 4.8"
 DEMO_INIT="3.4867,-10.2261,-28.70"
@@ -416,8 +434,19 @@ run_pm() {
 # pm_score ("" for the demo), $6 reference, $7 label, $8 the scan reference of global runs.
 run_pf() {
   local name=$1 logname=$2 mode=$3 ini=$4 raw=$5 ref=$6 label=$7 scanref=${8:-}
-  log "$name: pf-localization $ini"
-  timed "$name" pf-localization "$ini" || { failed_row "$logname" "$mode" "$label"; return; }
+  if ((PM_ONLY)); then
+    # Reuse: the run's output, timing and output folder must be there from a full run.
+    if [ ! -s "$RUNS/$name.out" ] || [ ! -s "$RUNS/$name.time" ] ||
+       ! ls -d "$RUNS_ABS/$name"_000_* > /dev/null 2>&1; then
+      echo "compare-mrpt-pf: --pm-only: no PF run $name in $RUNS to reuse (run once without --pm-only)" >&2
+      failed_row "$logname" "$mode" "$label"
+      return
+    fi
+    log "$name: reusing the PF run in $RUNS (--pm-only)"
+  else
+    log "$name: pf-localization $ini"
+    timed "$name" pf-localization "$ini" || { failed_row "$logname" "$mode" "$label"; return; }
+  fi
   pf_tum "$RUNS/$name.out" > "$RUNS/$name.tum"
   local dir med p99 steps acc note=""
   local dec=(- - - - -)
@@ -483,6 +512,7 @@ if "$PM_LOCALIZE" --help 2>/dev/null | grep -q -- '--global'; then PM_HAS_GLOBAL
   echo "mrpt-apps: $(dpkg-query -W -f='${Version}' mrpt-apps 2>/dev/null || echo unknown)"
   echo "pm-localize --global: $( ((PM_HAS_GLOBAL)) && echo yes || echo 'no (pm global rows skipped)')"
   echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+  if ((PM_ONLY)); then echo "PF rows: reused from the earlier run in $RUNS (--pm-only; see their .time files for when)"; fi
 } > "$OUT/machine.txt"
 
 for name in "${LOGS[@]}"; do
@@ -602,6 +632,37 @@ awk -F'\t' -v dxy="$DECIDE_XY_M" -v dth="$DECIDE_THETA_DEG" '
         f[7], f[8], f[9], f[20]
     }
   }' "$ROWS" > "$OUT/table.md"
+
+# Whole process, tracking: pm's wall and CPU time against those of the cheapest PF (least
+# wall time) whose accuracy equals pm's: position mean error at most 5 % above pm's (the
+# PF's runs move by a few millimetres from run to run, pm's by none); the PF's max error
+# is shown beside. Both whole processes: start, map (pm: the .pmmap; the PF: its grid from
+# the simplemap), the log, every step, the outputs.
+awk -F'\t' '
+  NR == 1 || $2 != "tracking" || $10 == "-" || $10 ~ /^final/ {next}
+  $3 ~ /^pm-localize/ {pm_wall[$1] = $7; pm_cpu[$1] = $8; pm_mean[$1] = $10; pm_max[$1] = $12;
+                       pm_step[$1] = $5; order[++n] = $1; next}
+  {pf[$1, ++m[$1]] = $0}
+  END {
+    if (n == 0) exit
+    print ""
+    print "Whole process, tracking (cheapest PF whose position mean error is at most 5 % above pm'"'"'s):"
+    print ""
+    print "| log | pm wall s | pm CPU s | pm mean / max m | PF | PF wall s | PF CPU s | PF mean / max m | wall x pm | CPU x pm | step x pm |"
+    print "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    for (i = 1; i <= n; i++) {
+      l = order[i]; best = ""; bw = 1e30
+      for (k = 1; k <= m[l]; k++) {
+        split(pf[l, k], f, "\t")
+        if (f[10] != "-" && f[10] <= 1.05 * pm_mean[l] && f[7] < bw) {bw = f[7]; best = pf[l, k]}
+      }
+      if (best == "") {printf "| %s | %s | %s | %.4f / %.4f | none of the PFs tried | - | - | - | - | - | - |\n", l, pm_wall[l], pm_cpu[l], pm_mean[l], pm_max[l]; continue}
+      split(best, f, "\t")
+      printf "| %s | %s | %s | %.4f / %.4f | %s | %s | %s | %.4f / %.4f | %.1f | %.1f | %.1f |\n",
+        l, pm_wall[l], pm_cpu[l], pm_mean[l], pm_max[l], f[3], f[7], f[8], f[10], f[12],
+        f[7] / pm_wall[l], f[8] / pm_cpu[l], f[5] / pm_step[l]
+    }
+  }' "$ROWS" >> "$OUT/table.md"
 
 echo
 cat "$OUT/machine.txt"
