@@ -47,12 +47,14 @@ void BM_PerfectMatch(benchmark::State& state) {
   const pm::PointCloud pts = scanWithPoints(n, truth);
   pm::match::PerfectMatcher matcher;
   const pm::Pose2D start{truth.x + 0.1, truth.y - 0.1, truth.theta + pm::deg2rad(3.0)};
-  int iterations = 0;
+  int iterations = 0, evaluations = 0;
   for (auto _ : state) {
     auto r = matcher.match(scene().field, pts, start);
     iterations = r.iterations;
+    evaluations = r.evaluations;
     benchmark::DoNotOptimize(r);
   }
+  state.counters["evaluations"] = evaluations;
   state.counters["points"] = static_cast<double>(pts.cols());
   state.counters["field_dims"] = scene().field.dimensions();
   state.counters["rprop_iterations"] = iterations;
@@ -66,7 +68,7 @@ void BM_PerfectMatch(benchmark::State& state) {
                              static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_PerfectMatch)->Arg(50)->Arg(361)->Arg(765)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerfectMatch)->Arg(50)->Arg(180)->Arg(361)->Arg(765)->Unit(benchmark::kMicrosecond);
 
 void BM_CostAndGradient(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -80,7 +82,34 @@ void BM_CostAndGradient(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(pts.cols()) * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_CostAndGradient)->Arg(50)->Arg(361)->Arg(765)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_CostAndGradient)->Arg(50)->Arg(180)->Arg(361)->Arg(765)->Unit(benchmark::kNanosecond);
+
+// The lower bound's unit (docs/performance.md "Per step"): one field lookup with the
+// field in L1 cache. 1024 points in a 1 x 1 m patch (400 cells of 16 bytes), sampled as
+// the matcher does (structure-of-arrays batch, the kernel chosen at run time; arg 1 forces
+// the scalar reference). A match can not be faster than evaluations x points x this.
+void BM_FieldLookupInCache(benchmark::State& state) {
+  const auto kernel = state.range(0) ? pm::field::Kernel::kScalar : pm::field::Kernel::kAuto;
+  constexpr std::size_t kN = 1024;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Eigen::Vector2d o = scene().field.localOrigin();
+  std::vector<float> x(kN), y(kN), z(kN, 0.0f), d(kN), gx(kN), gy(kN);
+  for (std::size_t i = 0; i < kN; ++i) {
+    x[i] = static_cast<float>(4.5 - o.x()) + u(rng);
+    y[i] = static_cast<float>(3.5 - o.y()) + u(rng);
+  }
+  const pm::field::SampleBatch b{x.data(), y.data(), z.data(), kN, d.data(), gx.data(), gy.data()};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(scene().field.sampleLocalBatch(b, kernel));
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(pm::field::toString(pm::field::resolveKernel(kernel)));
+  state.counters["ns_per_lookup"] =
+      benchmark::Counter(static_cast<double>(kN) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FieldLookupInCache)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
 void BM_CeresMatch(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

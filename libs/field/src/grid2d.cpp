@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "kernels.hpp"
 #include "pm/field/edt.hpp"
 
 namespace pm::field {
@@ -140,6 +141,74 @@ void GridField2D::sampleLocal(const Eigen::Ref<const Eigen::Matrix3Xf>& local, S
     for (Eigen::Index i = 0; i < n; ++i) count += lookup(local(0, i), local(1, i), &out[i]);
   }
   if (inside) *inside = count;
+}
+
+std::size_t GridField2D::sampleLocalBatch(const SampleBatch& b, Kernel kernel) const {
+  if (empty()) {
+    for (std::size_t i = 0; i < b.n; ++i) {
+      b.d[i] = d_max_;
+      b.gx[i] = b.gy[i] = 0.0f;
+    }
+    return 0;
+  }
+  std::size_t count = 0, i = 0;
+  if (resolveKernel(kernel) == Kernel::kAvx2 && cells_.size() * 4 < detail::kMaxGatherWords) {
+    const detail::Grid2DView view{&cells_.data()->d, geometry_.width, geometry_.height,
+                                  inv_res_, d_max_};
+    count = detail::sample2DAvx2(view, b);
+    i = b.n - b.n % 8;
+  }
+  for (; i < b.n; ++i) {  // the scalar reference, and the lane tail
+    Sample s;
+    count += lookup(b.x[i], b.y[i], &s);
+    b.d[i] = s.d;
+    b.gx[i] = s.gx;
+    b.gy[i] = s.gy;
+  }
+  return count;
+}
+
+std::size_t GridField2D::sampleLocalSlopes(const Eigen::Ref<const Eigen::Matrix3Xf>& local,
+                                           SampleSlopes* out) const {
+  const int w = geometry_.width, h = geometry_.height;
+  std::size_t count = 0;
+  for (Eigen::Index i = 0; i < local.cols(); ++i) {
+    SampleSlopes& o = out[i];
+    o = SampleSlopes{};
+    if (empty() || !lookup(local(0, i), local(1, i), &o.s)) {
+      o.s = {d_max_, 0.0f, 0.0f};
+      continue;
+    }
+    ++count;
+    // The same cells and weights as lookup(); a clamped coordinate (between the border
+    // centre and the boundary) holds the border value, so its slope is zero.
+    const float fx_raw = local(0, i) * inv_res_ - 0.5f, fy_raw = local(1, i) * inv_res_ - 0.5f;
+    const float fx = std::clamp(fx_raw, 0.0f, static_cast<float>(w - 1));
+    const float fy = std::clamp(fy_raw, 0.0f, static_cast<float>(h - 1));
+    const int x0 = std::min(static_cast<int>(fx), std::max(w - 2, 0));
+    const int y0 = std::min(static_cast<int>(fy), std::max(h - 2, 0));
+    const int dx = w > 1 ? 1 : 0;
+    const std::size_t dy = h > 1 ? static_cast<std::size_t>(w) : 0;
+    const float ax = fx - x0, ay = fy - y0;
+    const FieldCell* c = &cells_[static_cast<std::size_t>(y0) * w + x0];
+    const FieldCell &c00 = c[0], &c10 = c[dx], &c01 = c[dy], &c11 = c[dy + dx];
+    const bool free_x = dx != 0 && fx_raw == fx, free_y = dy != 0 && fy_raw == fy;
+    const float sx = free_x ? inv_res_ : 0.0f, sy = free_y ? inv_res_ : 0.0f;
+    // d/dx of (1-ay)((1-ax)v00 + ax v10) + ay((1-ax)v01 + ax v11), and likewise in y.
+    auto slope_x = [&](float v00, float v10, float v01, float v11) {
+      return sx * ((1.0f - ay) * (v10 - v00) + ay * (v11 - v01));
+    };
+    auto slope_y = [&](float v00, float v10, float v01, float v11) {
+      return sy * ((1.0f - ax) * (v01 - v00) + ax * (v11 - v10));
+    };
+    o.dx = slope_x(c00.d, c10.d, c01.d, c11.d);
+    o.dy = slope_y(c00.d, c10.d, c01.d, c11.d);
+    o.gxx = slope_x(c00.gx, c10.gx, c01.gx, c11.gx);
+    o.gxy = slope_y(c00.gx, c10.gx, c01.gx, c11.gx);
+    o.gyx = slope_x(c00.gy, c10.gy, c01.gy, c11.gy);
+    o.gyy = slope_y(c00.gy, c10.gy, c01.gy, c11.gy);
+  }
+  return count;
 }
 
 }  // namespace pm::field

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "kernels.hpp"
 #include "pm/field/edt.hpp"
 
 namespace pm::field {
@@ -262,6 +263,92 @@ GridField2D GridField3D::sliceAt(double z) const {
     }
   }
   return GridField2D(g2, d_max_, std::move(cells));
+}
+
+std::size_t GridField3D::sampleLocalBatch(const SampleBatch& b, Kernel kernel) const {
+  if (empty()) {
+    for (std::size_t i = 0; i < b.n; ++i) {
+      b.d[i] = d_max_;
+      b.gx[i] = b.gy[i] = 0.0f;
+    }
+    return 0;
+  }
+  const GridGeometry3D& g = geometry_;
+  std::size_t count = 0, i = 0;
+  // The vector path needs two cells on every axis (the scalar one also serves a grid one
+  // cell thick) and z for every point.
+  if (b.z != nullptr && resolveKernel(kernel) == Kernel::kAvx2 && g.width > 1 &&
+      g.height > 1 && g.depth > 1 && cells_.size() < detail::kMaxGatherWords) {
+    static_assert(sizeof(FieldCell3D) == sizeof(std::uint32_t));
+    const detail::Grid3DView view{reinterpret_cast<const std::uint32_t*>(cells_.data()),
+                                  g.width, g.height, g.depth, ox_, oy_, oz_, inv_res_, d_max_,
+                                  d_scale_, kGradientQuantum};
+    count = detail::sample3DAvx2(view, b);
+    i = b.n - b.n % 8;
+  }
+  for (; i < b.n; ++i) {
+    Sample s;
+    count += lookup(b.x[i], b.y[i], b.z ? b.z[i] : 0.0f, &s);
+    b.d[i] = s.d;
+    b.gx[i] = s.gx;
+    b.gy[i] = s.gy;
+  }
+  return count;
+}
+
+std::size_t GridField3D::sampleLocalSlopes(const Eigen::Ref<const Eigen::Matrix3Xf>& local,
+                                           SampleSlopes* out) const {
+  const int w = geometry_.width, h = geometry_.height, dp = geometry_.depth;
+  std::size_t count = 0;
+  for (Eigen::Index i = 0; i < local.cols(); ++i) {
+    SampleSlopes& o = out[i];
+    o = SampleSlopes{};
+    const float x = local(0, i), y = local(1, i), z = local(2, i);
+    if (empty() || !lookup(x, y, z, &o.s)) {
+      o.s = {d_max_, 0.0f, 0.0f};
+      continue;
+    }
+    ++count;
+    // The same voxels and weights as lookup(); a clamped axis holds the border value.
+    const float fx_raw = (x - ox_) * inv_res_ - 0.5f, fy_raw = (y - oy_) * inv_res_ - 0.5f;
+    const float fx = std::clamp(fx_raw, 0.0f, static_cast<float>(w - 1));
+    const float fy = std::clamp(fy_raw, 0.0f, static_cast<float>(h - 1));
+    const float fz = std::clamp((z - oz_) * inv_res_ - 0.5f, 0.0f, static_cast<float>(dp - 1));
+    const int x0 = std::min(static_cast<int>(fx), std::max(w - 2, 0));
+    const int y0 = std::min(static_cast<int>(fy), std::max(h - 2, 0));
+    const int z0 = std::min(static_cast<int>(fz), std::max(dp - 2, 0));
+    const std::size_t sx = w > 1 ? 1 : 0;
+    const std::size_t sy = h > 1 ? static_cast<std::size_t>(w) : 0;
+    const std::size_t sz = dp > 1 ? static_cast<std::size_t>(w) * h : 0;
+    const float ax = fx - x0, ay = fy - y0, az = fz - z0;
+    const FieldCell3D* c = &cells_[geometry_.index(x0, y0, z0)];
+    const float kx = (sx != 0 && fx_raw == fx) ? inv_res_ : 0.0f;
+    const float ky = (sy != 0 && fy_raw == fy) ? inv_res_ : 0.0f;
+    const float wy[2] = {1.0f - ay, ay}, wx[2] = {1.0f - ax, ax}, wz[2] = {1.0f - az, az};
+    // d/dx: weights (-1, +1) on x, (wy, wz) on the others; d/dy likewise.
+    float s[2][3] = {{0, 0, 0}, {0, 0, 0}};  // [axis][channel d, gx, gy]
+    for (int k = 0; k < 2; ++k) {
+      for (int j = 0; j < 2; ++j) {
+        for (int l = 0; l < 2; ++l) {
+          const FieldCell3D& v = c[k * sz + j * sy + l * sx];
+          const float ch[3] = {v.d * d_scale_, v.gx * kGradientQuantum, v.gy * kGradientQuantum};
+          const float ex = (l ? 1.0f : -1.0f) * wy[j] * wz[k];
+          const float ey = (j ? 1.0f : -1.0f) * wx[l] * wz[k];
+          for (int q = 0; q < 3; ++q) {
+            s[0][q] += ex * ch[q];
+            s[1][q] += ey * ch[q];
+          }
+        }
+      }
+    }
+    o.dx = kx * s[0][0];
+    o.dy = ky * s[1][0];
+    o.gxx = kx * s[0][1];
+    o.gxy = ky * s[1][1];
+    o.gyx = kx * s[0][2];
+    o.gyy = ky * s[1][2];
+  }
+  return count;
 }
 
 }  // namespace pm::field

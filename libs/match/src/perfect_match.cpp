@@ -1,5 +1,7 @@
 #include "pm/match/perfect_match.hpp"
 
+#include "cost_kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,11 +29,36 @@ const PointCloud& PerfectMatcher::finitePoints(const PointCloud& points) {
   return finite_;
 }
 
+void PerfectMatcher::load(const PointCloud& points) {
+  const std::size_t n = static_cast<std::size_t>(points.cols());
+  u_.resize(n);
+  v_.resize(n);
+  w_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Index k = static_cast<Eigen::Index>(i);
+    u_[i] = points(0, k);
+    v_[i] = points(1, k);
+    w_[i] = points(2, k);
+  }
+  lx_.resize(n);
+  ly_.resize(n);
+  d_.resize(n);
+  gx_.resize(n);
+  gy_.resize(n);
+}
+
 CostAndGradient PerfectMatcher::evaluate(const field::DistanceField& field,
                                          const PointCloud& points, const Pose2D& pose,
                                          bool with_gradient) {
+  load(points);
+  return evaluateLoaded(field, pose, with_gradient);
+}
+
+CostAndGradient PerfectMatcher::evaluateLoaded(const field::DistanceField& field,
+                                               const Pose2D& pose, bool with_gradient) {
   CostAndGradient out;
-  const Eigen::Index n = points.cols();
+  const std::size_t n = u_.size();
+  ++evaluations_;
   if (n == 0) return out;
   // METHOD §2: world point of each vehicle-frame point, relative to the field's own
   // origin (subtracted in double, CONVENTIONS §14), so a map 5e6 m from zero matches
@@ -40,39 +67,28 @@ CostAndGradient PerfectMatcher::evaluate(const field::DistanceField& field,
   const float s = static_cast<float>(std::sin(pose.theta));
   const Eigen::Vector2d o = field.localOrigin();
   const float px = static_cast<float>(pose.x - o.x()), py = static_cast<float>(pose.y - o.y());
-  world_.resize(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const float u = points(0, i), v = points(1, i);
-    world_(0, i) = px + u * c - v * s;
-    world_(1, i) = py + u * s + v * c;
-    world_(2, i) = points(2, i);
+  for (std::size_t i = 0; i < n; ++i) {
+    lx_[i] = px + u_[i] * c - v_[i] * s;
+    ly_[i] = py + u_[i] * s + v_[i] * c;
   }
-  samples_.resize(static_cast<std::size_t>(n));
-  field.sampleLocal(world_, samples_.data(), &out.inside);
+  const field::Kernel kernel = field::resolveKernel(kernel_);
+  // z is not moved by a planar pose: the vehicle-frame w is the field's z.
+  out.inside = field.sampleLocalBatch(
+      {lx_.data(), ly_.data(), w_.data(), n, d_.data(), gx_.data(), gy_.data()}, kernel);
 
-  // Per-point arithmetic in float, sums in double.
-  const float lc2 = static_cast<float>(params_.lc_m * params_.lc_m);
-  const float thr = static_cast<float>(params_.inlier_threshold_m);
-  double cost = 0.0, gx_sum = 0.0, gy_sum = 0.0, gt_sum = 0.0;
-  std::size_t inliers = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const field::Sample& sm = samples_[static_cast<std::size_t>(i)];
-    const float d = sm.d;
-    const float inv_den = 1.0f / (lc2 + d * d);
-    cost += d * d * inv_den;  // e_i = d^2 / (Lc^2 + d^2)
-    inliers += d < thr;
-    if (with_gradient) {
-      const float de = 2.0f * lc2 * d * inv_den * inv_den;  // de_i/dd_i
-      // dd/dtheta = gx (-u sin - v cos) + gy (u cos - v sin) = -gx (y_i - y) + gy (x_i - x)
-      const float rx = world_(0, i) - px, ry = world_(1, i) - py;
-      gx_sum += de * sm.gx;
-      gy_sum += de * sm.gy;
-      gt_sum += de * (sm.gy * rx - sm.gx * ry);
-    }
+  const detail::CostInputs in{d_.data(), gx_.data(), gy_.data(), lx_.data(), ly_.data(), px, py,
+                              static_cast<float>(params_.lc_m * params_.lc_m),
+                              static_cast<float>(params_.inlier_threshold_m)};
+  detail::CostSums sums;
+  std::size_t done = 0;
+  if (kernel == field::Kernel::kAvx2) {
+    detail::costAvx2(in, n, with_gradient, &sums);
+    done = n - n % 8;
   }
-  out.cost = cost;
-  out.gradient = {gx_sum, gy_sum, gt_sum};
-  out.inliers = inliers;
+  detail::costScalar(in, done, n, with_gradient, &sums);
+  out.cost = sums.cost;
+  if (with_gradient) out.gradient = {sums.gx, sums.gy, sums.gt};
+  out.inliers = sums.inliers;
   return out;
 }
 
@@ -96,7 +112,9 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     r.reason = input.cols() == 0 ? "empty point set" : "every point is NaN or infinite";
     return r;
   }
-  CostAndGradient cg = evaluate(field, pts, start);
+  load(pts);
+  evaluations_ = 0;
+  CostAndGradient cg = evaluateLoaded(field, start, true);
   if (cg.inside == 0) {
     r.status = MatchStatus::kOutsideMap;
     r.reason = "no point falls inside the map at the start pose";
@@ -118,7 +136,7 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
   int it = 0;
   for (; it < rp.max_iterations; ++it) {
     if (it > 0) {
-      cg = evaluate(field, pts, Pose2D::fromVec(x));
+      cg = evaluateLoaded(field, Pose2D::fromVec(x), true);
       if (cg.cost < best_cost) {
         best_cost = cg.cost;
         best = x;
@@ -147,10 +165,10 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     }
   }
   r.iterations = it;
-  cg = evaluate(field, pts, Pose2D::fromVec(x), false);
+  cg = evaluateLoaded(field, Pose2D::fromVec(x), false);
   if (cg.cost > best_cost) {
     x = best;
-    cg = evaluate(field, pts, Pose2D::fromVec(x), false);
+    cg = evaluateLoaded(field, Pose2D::fromVec(x), false);
   }
   r.pose = Pose2D::fromVec(x);
   r.cost = cg.cost;
@@ -167,8 +185,8 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     Eigen::Vector3d xp = x, xm = x;
     xp[j] += h[j];
     xm[j] -= h[j];
-    const double gp = evaluate(field, pts, Pose2D{xp.x(), xp.y(), xp.z()}).gradient[j];
-    const double gm = evaluate(field, pts, Pose2D{xm.x(), xm.y(), xm.z()}).gradient[j];
+    const double gp = evaluateLoaded(field, Pose2D{xp.x(), xp.y(), xp.z()}, true).gradient[j];
+    const double gm = evaluateLoaded(field, Pose2D{xm.x(), xm.y(), xm.z()}, true).gradient[j];
     const double hjj = (gp - gm) / (2.0 * h[j]);
     r.hessian_diag[j] = std::isfinite(hjj) ? hjj : 0.0;
     // Flat or concave: the largest variance, never a division by zero.
@@ -176,6 +194,7 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     var[j] = std::max(var[j], j < 2 ? params_.variance_min_xy_m2 : params_.variance_min_theta_rad2);
   }
   r.covariance = var.asDiagonal();
+  r.evaluations = evaluations_;
   return r;
 }
 

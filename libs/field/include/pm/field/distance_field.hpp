@@ -16,6 +16,37 @@ struct Sample {
   float gy = 0.0f;
 };
 
+// A Sample plus the x/y slopes of the interpolants themselves (per metre): of D (dx, dy)
+// and of the gradient fields (gxx = d(gx)/dx, gxy = d(gx)/dy, gyx, gyy). The matcher's
+// second derivative (METHOD §2) differentiates its analytic gradient with these, in one
+// pass at the solution. All zero outside the grid.
+struct SampleSlopes {
+  Sample s;
+  float dx = 0.0f, dy = 0.0f;
+  float gxx = 0.0f, gxy = 0.0f, gyx = 0.0f, gyy = 0.0f;
+};
+
+// Which implementation of the batch lookup runs. kAuto picks AVX2 (8 float lanes, gathers)
+// when the CPU has AVX2 and FMA, unless the environment variable PM_FIELD_KERNEL is
+// "scalar"; kScalar is the reference. The build stays at the x86-64 baseline (SSE2), so
+// one binary runs everywhere and is fast where AVX2 exists (docs/performance.md).
+enum class Kernel { kAuto, kScalar, kAvx2 };
+const char* toString(Kernel k);
+// What a request resolves to on this CPU: never kAuto; kAvx2 only where it can run.
+Kernel resolveKernel(Kernel requested);
+
+// One batch in structure-of-arrays form: n points as x[], y[], z[] (z may be null for a
+// planar field), results into d[], gx[], gy[].
+struct SampleBatch {
+  const float* x = nullptr;
+  const float* y = nullptr;
+  const float* z = nullptr;
+  std::size_t n = 0;
+  float* d = nullptr;
+  float* gx = nullptr;
+  float* gy = nullptr;
+};
+
 class DistanceField {
  public:
   virtual ~DistanceField() = default;
@@ -46,6 +77,16 @@ class DistanceField {
                            std::size_t* inside = nullptr) const {
     sample(local, out, inside);
   }
+
+  // sampleLocal() on a structure-of-arrays batch with the given kernel; returns how many
+  // points fell inside. The grids override it with vectorised lookups; this default goes
+  // through sampleLocal() (any field, any kernel: the results are the same).
+  virtual std::size_t sampleLocalBatch(const SampleBatch& batch, Kernel kernel) const;
+
+  // sampleLocal() with the slopes of the interpolants (SampleSlopes); returns the number
+  // inside. The default takes central differences of sampleLocal() at a tenth of a cell.
+  virtual std::size_t sampleLocalSlopes(const Eigen::Ref<const Eigen::Matrix3Xf>& local,
+                                        SampleSlopes* out) const;
 };
 
 }  // namespace pm::field

@@ -82,6 +82,11 @@ class GridField2D final : public DistanceField {
   }
   void sampleLocal(const Eigen::Ref<const Eigen::Matrix3Xf>& local, Sample* out,
                    std::size_t* inside = nullptr) const override;
+  // AVX2 gathers (8 points a step) or the scalar lookup; the same numbers either way.
+  std::size_t sampleLocalBatch(const SampleBatch& batch, Kernel kernel) const override;
+  // The bilinear interpolants' own slopes, from the same four cells as the lookup.
+  std::size_t sampleLocalSlopes(const Eigen::Ref<const Eigen::Matrix3Xf>& local,
+                                SampleSlopes* out) const override;
 
   // Single-point bilinear lookup (same rules as sample()). Returns false outside.
   bool sampleAt(float x, float y, Sample* out) const;

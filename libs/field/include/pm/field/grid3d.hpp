@@ -85,6 +85,12 @@ class GridField3D final : public DistanceField {
   void sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, Sample* out,
               std::size_t* inside = nullptr) const override;
   bool sampleAt(float x, float y, float z, Sample* out) const;
+  // World coordinates (localOrigin() is zero). AVX2 gathers of the 4-byte records, or
+  // the scalar lookup; the same numbers either way.
+  std::size_t sampleLocalBatch(const SampleBatch& batch, Kernel kernel) const override;
+  // The trilinear interpolants' x/y slopes, from the same eight voxels as the lookup.
+  std::size_t sampleLocalSlopes(const Eigen::Ref<const Eigen::Matrix3Xf>& local,
+                                SampleSlopes* out) const override;
 
   const GridGeometry3D& geometry() const { return geometry_; }
   const CellBuffer<FieldCell3D>& cells() const { return cells_; }

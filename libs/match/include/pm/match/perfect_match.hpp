@@ -58,6 +58,7 @@ struct MatchResult {
   std::string reason;            // empty when a result was produced
   double cost = 0.0;             // E at the solution
   int iterations = 0;
+  int evaluations = 0;           // passes over the points (cost, gradient, curvature)
   std::size_t points_used = 0;   // finite points given to the matcher
   double inlier_fraction = 0.0;  // of points_used, d < inlier_threshold_m
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // METHOD §2 P_match (diagonal)
@@ -85,6 +86,12 @@ class PerfectMatcher {
   const MatchParams& params() const { return params_; }
   void setParams(const MatchParams& p) { params_ = p; }
 
+  // Which field lookup and cost kernel evaluate() uses (field::Kernel). kAuto, the default,
+  // is AVX2 where the CPU has it (unless PM_FIELD_KERNEL=scalar); kScalar is the reference
+  // the oracle tests compare against. Not a config key: both give the same numbers.
+  void setKernel(field::Kernel k) { kernel_ = k; }
+  field::Kernel kernel() const { return field::resolveKernel(kernel_); }
+
   MatchResult match(const field::DistanceField& field, const PointCloud& points,
                     const Pose2D& start);
 
@@ -95,11 +102,20 @@ class PerfectMatcher {
  private:
   // Points with any non-finite coordinate are dropped here, once per match.
   const PointCloud& finitePoints(const PointCloud& points);
+  // The points as structure-of-arrays (u_, v_, w_), once per match: the vector kernels
+  // read 8 consecutive x (or y) values at a time.
+  void load(const PointCloud& points);
+  // E and dE/dX of the loaded points (METHOD §2).
+  CostAndGradient evaluateLoaded(const field::DistanceField& field, const Pose2D& pose,
+                                 bool with_gradient);
 
   MatchParams params_;
+  field::Kernel kernel_ = field::Kernel::kAuto;
   PointCloud finite_;
-  Eigen::Matrix3Xf world_;
-  std::vector<field::Sample> samples_;
+  std::vector<float> u_, v_, w_;     // vehicle frame
+  std::vector<float> lx_, ly_;       // field's local frame at the pose being evaluated
+  std::vector<float> d_, gx_, gy_;   // field samples
+  int evaluations_ = 0;              // evaluateLoaded() calls, for MatchResult
 };
 
 }  // namespace pm::match
