@@ -93,7 +93,7 @@ CostAndGradient PerfectMatcher::evaluateLoaded(const field::DistanceField& field
 }
 
 MatchResult PerfectMatcher::match(const field::DistanceField& field, const PointCloud& input,
-                                  const Pose2D& start) {
+                                  const Pose2D& start, const MatchStart& hints) {
   MatchResult r;
   r.pose = start;
   r.covariance = Eigen::Vector3d(params_.variance_max_xy_m2, params_.variance_max_xy_m2,
@@ -128,6 +128,14 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
   const Eigen::Vector3d step_min(rp.step_min_xy_m, rp.step_min_xy_m, rp.step_min_theta_rad);
   const Eigen::Vector3d step_max(rp.step_max_xy_m, rp.step_max_xy_m, rp.step_max_theta_rad);
   const Eigen::Vector3d tol(rp.tolerance_xy_m, rp.tolerance_xy_m, rp.tolerance_theta_rad);
+  if (hints.covariance != nullptr) {
+    for (int j = 0; j < 3; ++j) {
+      const double var = (*hints.covariance)(j, j);
+      if (std::isfinite(var) && var > 0.0) {
+        step[j] = std::clamp(std::sqrt(var), std::max(2.0 * tol[j], step_min[j]), step_max[j]);
+      }
+    }
+  }
   Eigen::Vector3d prev = Eigen::Vector3d::Zero();
   // RPROP is not monotone: keep the lowest-cost pose seen.
   Eigen::Vector3d best = x;
@@ -166,36 +174,128 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
   }
   r.iterations = it;
   cg = evaluateLoaded(field, Pose2D::fromVec(x), false);
-  if (cg.cost > best_cost) {
-    x = best;
-    cg = evaluateLoaded(field, Pose2D::fromVec(x), false);
-  }
+  if (cg.cost > best_cost) x = best;
   r.pose = Pose2D::fromVec(x);
-  r.cost = cg.cost;
-  r.inlier_fraction = static_cast<double>(cg.inliers) / static_cast<double>(pts.cols());
 
-  // METHOD §2: second derivative by central differences of the analytic gradient.
-  const Eigen::Vector3d h(params_.hessian_step_xy_m, params_.hessian_step_xy_m,
-                          params_.hessian_step_theta_rad);
+  // METHOD §2 confidence: the second derivative of E at the solution, analytically in the
+  // same pass that gives the final cost and inliers (it was 6 more passes of central
+  // differences; numericHessianDiagonal() keeps that as the reference).
+  const Curvature cv = curvatureLoaded(field, r.pose);
+  r.cost = cv.cost;
+  r.inlier_fraction = static_cast<double>(cv.inliers) / static_cast<double>(pts.cols());
+  r.hessian_diag = cv.hessian_diag;
   const Eigen::Vector3d k(params_.k_xy, params_.k_xy, params_.k_theta);
   const Eigen::Vector3d vmax(params_.variance_max_xy_m2, params_.variance_max_xy_m2,
                              params_.variance_max_theta_rad2);
   Eigen::Vector3d var;
   for (int j = 0; j < 3; ++j) {
-    Eigen::Vector3d xp = x, xm = x;
-    xp[j] += h[j];
-    xm[j] -= h[j];
-    const double gp = evaluateLoaded(field, Pose2D{xp.x(), xp.y(), xp.z()}, true).gradient[j];
-    const double gm = evaluateLoaded(field, Pose2D{xm.x(), xm.y(), xm.z()}, true).gradient[j];
-    const double hjj = (gp - gm) / (2.0 * h[j]);
-    r.hessian_diag[j] = std::isfinite(hjj) ? hjj : 0.0;
+    if (!std::isfinite(r.hessian_diag[j])) r.hessian_diag[j] = 0.0;
     // Flat or concave: the largest variance, never a division by zero.
     var[j] = (r.hessian_diag[j] > k[j] / vmax[j]) ? k[j] / r.hessian_diag[j] : vmax[j];
     var[j] = std::max(var[j], j < 2 ? params_.variance_min_xy_m2 : params_.variance_min_theta_rad2);
   }
   r.covariance = var.asDiagonal();
+  if (hints.newton_step) {
+    Eigen::Vector3d xn = x;
+    for (int j = 0; j < 3; ++j) {
+      if (r.hessian_diag[j] > k[j] / vmax[j]) xn[j] -= cv.gradient[j] / r.hessian_diag[j];
+    }
+    xn[2] = wrapAngle(xn[2]);
+    // The step is a fraction of a cell at the solution; the curvature there stands.
+    const CostAndGradient cn = evaluateLoaded(field, Pose2D::fromVec(xn), false);
+    if (xn != x && cn.cost < r.cost) {
+      r.pose = Pose2D::fromVec(xn);
+      r.cost = cn.cost;
+      r.inlier_fraction = static_cast<double>(cn.inliers) / static_cast<double>(pts.cols());
+      r.newton_accepted = true;
+    }
+  }
   r.evaluations = evaluations_;
   return r;
+}
+
+Curvature PerfectMatcher::curvatureLoaded(const field::DistanceField& field,
+                                          const Pose2D& pose) {
+  Curvature out;
+  const std::size_t n = u_.size();
+  ++evaluations_;
+  if (n == 0) return out;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const Eigen::Vector2d o = field.localOrigin();
+  const float px = static_cast<float>(pose.x - o.x()), py = static_cast<float>(pose.y - o.y());
+  local_.resize(3, static_cast<Eigen::Index>(n));
+  const float cf = static_cast<float>(c), sf = static_cast<float>(s);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Index k = static_cast<Eigen::Index>(i);
+    local_(0, k) = px + u_[i] * cf - v_[i] * sf;  // as evaluateLoaded()
+    local_(1, k) = py + u_[i] * sf + v_[i] * cf;
+    local_(2, k) = w_[i];
+  }
+  slopes_.resize(n);
+  out.inside = field.sampleLocalSlopes(local_, slopes_.data());
+  // The derivative of the analytic gradient g_j = sum e'(d_i) G_ij (METHOD §2; G the
+  // field's gradient: gx, gy, and G_theta = gy rx - gx ry) along X_j, per point:
+  //   dg_j/dX_j = e''(d) (dd/dX_j) G_j + e'(d) dG_j/dX_j,
+  // with dd/dX_j the slope of the interpolated D itself (what central differences of g
+  // see) and dG/dX_j the slopes of the interpolated gradient fields. For theta the point
+  // moves by (-ry, rx) per radian. Per point in double: one pass, so no need for float.
+  const double lc2 = params_.lc_m * params_.lc_m;
+  const double thr = params_.inlier_threshold_m;
+  double cost = 0.0, hxx = 0.0, hyy = 0.0, htt = 0.0, gxs = 0.0, gys = 0.0, gts = 0.0;
+  std::size_t inliers = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const field::SampleSlopes& p = slopes_[i];
+    const float df = p.s.d;
+    const double d = df;
+    const float inv_den_f = 1.0f / (static_cast<float>(lc2) + df * df);
+    cost += df * df * inv_den_f;  // the cost exactly as evaluateLoaded() sums it
+    inliers += df < static_cast<float>(thr);
+    const double den = lc2 + d * d;
+    const double e1 = 2.0 * lc2 * d / (den * den);                     // e'(d)
+    const double e2 = 2.0 * lc2 * (lc2 - 3.0 * d * d) / (den * den * den);  // e''(d)
+    const double rx = local_(0, static_cast<Eigen::Index>(i)) - px;
+    const double ry = local_(1, static_cast<Eigen::Index>(i)) - py;
+    const double gx = p.s.gx, gy = p.s.gy;
+    hxx += e2 * p.dx * gx + e1 * p.gxx;
+    hyy += e2 * p.dy * gy + e1 * p.gyy;
+    const double dd_dt = -p.dx * ry + p.dy * rx;  // slope of D along theta
+    const double g_t = gy * rx - gx * ry;         // G_theta
+    const double dgx_dt = -p.gxx * ry + p.gxy * rx, dgy_dt = -p.gyx * ry + p.gyy * rx;
+    const double dg_t_dt = dgy_dt * rx - dgx_dt * ry - gy * ry - gx * rx;
+    htt += e2 * dd_dt * g_t + e1 * dg_t_dt;
+    gxs += e1 * gx;
+    gys += e1 * gy;
+    gts += e1 * g_t;
+  }
+  out.gradient = {gxs, gys, gts};
+  out.cost = cost;
+  out.inliers = inliers;
+  out.hessian_diag = {hxx, hyy, htt};
+  return out;
+}
+
+Curvature PerfectMatcher::curvature(const field::DistanceField& field, const PointCloud& points,
+                                    const Pose2D& pose) {
+  load(finitePoints(points));
+  return curvatureLoaded(field, pose);
+}
+
+Eigen::Vector3d PerfectMatcher::numericHessianDiagonal(const field::DistanceField& field,
+                                                       const PointCloud& points,
+                                                       const Pose2D& pose, double step_xy_m,
+                                                       double step_theta_rad) {
+  load(finitePoints(points));
+  const Eigen::Vector3d h(step_xy_m, step_xy_m, step_theta_rad);
+  Eigen::Vector3d out;
+  for (int j = 0; j < 3; ++j) {
+    Eigen::Vector3d xp = pose.vec(), xm = pose.vec();
+    xp[j] += h[j];
+    xm[j] -= h[j];
+    const double gp = evaluateLoaded(field, Pose2D{xp.x(), xp.y(), xp.z()}, true).gradient[j];
+    const double gm = evaluateLoaded(field, Pose2D{xm.x(), xm.y(), xm.z()}, true).gradient[j];
+    out[j] = (gp - gm) / (2.0 * h[j]);
+  }
+  return out;
 }
 
 }  // namespace pm::match

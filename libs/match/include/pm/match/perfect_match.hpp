@@ -32,7 +32,9 @@ struct MatchParams {
   double inlier_threshold_m = 0.1;     // a point is an inlier when d < this at the solution
   double k_xy = 1e-3;                  // METHOD §2: P_match = diag(K / d2E)
   double k_theta = 1e-3;
-  double hessian_step_xy_m = 0.01;     // central differences of the analytic gradient
+  // Steps of numericHessianDiagonal(), the central-difference reference the analytic
+  // second derivative of match() is tested against (docs/perfect-match.md).
+  double hessian_step_xy_m = 0.01;
   double hessian_step_theta_rad = 0.002;
   double variance_max_xy_m2 = 100.0;   // cap for a flat or concave direction
   double variance_max_theta_rad2 = 10.0;
@@ -59,6 +61,7 @@ struct MatchResult {
   double cost = 0.0;             // E at the solution
   int iterations = 0;
   int evaluations = 0;           // passes over the points (cost, gradient, curvature)
+  bool newton_accepted = false;  // MatchStart::newton_step was taken (E dropped)
   std::size_t points_used = 0;   // finite points given to the matcher
   double inlier_fraction = 0.0;  // of points_used, d < inlier_threshold_m
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // METHOD §2 P_match (diagonal)
@@ -77,6 +80,28 @@ struct CostAndGradient {
   std::size_t inliers = 0;  // points with d < inlier threshold
 };
 
+// The second derivative of E along x, y, theta at a pose (METHOD §2), with the cost and
+// counts of the same pass.
+struct Curvature {
+  double cost = 0.0;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  Eigen::Vector3d hessian_diag = Eigen::Vector3d::Zero();
+  std::size_t inside = 0;
+  std::size_t inliers = 0;
+};
+
+// What a caller may know about the start pose (METHOD §3: the EKF prediction). The
+// defaults give the plain METHOD §2 match.
+struct MatchStart {
+  // Covariance of the start pose. When given, RPROP's initial step per variable is its
+  // standard deviation, clamped to [2 x tolerance, step_max], instead of step_init_*: a
+  // confident prediction starts with small steps and needs fewer halvings to converge.
+  const Eigen::Matrix3d* covariance = nullptr;
+  // After RPROP, one Newton step on the diagonal, x_j -= g_j / H_jj (analytic g and H of
+  // the final pass; only where H_jj > 0), kept only if E drops.
+  bool newton_step = false;
+};
+
 // Cheap to copy: params plus scratch buffers reused between calls, so that many
 // hypotheses can each own one (METHOD §4).
 class PerfectMatcher {
@@ -93,11 +118,19 @@ class PerfectMatcher {
   field::Kernel kernel() const { return field::resolveKernel(kernel_); }
 
   MatchResult match(const field::DistanceField& field, const PointCloud& points,
-                    const Pose2D& start);
+                    const Pose2D& start, const MatchStart& hints = {});
 
   // Cost only (and inlier count) at a pose; no optimisation.
   CostAndGradient evaluate(const field::DistanceField& field, const PointCloud& points,
                            const Pose2D& pose, bool with_gradient = true);
+
+  // d2E/dX_j^2 analytically (what match() reports), and by central differences of the
+  // analytic gradient with the given steps (the reference; it was match()'s method).
+  Curvature curvature(const field::DistanceField& field, const PointCloud& points,
+                      const Pose2D& pose);
+  Eigen::Vector3d numericHessianDiagonal(const field::DistanceField& field,
+                                         const PointCloud& points, const Pose2D& pose,
+                                         double step_xy_m, double step_theta_rad);
 
  private:
   // Points with any non-finite coordinate are dropped here, once per match.
@@ -108,6 +141,7 @@ class PerfectMatcher {
   // E and dE/dX of the loaded points (METHOD §2).
   CostAndGradient evaluateLoaded(const field::DistanceField& field, const Pose2D& pose,
                                  bool with_gradient);
+  Curvature curvatureLoaded(const field::DistanceField& field, const Pose2D& pose);
 
   MatchParams params_;
   field::Kernel kernel_ = field::Kernel::kAuto;
@@ -115,6 +149,8 @@ class PerfectMatcher {
   std::vector<float> u_, v_, w_;     // vehicle frame
   std::vector<float> lx_, ly_;       // field's local frame at the pose being evaluated
   std::vector<float> d_, gx_, gy_;   // field samples
+  Eigen::Matrix3Xf local_;           // the curvature pass's points, local frame
+  std::vector<field::SampleSlopes> slopes_;
   int evaluations_ = 0;              // evaluateLoaded() calls, for MatchResult
 };
 
