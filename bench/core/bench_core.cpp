@@ -6,7 +6,10 @@
 //
 // The match benchmarks call the matcher through the DistanceField interface with 3D points
 // (z = 0), as pm-localize does; the 3D grid of the tilting laser (METHOD §1) gets its row
-// from a copy of BM_PerfectMatch with that field and a 765-point cloud spread in z.
+// from BM_PerfectMatch3D: the same building extruded into a 3D field, 765 points spread
+// in z. BM_FieldLookup*InCache time one lookup with the field in L1, the unit of the lower
+// bound in docs/performance.md. PM_FIELD_KERNEL=scalar runs everything on the scalar
+// reference path.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,6 +17,7 @@
 #include <random>
 #include <vector>
 
+#include "pm/field/grid3d.hpp"
 #include "pm/track/tracker.hpp"
 #include "pm/match/perfect_match.hpp"
 #include "pm/match_ceres/ceres_matcher.hpp"
@@ -68,6 +72,45 @@ void BM_PerfectMatch(benchmark::State& state) {
                              static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+// The same building extruded into a 0.6 m band of a 3D field (the tilting laser's,
+// METHOD §1), 765 points spread over the band's height.
+const pm::field::GridField3D& field3D() {
+  static const pm::field::GridField3D f = [] {
+    const pm::field::OccupancyGrid2D occ = pm::sim::rasterize(scene().world, 0.05, 2.0);
+    const auto& g = occ.geometry;
+    pm::field::OccupiedVoxels3D o;
+    o.geometry = {g.width, g.height, 12, g.resolution, g.origin_x, g.origin_y, 0.3};
+    for (int z = 0; z < o.geometry.depth; ++z) {
+      for (int y = 0; y < g.height; ++y) {
+        for (int x = 0; x < g.width; ++x) {
+          if (occ.isOccupied(x, y)) o.add(x, y, z);
+        }
+      }
+    }
+    return pm::field::GridField3D::build(o, {2.0});
+  }();
+  return f;
+}
+
+void BM_PerfectMatch3D(benchmark::State& state) {
+  const pm::Pose2D truth{5.0, 4.0, 0.3};
+  pm::PointCloud pts = scanWithPoints(765, truth);
+  for (Eigen::Index i = 0; i < pts.cols(); ++i) pts(2, i) = 0.35f + 0.5f * (i % 11) / 10.0f;
+  pm::match::PerfectMatcher matcher;
+  const pm::Pose2D start{truth.x + 0.1, truth.y - 0.1, truth.theta + pm::deg2rad(3.0)};
+  int iterations = 0, evaluations = 0;
+  for (auto _ : state) {
+    auto r = matcher.match(field3D(), pts, start);
+    iterations = r.iterations;
+    evaluations = r.evaluations;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = static_cast<double>(pts.cols());
+  state.counters["rprop_iterations"] = iterations;
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(BM_PerfectMatch3D)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_PerfectMatch)->Arg(50)->Arg(180)->Arg(361)->Arg(765)->Unit(benchmark::kMicrosecond);
 
 void BM_CostAndGradient(benchmark::State& state) {
@@ -110,6 +153,30 @@ void BM_FieldLookupInCache(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_FieldLookupInCache)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
+
+// The same for the 3D field: 1024 points in a 1 x 1 x 0.3 m box (2,400 voxels of 4 bytes).
+void BM_FieldLookup3DInCache(benchmark::State& state) {
+  const auto kernel = state.range(0) ? pm::field::Kernel::kScalar : pm::field::Kernel::kAuto;
+  constexpr std::size_t kN = 1024;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> x(kN), y(kN), z(kN), d(kN), gx(kN), gy(kN);
+  for (std::size_t i = 0; i < kN; ++i) {
+    x[i] = 4.5f + u(rng);
+    y[i] = 3.5f + u(rng);
+    z[i] = 0.4f + 0.3f * u(rng);
+  }
+  const pm::field::SampleBatch b{x.data(), y.data(), z.data(), kN, d.data(), gx.data(), gy.data()};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(field3D().sampleLocalBatch(b, kernel));
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(pm::field::toString(pm::field::resolveKernel(kernel)));
+  state.counters["ns_per_lookup"] =
+      benchmark::Counter(static_cast<double>(kN) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FieldLookup3DInCache)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
 void BM_CeresMatch(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

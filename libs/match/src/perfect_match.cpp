@@ -132,7 +132,7 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     for (int j = 0; j < 3; ++j) {
       const double var = (*hints.covariance)(j, j);
       if (std::isfinite(var) && var > 0.0) {
-        step[j] = std::clamp(std::sqrt(var), std::max(2.0 * tol[j], step_min[j]), step_max[j]);
+        step[j] = std::clamp(std::sqrt(var), std::max(0.5 * step[j], step_min[j]), step_max[j]);
       }
     }
   }

@@ -94,8 +94,10 @@ struct Curvature {
 // defaults give the plain METHOD §2 match.
 struct MatchStart {
   // Covariance of the start pose. When given, RPROP's initial step per variable is its
-  // standard deviation, clamped to [2 x tolerance, step_max], instead of step_init_*: a
-  // confident prediction starts with small steps and needs fewer halvings to converge.
+  // standard deviation, clamped to [step_init_* / 2, step_max], instead of step_init_*: a
+  // confident prediction starts with smaller steps and needs fewer halvings to converge.
+  // The floor because a prediction can be over-confident (docs/perfect-match.md: with
+  // no floor, Intel's tracking went LOST once).
   const Eigen::Matrix3d* covariance = nullptr;
   // After RPROP, one Newton step on the diagonal, x_j -= g_j / H_jj (analytic g and H of
   // the final pass; only where H_jj > 0), kept only if E drops.
