@@ -173,23 +173,33 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
     }
   }
   r.iterations = it;
-  cg = evaluateLoaded(field, Pose2D::fromVec(x), false);
-  if (cg.cost > best_cost) x = best;
+  cg = evaluateLoaded(field, Pose2D::fromVec(x), true);
+  if (cg.cost > best_cost) {
+    x = best;
+    cg = evaluateLoaded(field, Pose2D::fromVec(x), true);
+  }
   r.pose = Pose2D::fromVec(x);
+  r.cost = cg.cost;
+  r.inlier_fraction = static_cast<double>(cg.inliers) / static_cast<double>(pts.cols());
 
-  // METHOD §2 confidence: the second derivative of E at the solution, analytically in the
-  // same pass that gives the final cost and inliers (it was 6 more passes of central
-  // differences; numericHessianDiagonal() keeps that as the reference).
-  const Curvature cv = curvatureLoaded(field, r.pose);
-  r.cost = cv.cost;
-  r.inlier_fraction = static_cast<double>(cv.inliers) / static_cast<double>(pts.cols());
-  r.hessian_diag = cv.hessian_diag;
+  // METHOD §2: second derivative by central differences of the analytic gradient. The
+  // analytic diagonal of the final pass (curvature()) agrees with these in the limit of a
+  // small step but not with these steps, and took MSL tracking at 3 m/s from 0.023 to
+  // 0.039 m mean error, so it is not used here (docs/perfect-match.md "Confidence").
+  const Eigen::Vector3d h(params_.hessian_step_xy_m, params_.hessian_step_xy_m,
+                          params_.hessian_step_theta_rad);
   const Eigen::Vector3d k(params_.k_xy, params_.k_xy, params_.k_theta);
   const Eigen::Vector3d vmax(params_.variance_max_xy_m2, params_.variance_max_xy_m2,
                              params_.variance_max_theta_rad2);
   Eigen::Vector3d var;
   for (int j = 0; j < 3; ++j) {
-    if (!std::isfinite(r.hessian_diag[j])) r.hessian_diag[j] = 0.0;
+    Eigen::Vector3d xp = x, xm = x;
+    xp[j] += h[j];
+    xm[j] -= h[j];
+    const double gp = evaluateLoaded(field, Pose2D{xp.x(), xp.y(), xp.z()}, true).gradient[j];
+    const double gm = evaluateLoaded(field, Pose2D{xm.x(), xm.y(), xm.z()}, true).gradient[j];
+    const double hjj = (gp - gm) / (2.0 * h[j]);
+    r.hessian_diag[j] = std::isfinite(hjj) ? hjj : 0.0;
     // Flat or concave: the largest variance, never a division by zero.
     var[j] = (r.hessian_diag[j] > k[j] / vmax[j]) ? k[j] / r.hessian_diag[j] : vmax[j];
     var[j] = std::max(var[j], j < 2 ? params_.variance_min_xy_m2 : params_.variance_min_theta_rad2);
@@ -198,7 +208,7 @@ MatchResult PerfectMatcher::match(const field::DistanceField& field, const Point
   if (hints.newton_step) {
     Eigen::Vector3d xn = x;
     for (int j = 0; j < 3; ++j) {
-      if (r.hessian_diag[j] > k[j] / vmax[j]) xn[j] -= cv.gradient[j] / r.hessian_diag[j];
+      if (r.hessian_diag[j] > k[j] / vmax[j]) xn[j] -= cg.gradient[j] / r.hessian_diag[j];
     }
     xn[2] = wrapAngle(xn[2]);
     // The step is a fraction of a cell at the solution; the curvature there stands.

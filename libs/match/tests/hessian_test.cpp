@@ -93,14 +93,15 @@ void compareOnScans(const pm::field::DistanceField& field, const pm::sim::World&
     const pm::Pose2D start{truth.x + off(rng), truth.y + off(rng), truth.theta + offa(rng)};
     const pm::match::MatchResult r = m.match(field, pts, start);
     ASSERT_TRUE(r.ok());
+    const Eigen::Vector3d analytic = m.curvature(field, pts, r.pose).hessian_diag;
     // 1e-4 m: large against the float resolution of a coordinate (1e-6 m at 10 m), small
     // against a cell, so few points cross a kink of the piecewise-bilinear slopes.
     const Eigen::Vector3d fine = m.numericHessianDiagonal(field, pts, r.pose, 1e-4, 1e-5);
     const Eigen::Vector3d prod = m.numericHessianDiagonal(field, pts, r.pose, 0.01, 0.002);
     for (int j = 0; j < 3; ++j) {
-      worst_fine = std::max(worst_fine, std::abs(r.hessian_diag[j] - fine[j]) / std::abs(fine[j]));
-      worst_prod = std::max(worst_prod, std::abs(r.hessian_diag[j] - prod[j]) / std::abs(prod[j]));
-      sum_log_prod += std::log(r.hessian_diag[j] / prod[j]);
+      worst_fine = std::max(worst_fine, std::abs(analytic[j] - fine[j]) / std::abs(fine[j]));
+      worst_prod = std::max(worst_prod, std::abs(analytic[j] - prod[j]) / std::abs(prod[j]));
+      sum_log_prod += std::log(analytic[j] / prod[j]);
       ++count;
     }
   }
