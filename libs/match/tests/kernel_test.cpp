@@ -4,7 +4,7 @@
 // map, on its outer boundary, on the border cell centres and between them and the
 // boundary. Both paths do the same float operations in the same order, so per point they
 // agree exactly; the sums differ only in the order of the double additions, hence the
-// 1e-6 (relative to the sum of the terms' magnitudes) the issue asks for.
+// 1e-6 (relative to the sum of the terms' magnitudes) asked of the vector path.
 #include <gtest/gtest.h>
 
 #include <cmath>
