@@ -100,6 +100,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getInRange("tracking", "max_correction_xy_m", t.max_correction_xy_m, 0, 100);
   r.getDegreesInRange("tracking", "max_correction_theta_deg", t.max_correction_theta_rad, 0, 180);
   r.getInRange("tracking", "large_correction_min_inlier_fraction", t.large_correction_min_inlier_fraction, 0, 1);
+  r.getInRange("tracking", "match_lc_m", t.match_lc_m, 0, 100);  // 0 = [match] lc_m
 
   track::OdometryModelParams& o = c.localizer.tracking.odometry;
   r.getInRange("odometry", "sigma_d_per_m", o.sigma_d_per_m, 0, 10);

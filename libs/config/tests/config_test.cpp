@@ -41,6 +41,16 @@ TEST(Config, EachSectionLandsInItsStage) {
   EXPECT_DOUBLE_EQ(c.compass.sigma_rad, deg2rad(2.0));
 }
 
+TEST(Config, TheTrackersOwnLcIsReadAndRangeChecked) {
+  EXPECT_DOUBLE_EQ(fromText("").localizer.tracking.tracking.match_lc_m, 0.0);
+  const LocalizeConfig c = fromText("[tracking]\nmatch_lc_m = 0.1\n[match]\nlc_m = 1.0\n");
+  EXPECT_DOUBLE_EQ(c.localizer.tracking.tracking.match_lc_m, 0.1);
+  EXPECT_DOUBLE_EQ(c.localizer.tracking.match.lc_m, 1.0);  // global localisation's stays
+  const std::string msg = test::thrownMessage<io::ConfigError>(
+      [] { fromText("[tracking]\nmatch_lc_m = -0.1\n"); });
+  EXPECT_NE(msg.find("[tracking] match_lc_m"), std::string::npos) << msg;
+}
+
 TEST(Config, CompassBurstsAndTheirMistakes) {
   const LocalizeConfig c = fromText("[compass]\nbursts = 10:5:60, 40 : 2 : -30\n");
   ASSERT_EQ(c.compass.bursts.size(), 2u);

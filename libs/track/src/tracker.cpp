@@ -14,7 +14,11 @@ const char* toString(StepState s) {
 }
 
 Tracker::Tracker(const field::DistanceField& field, TrackerParams params)
-    : field_(&field), params_(params), matcher_(params.match) {}
+    : field_(&field), params_(params), matcher_([&] {
+        match::MatchParams m = params.match;
+        if (params.tracking.match_lc_m > 0) m.lc_m = params.tracking.match_lc_m;
+        return m;
+      }()) {}
 
 void Tracker::reset(const Pose2D& pose) {
   EkfState s;

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
+#include <vector>
 #include <random>
 
 #include "pm/track/tracker.hpp"
@@ -14,11 +17,29 @@ struct DriveResult {
   int tracking_steps = 0, steps = 0;
 };
 
+// The rooms world with eight 0.4 m boxes the map does not have (people, furniture moved
+// since the map was made), all off the route below.
+pm::sim::World clutteredRoomsWorld() {
+  pm::sim::World w = pm::sim::roomsWorld();
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{
+           {0.3, 3.0}, {5.0, 5.5}, {10.8, 6.0}, {2.6, 0.4}, {8.6, 1.0}, {5.2, 7.2}, {0.5, 7.0},
+           {6.8, 2.0}}) {
+    w.addBox(x, y, x + 0.4, y + 0.4);
+  }
+  return w;
+}
+
 // A loop through the rooms world; odometry has a 3 % scale error and 2 deg/m heading drift.
-DriveResult drive(bool with_odometry, std::uint32_t seed) {
-  const pm::sim::World world = pm::sim::roomsWorld();
-  const auto field = pm::field::GridField2D::build(pm::sim::rasterize(world, 0.05, 1.0), {2.0});
-  pm::track::Tracker tracker(field, {});
+// The map is always the plain rooms world; the scans see `seen` (the same world by
+// default). tracking_lc_m: [tracking] match_lc_m (0 = the matcher's own Lc, 1 m).
+DriveResult drive(bool with_odometry, std::uint32_t seed, const pm::sim::World* seen = nullptr,
+                  double tracking_lc_m = 0.0) {
+  const pm::sim::World map_world = pm::sim::roomsWorld();
+  const pm::sim::World& world = seen ? *seen : map_world;
+  const auto field = pm::field::GridField2D::build(pm::sim::rasterize(map_world, 0.05, 1.0), {2.0});
+  pm::track::TrackerParams params;
+  params.tracking.match_lc_m = tracking_lc_m;
+  pm::track::Tracker tracker(field, params);
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
   const std::vector<Eigen::Vector2d> way = {{1.5, 1.5}, {3.0, 4.0}, {6.0, 4.0}, {7.0, 6.5},
@@ -77,6 +98,30 @@ TEST(Tracker, TracksWithTheMatcherAloneWithoutOdometry) {
   EXPECT_EQ(r.tracking_steps, r.steps);
   EXPECT_LT(r.mean_error, 0.03);
   EXPECT_LT(r.max_error, 0.10);
+}
+
+// docs/accuracy.md (ablation): a small Lc for the tracker's matches lets what the map
+// does not have pull less. Exact truth from the simulator; the same seeds for both.
+TEST(Tracker, SmallTrackingLcIsMoreAccurateAmongUnmappedObjects) {
+  const pm::sim::World seen = clutteredRoomsWorld();
+  const DriveResult lc1 = drive(true, 3, &seen, 0.0);
+  const DriveResult lc03 = drive(true, 3, &seen, 0.3);
+  std::printf("unmapped boxes: mean %.4f m (Lc 1 m) against %.4f m (tracking Lc 0.3 m), "
+              "max %.4f against %.4f m\n", lc1.mean_error, lc03.mean_error, lc1.max_error,
+              lc03.max_error);
+  EXPECT_EQ(lc03.tracking_steps, lc03.steps);
+  EXPECT_LT(lc03.mean_error, lc1.mean_error);
+  EXPECT_LT(lc03.max_error, 0.06);
+}
+
+TEST(Tracker, SmallTrackingLcTracksTheCleanWorldAsWell) {
+  const DriveResult lc1 = drive(true, 1);
+  const DriveResult lc03 = drive(true, 1, nullptr, 0.3);
+  std::printf("clean world: mean %.4f m (Lc 1 m) against %.4f m (tracking Lc 0.3 m)\n",
+              lc1.mean_error, lc03.mean_error);
+  EXPECT_EQ(lc03.tracking_steps, lc03.steps);
+  EXPECT_LT(lc03.mean_error, 0.02);  // the bar CorrectsDriftingOdometryInTheRoomsWorld sets
+  EXPECT_LT(lc03.max_error, 0.06);
 }
 
 TEST(Tracker, ScanWithNoValidPointIsPredictionOnly) {

@@ -35,6 +35,14 @@ struct TrackingParams {
   // ... unless the match explains at least this fraction of the points, so that a drifted
   // estimate snaps back where the scan fits the map well.
   double large_correction_min_inlier_fraction = 0.85;
+  // Lc of the tracker's own matches (0 = [match] lc_m, METHOD §2 as it is); global
+  // localisation keeps [match] lc_m. Not in METHOD: Lc sets both the basin (a large Lc
+  // keeps a pull far from the walls, which a search from a 2 m grid of hypotheses needs)
+  // and how much a point the map does not explain (a person, a moved chair, an open door)
+  // pulls on the solution: a point 0.3 m off pulls with 84 % of a quadratic cost's force
+  // at Lc = 1 m and with 25 % at Lc = 0.3 m. A tracker starts within centimetres of the
+  // minimum and needs the second more than the first (docs/accuracy.md, ablation).
+  double match_lc_m = 0.0;
 };
 
 // The tracker's parameters: [tracking], [odometry], [match] and [rprop] of the config.
