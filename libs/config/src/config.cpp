@@ -128,6 +128,14 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getInRange("odometry_check", "recheck_cost_ratio", oc.recheck_cost_ratio, 0.01, 1.0);
   r.getInRange("odometry_check", "degraded_inlier_fraction", oc.degraded_inlier_fraction, 0.0,
                1.0);
+  r.getInRange("odometry_check", "degraded_cost_ratio", oc.degraded_cost_ratio, 1.0, 1e6);
+  r.getInRange("odometry_check", "typical_cost_tau_s", oc.typical_cost_tau_s, 0.01, 3600.0);
+  r.getInRange("odometry_check", "gap_factor", oc.gap_factor, 1.0, 1e6);
+  r.getInRange("odometry_check", "gap_search_xy_m", oc.gap_search_xy_m, 0.0, 10.0);
+  r.getDegreesInRange("odometry_check", "gap_search_theta_deg", oc.gap_search_theta_rad, 0.0,
+                      90.0);
+  r.getInRange("odometry_check", "outlier_distance_m", oc.outlier_distance_m, 0.0, 100.0);
+  r.getInRange("odometry_check", "outlier_max_fraction", oc.outlier_max_fraction, 0.0, 1.0);
 
   match::MatchParams& m = c.localizer.tracking.match;
   r.getInRange("match", "lc_m", m.lc_m, 0.01, 100);
@@ -195,6 +203,9 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getInRange("lost", "min_inlier_fraction", l.min_inlier_fraction, 0, 1);
   r.getInRange("lost", "filter_tau_s", l.filter_tau_s, 0, 3600);
   r.getInRange("lost", "time_s", l.time_s, 0, 3600);
+  r.getInRange("lost", "evidence_inlier_fraction", l.evidence_inlier_fraction, 0, 1);
+  r.getInRange("lost", "evidence_limit", l.evidence_limit, 0, 3600);
+  r.getInRange("lost", "evidence_max_step_s", l.evidence_max_step_s, 0.001, 3600);
   r.getInRange("lost", "compass_trust_s", l.compass_trust_s, 0, 1000000);
 
   evaluation::ReferenceCompassParams& rc = c.compass;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "pm/global/rules.hpp"
 
@@ -19,8 +20,10 @@ const char* toString(LocalizerState s) {
 
 Localizer::Localizer(const field::DistanceField& field, const field::OccupancyGrid2D& occupancy,
                      LocalizerParams params)
-    : occupancy_(&occupancy),
+    : field_(&field),
+      occupancy_(&occupancy),
       params_(params),
+      checker_(params.tracking.match),
       tracker_(field, params.tracking),
       global_(field, params.global, params.tracking.match, params.tracking.odometry) {}
 
@@ -31,6 +34,7 @@ void Localizer::startTracking(const Pose2D& pose, bool use_compass) {
   started_ = true;
   bad_since_.reset();
   inlier_filtered_ = 1.0;
+  evidence_ = 0.0;
   last_t_.reset();
   decided_at_.reset();
   last_good_pose_ = pose;
@@ -67,18 +71,47 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
     const double dt = last_t_ ? std::max(0.0, t - *last_t_) : 0.0;
     last_t_ = t;
     if (points.cols() == 0) return out;  // nothing seen, nothing learnt
+    const LostParams& lp = params_.lost;
     const double inliers = r.match.ok() ? r.match.inlier_fraction : 0.0;
-    inlier_filtered_ += global::lowPassGain(dt, params_.lost.filter_tau_s) * (inliers - inlier_filtered_);
-    if (inlier_filtered_ >= params_.lost.min_inlier_fraction) {
-      bad_since_.reset();
-      if (r.step_state == track::StepState::kTracking) {
-        last_good_pose_ = r.state.pose;
-        odom_at_good_ = odom_latest_;
+    inlier_filtered_ += global::lowPassGain(dt, lp.filter_tau_s) * (inliers - inlier_filtered_);
+    // The fast rule: how much of the scan does the best of the match and the estimate
+    // explain? Evidence of a loss accumulates while that stays below
+    // evidence_inlier_fraction and drains while it is above.
+    bool evidence_lost = false;
+    if (lp.evidence_limit > 0) {
+      // f: the fraction of the scan the step's estimate explains (the pose this step
+      // outputs); a match that explains the scan elsewhere and was rejected does not
+      // vouch for it.
+      const match::CostAndGradient at = checker_.evaluate(*field_, points, r.state.pose, false);
+      const std::size_t n = r.match.points_used > 0 ? r.match.points_used
+                                                    : static_cast<std::size_t>(points.cols());
+      const double f = n > 0 ? static_cast<double>(at.inliers) / static_cast<double>(n) : 0.0;
+      last_fit_ = f;
+      // Evidence grows only on a step whose match the tracker could not use (no match
+      // explains the scan from the prediction) while the estimate explains little of
+      // it; any step whose estimate explains enough drains it. A used match on a poor
+      // scan (phantom returns, people: the tracker's outlier rules handled it) is no
+      // evidence either way.
+      const double e = (lp.evidence_inlier_fraction - f) * std::min(dt, lp.evidence_max_step_s);
+      if (e < 0.0 || r.step_state != track::StepState::kTracking) {
+        evidence_ = std::max(0.0, evidence_ + e);
       }
-      return out;
+      evidence_lost = evidence_ > lp.evidence_limit;
     }
-    if (!bad_since_) bad_since_ = t;
-    if (!params_.lost.enabled || t - *bad_since_ < params_.lost.time_s) return out;
+    if (inlier_filtered_ >= lp.min_inlier_fraction) {
+      bad_since_.reset();
+      if (!evidence_lost) {
+        if (r.step_state == track::StepState::kTracking && evidence_ == 0.0) {
+          last_good_pose_ = r.state.pose;
+          odom_at_good_ = odom_latest_;
+        }
+        return out;
+      }
+    } else if (!bad_since_) {
+      bad_since_ = t;
+    }
+    const bool window_lost = bad_since_ && t - *bad_since_ >= lp.time_s;
+    if (!lp.enabled || !(window_lost || evidence_lost)) return out;
     // LOST: global localisation from scratch, with the last good pose carried forward by
     // the odometry since as one more hypothesis.
     std::optional<Pose2D> seed = last_good_pose_;
@@ -89,9 +122,14 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
         decided_with_compass_ && decided_at_ && t - *decided_at_ < params_.lost.compass_trust_s;
     std::ostringstream note;
     note.precision(3);
-    note << "inlier fraction (filtered) " << inlier_filtered_ << " below "
-         << params_.lost.min_inlier_fraction << " for " << (t - *bad_since_)
-         << " s: lost; global localisation restarts"
+    if (window_lost) {
+      note << "inlier fraction (filtered) " << inlier_filtered_ << " below "
+           << lp.min_inlier_fraction << " for " << (t - *bad_since_) << " s";
+    } else {
+      note << "the scan fits the map poorly at the match and at the estimate (evidence "
+           << evidence_ << " above " << lp.evidence_limit << ")";
+    }
+    note << ": lost; global localisation restarts"
          << (seed ? " seeded with the last good pose" : "");
     if (distrust && use_compass_) {
       note << ", without the compass (the decision made with it " << (t - *decided_at_)
@@ -100,6 +138,7 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
     global_.start(*occupancy_, seed, use_compass_ && !distrust);
     ++restarts_;
     bad_since_.reset();
+    evidence_ = 0.0;
     state_ = LocalizerState::kInitialising;
     out.state = LocalizerState::kLost;
     out.pose_valid = false;
@@ -120,6 +159,7 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
     last_good_pose_ = s.pose;
     odom_at_good_ = odom_latest_;
     inlier_filtered_ = c.decision->inlier_fraction;
+    evidence_ = 0.0;
     last_t_ = t;
     decided_at_ = t;
     decided_with_compass_ = c.with_compass;

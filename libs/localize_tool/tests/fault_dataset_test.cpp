@@ -271,12 +271,8 @@ TEST_F(RadishFaults, Fr079StaysWithin30cmThroughEveryFault) {
   std::uint32_t seed = 230;
   for (const Fault f : {Fault::kStall, Fault::kJump, Fault::kSlip, Fault::kDrop, Fault::kPhantom}) {
     SCOPED_TRACE(name(f));
-    // NOT the 0.3 m yet on FR079 (docs/odometry-faults.md): after 10 dropped
-    // scans one match lands in a wrong minimum 0.38 m off (the next scan recovers), and
-    // 30 % phantom returns pull the matcher 0.40 m at one place. Measured 0.384 / 0.404 m.
-    const double max_m = f == Fault::kDrop || f == Fault::kPhantom ? 0.42 : 0.30;
     expectThroughEveryFault(run("fr079.clf.bz2", "freiburg-079-corrected.log.gz", f, ++seed),
-                            kFr079Keyframes, f == Fault::kDrop ? 20 * 10 : 0, max_m);
+                            kFr079Keyframes, f == Fault::kDrop ? 20 * 10 : 0);
   }
 }
 

@@ -16,6 +16,8 @@ const char* toString(OdometryFault f) {
     case OdometryFault::kDisagrees: return "disagrees_with_match";
     case OdometryFault::kStall: return "stall";
     case OdometryFault::kMatchDegraded: return "match_degraded";
+    case OdometryFault::kOutliersRemoved: return "outliers_removed";
+    case OdometryFault::kAfterGap: return "after_gap";
   }
   return "unknown";
 }
@@ -48,6 +50,12 @@ double mahalanobis2(const Pose2D& a, const Pose2D& b, const Eigen::Matrix3d& cov
   const Eigen::Matrix3d inv = cov.inverse();
   const double m = v.dot(inv * v);
   return std::isfinite(m) ? m : 0.0;
+}
+
+Eigen::Matrix3d widenedToGate(const Eigen::Matrix3d& p_match, const Eigen::Matrix3d& p_pred,
+                              double m2, double gate_chi2) {
+  if (!(m2 > gate_chi2) || !(gate_chi2 > 0)) return p_match;
+  return p_match + (m2 / gate_chi2 - 1.0) * (p_pred + p_match);
 }
 
 Eigen::Matrix3d distrustedProcessNoise(double dt_s, const OdometryCheckParams& p) {

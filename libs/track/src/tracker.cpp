@@ -2,8 +2,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace pm::track {
+namespace {
+
+// The points of the scan closer than max_d_m to the map when the robot is at `pose`
+// (docs/odometry-faults.md, robust outlier handling). Non-finite points are left out.
+PointCloud pointsNearMap(const field::DistanceField& field, const PointCloud& points,
+                         const Pose2D& pose, double max_d_m) {
+  const Eigen::Vector2d o = field.localOrigin();
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const Eigen::Index n = points.cols();
+  Eigen::Matrix3Xf local(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double x = points(0, i), y = points(1, i);
+    local(0, i) = static_cast<float>(c * x - s * y + (pose.x - o.x()));
+    local(1, i) = static_cast<float>(s * x + c * y + (pose.y - o.y()));
+    local(2, i) = points(2, i);
+  }
+  std::vector<field::Sample> d(static_cast<std::size_t>(n));
+  field.sampleLocal(local, d.data());
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (local.col(i).allFinite() && d[static_cast<std::size_t>(i)].d < max_d_m) keep.push_back(i);
+  }
+  PointCloud out(3, static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    out.col(static_cast<Eigen::Index>(k)) = points.col(keep[k]);
+  }
+  return out;
+}
+
+}  // namespace
 
 const char* toString(StepState s) {
   switch (s) {
@@ -61,11 +92,25 @@ bool Tracker::usable(const match::MatchResult& m) const {
          m.inlier_fraction >= tp.min_inlier_fraction;
 }
 
+bool Tracker::degraded(const match::MatchResult& m) const {
+  const OdometryCheckParams& oc = params_.odometry_check;
+  if (m.inlier_fraction < oc.degraded_inlier_fraction) return true;
+  return typical_cost_per_point_ && m.points_used > 0 &&
+         m.cost / static_cast<double>(m.points_used) >
+             oc.degraded_cost_ratio * *typical_cost_per_point_;
+}
+
 StepResult Tracker::addScan(double t, const PointCloud& points) {
   StepResult out;
   out.t = t;
   const double dt = last_scan_t_ ? t - *last_scan_t_ : std::nan("");
   last_scan_t_ = t;
+  const OdometryCheckParams& oc = params_.odometry_check;
+  // A gap: far longer than the typical scan interval (dropped scans, a blocked driver).
+  const bool after_gap = std::isfinite(dt) && typical_dt_ && dt > oc.gap_factor * *typical_dt_;
+  if (std::isfinite(dt) && dt >= 0.0 && !after_gap) {
+    typical_dt_ = typical_dt_ ? *typical_dt_ + 0.05 * (dt - *typical_dt_) : dt;
+  }
   const EkfState prior = state_;  // the last corrected pose
   std::optional<OdometryIncrement> inc;
   // METHOD §3 prediction.
@@ -80,7 +125,24 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
   }
   out.points = static_cast<std::size_t>(points.cols());
   out.match = matcher_.match(*field_, points, state_.pose);
-  const OdometryCheckParams& oc = params_.odometry_check;
+  if (oc.enabled && inc && after_gap && (oc.gap_search_xy_m > 0 || oc.gap_search_theta_rad > 0)) {
+    // After a gap: the odometry of the whole gap is in the prediction. Its covariance
+    // grows by the search region, and the lowest-cost match from a grid of starts
+    // spanning that region wins (docs/odometry-faults.md).
+    const double sxy = oc.gap_search_xy_m, sth = oc.gap_search_theta_rad;
+    state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+    for (int i = -1; i <= 1; ++i) {
+      for (int j = -1; j <= 1; ++j) {
+        for (int k = -1; k <= 1; ++k) {
+          if (i == 0 && j == 0 && k == 0) continue;
+          const Pose2D start{state_.pose.x + i * sxy, state_.pose.y + j * sxy,
+                             wrapAngle(state_.pose.theta + k * sth)};
+          match::MatchResult m = matcher_.match(*field_, points, start);
+          if (usable(m) && (!usable(out.match) || m.cost < out.match.cost)) out.match = std::move(m);
+        }
+      }
+    }
+  }
   if (oc.enabled && inc) {
     // docs/odometry-faults.md: doubt the increment when its timestamps are out of order,
     // when it is beyond the robot's limits, or when the match lands outside the gate the
@@ -139,6 +201,50 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
         }
       } else if (fault == OdometryFault::kTooFast) {
         state_.covariance += distrustedProcessNoise(dt, oc);
+      } else if (fault == OdometryFault::kDisagrees && degraded(out.match)) {
+        // The match disagrees and is itself degraded (few inliers, or a cost per point
+        // far above the recent good matches': phantom returns, people in front of the
+        // laser, a part of the world the map lacks). Checked before the stall rule: a
+        // degraded match is no evidence that the robot moved. First the outliers go:
+        // matched again from the prediction without the points far from the map there;
+        // if that match is sound it is used. Otherwise the match's covariance is
+        // widened until the disagreement lies on the gate, so the odometry carries this
+        // step.
+        fault = OdometryFault::kMatchDegraded;
+        // Two rounds, as a trimmed estimator does: the points near the map at the
+        // prediction, matched; then the points near the map at that match, matched.
+        const std::size_t all = std::max<std::size_t>(out.match.points_used, 1);
+        match::MatchResult robust;
+        bool robust_sound = false;
+        Pose2D at = state_.pose;
+        for (int round = 0; round < 2; ++round) {
+          const PointCloud kept = pointsNearMap(*field_, points, at, oc.outlier_distance_m);
+          const auto n_kept = static_cast<std::size_t>(kept.cols());
+          if (n_kept < (1.0 - oc.outlier_max_fraction) * static_cast<double>(all) ||
+              n_kept >= all) {
+            break;
+          }
+          robust = matcher_.match(*field_, kept, state_.pose);
+          // Sound: not degraded on its own points (their inliers and cost) and within the
+          // correction limits of the prediction. Its inlier fraction then counts every
+          // point of the scan (the dropped ones are outliers: the LOST rules must still
+          // see a scan that fits poorly).
+          // Not the gate: with the filter's overconfidence (docs/accuracy.md, NEES) a
+          // sound match is outside it on half of the clean steps.
+          const bool clean_on_kept = robust.ok() && !degraded(robust);
+          robust.inlier_fraction *= static_cast<double>(n_kept) / static_cast<double>(all);
+          robust.points_used = out.match.points_used;
+          robust_sound = clean_on_kept && acceptable(robust, state_.pose);
+          if (robust_sound || !robust.ok()) break;
+          at = robust.pose;
+        }
+        if (robust_sound) {
+          out.match = robust;
+          fault = OdometryFault::kOutliersRemoved;
+        } else {
+          out.match.covariance = widenedToGate(out.match.covariance, state_.covariance, m2,
+                                               oc.gate_chi2);
+        }
       } else if (fault == OdometryFault::kDisagrees && isStill(*inc, oc) &&
                  match_moved) {
         // A stall: the odometry says "no motion" while the scan moved beyond the gate.
@@ -148,14 +254,14 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
         const double sxy = params_.tracking.no_odometry_sigma_xy_m;
         const double sth = params_.tracking.no_odometry_sigma_theta_rad;
         state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
-      }
-      else if (fault == OdometryFault::kDisagrees &&
-               out.match.inlier_fraction < oc.degraded_inlier_fraction) {
-        // The match disagrees and is itself degraded (people in front of the laser, a
-        // part of the world the map lacks): its covariance is widened by the factor that
-        // explains the disagreement, so the odometry carries this step.
-        out.match.covariance *= m2 / oc.gate_chi2;
-        fault = OdometryFault::kMatchDegraded;
+      } else if (fault == OdometryFault::kDisagrees && after_gap) {
+        // The first match after a gap spans the motion of the whole gap: outside the
+        // gate nothing vouches for it (RPROP may have slid into a neighbouring minimum),
+        // so it counts as degraded and the odometry carries this step; the next scan,
+        // a normal interval later, matches from there.
+        out.match.covariance = widenedToGate(out.match.covariance, state_.covariance, m2,
+                                             oc.gate_chi2);
+        fault = OdometryFault::kAfterGap;
       }
       // Otherwise (a disagreement the odometry's own match explains as well, timestamps
       // out of order) the step goes on as METHOD §3 says: which of the two is wrong
@@ -165,7 +271,13 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
                         : fault == OdometryFault::kStall
                             ? ": odometry still while the scan moves (stall), matcher alone"
                         : fault == OdometryFault::kMatchDegraded
-                            ? ": the match is degraded (few inliers), its covariance widened"
+                            ? ": the match is degraded (few inliers or a high cost), its "
+                              "covariance widened"
+                        : fault == OdometryFault::kOutliersRemoved
+                            ? ": the match is degraded, matched again without the points far "
+                              "from the map"
+                        : fault == OdometryFault::kAfterGap
+                            ? ": first match after a gap in the scans, its covariance widened"
                             : ": odometry kept");
     }
   }
@@ -200,6 +312,17 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
     state_ = prior;
     state_.covariance += distrustedProcessNoise(dt, oc);
     out.note += "; the increment beyond the robot's limits is not applied";
+  }
+  if (out.step_state == StepState::kTracking && out.match.points_used > 0 &&
+      out.odometry_fault != OdometryFault::kMatchDegraded &&
+      out.odometry_fault != OdometryFault::kOutliersRemoved &&
+      out.odometry_fault != OdometryFault::kAfterGap) {
+    // The typical cost per point of good matches, low-passed over typical_cost_tau_s.
+    const double c = out.match.cost / static_cast<double>(out.match.points_used);
+    const double step = std::isfinite(dt) ? std::clamp(dt, 0.0, oc.typical_cost_tau_s) : 0.0;
+    const double gain = 1.0 - std::exp(-std::max(step, oc.min_step_dt_s) / oc.typical_cost_tau_s);
+    typical_cost_per_point_ =
+        typical_cost_per_point_ ? *typical_cost_per_point_ + gain * (c - *typical_cost_per_point_) : c;
   }
   out.state = state_;
   return out;

@@ -51,4 +51,17 @@ TEST(OdometryCheck, DistrustedNoiseIsWhatTheLimitsAllowInTheInterval) {
   EXPECT_NEAR(std::sqrt(pm::track::distrustedProcessNoise(0.0, p)(0, 0)), 0.2, 1e-12);
 }
 
+TEST(OdometryCheck, AMatchWidenedToTheGateLiesOnTheGate) {
+  const Eigen::Matrix3d p_pred = Eigen::Vector3d(0.04, 0.01, 0.003).asDiagonal();
+  Eigen::Matrix3d p_match = Eigen::Vector3d(1e-6, 4e-6, 1e-6).asDiagonal();
+  p_match(0, 1) = p_match(1, 0) = 1e-6;
+  const pm::Pose2D pred{0, 0, 0}, match{0.5, -0.3, 0.2};
+  const double m2 = pm::track::mahalanobis2(pred, match, p_pred + p_match);
+  ASSERT_GT(m2, 16.27);
+  const Eigen::Matrix3d w = pm::track::widenedToGate(p_match, p_pred, m2, 16.27);
+  EXPECT_NEAR(pm::track::mahalanobis2(pred, match, p_pred + w), 16.27, 1e-9);
+  // Inside the gate nothing changes.
+  EXPECT_TRUE(pm::track::widenedToGate(p_match, p_pred, 3.0, 16.27).isApprox(p_match));
+}
+
 }  // namespace

@@ -11,6 +11,7 @@
 #include "pm/field/distance_field.hpp"
 #include "pm/field/grid2d.hpp"
 #include "pm/global/global_localizer.hpp"
+#include "pm/match/perfect_match.hpp"
 #include "pm/track/tracker.hpp"
 
 namespace pm::localize {
@@ -21,11 +22,24 @@ namespace pm::localize {
 // with the last good pose. Measured on the Radish logs (docs/global-localisation.md): a
 // located robot's inlier fraction has p1 0.59 (Intel) / 0.74 (FR079), a wrong lock's
 // median is about 0.3, a kidnapped robot's 0.3-0.45.
+//
+// A second, faster rule accumulates evidence (a CUSUM test, docs/global-localisation.md):
+// a step whose match the tracker could not use (rejected: failed, too few inliers, too
+// far from the prediction) adds (evidence_inlier_fraction - f) x dt when f is below
+// evidence_inlier_fraction, where f is the fraction of the scan that fits the map
+// (D < [match] inlier_threshold_m) at the step's estimate, the pose this step outputs (a
+// match that explains the scan somewhere else does not vouch for it); any step with f
+// above it drains the sum by as much; the sum stays >= 0. dt is capped at
+// evidence_max_step_s. LOST when the sum exceeds evidence_limit (fraction x s): with f
+// about 0.3 that is half a second. evidence_limit = 0 turns the rule off.
 struct LostParams {
   bool enabled = true;
   double min_inlier_fraction = 0.5;
   double filter_tau_s = 1.0;
   double time_s = 2.5;
+  double evidence_inlier_fraction = 0.4;
+  double evidence_limit = 0.05;
+  double evidence_max_step_s = 0.5;
   // A LOST within this long after a decision made with the compass restarts without the
   // compass: a compass that is wrong all the time leads to wrong decisions that do not
   // hold, and must not lead to the same one again.
@@ -74,10 +88,14 @@ class Localizer {
   const LocalizerParams& params() const { return params_; }
   int restarts() const { return restarts_; }  // LOST -> INITIALISING transitions
   double inlierFiltered() const { return inlier_filtered_; }
+  double lostEvidence() const { return evidence_; }
+  double lastFit() const { return last_fit_; }  // f of the last tracking step
 
  private:
+  const field::DistanceField* field_;
   const field::OccupancyGrid2D* occupancy_;
   LocalizerParams params_;
+  match::PerfectMatcher checker_;  // the scan-only check at the estimate
   track::Tracker tracker_;
   global::GlobalLocalizer global_;
   LocalizerState state_ = LocalizerState::kInitialising;
@@ -85,6 +103,8 @@ class Localizer {
   bool started_ = false;
   std::optional<double> bad_since_;  // first step of the current run below the threshold
   double inlier_filtered_ = 1.0;
+  double evidence_ = 0.0;  // the CUSUM of the fast rule
+  double last_fit_ = 1.0;
   std::optional<double> last_t_;      // of the last tracking step
   std::optional<double> decided_at_;  // time of the last decision
   bool decided_with_compass_ = false;

@@ -47,6 +47,28 @@ struct OdometryCheckParams {
   // A match that disagrees with the prediction and explains less than this fraction of
   // its points is degraded (phantom returns, people): the odometry carries the step.
   double degraded_inlier_fraction = 0.6;
+  // ... or whose cost per point is above this multiple of the typical cost per point of
+  // the recent good matches (low-pass, time constant typical_cost_tau_s): phantom returns
+  // pull the matcher while most beams still fit, and the cost jumps first.
+  double degraded_cost_ratio = 4.0;
+  double typical_cost_tau_s = 5.0;
+  // A scan that follows the previous one after more than gap_factor times the typical
+  // scan interval (running mean over about 20 intervals, gaps left out) comes after a gap
+  // (dropped scans, a blocked driver): the prediction spans a long stretch of motion, so
+  // its match is vouched for only inside the gate; outside it, it counts as degraded.
+  double gap_factor = 4.0;
+  // After a gap the prediction's uncertainty is the odometry's over the whole gap, which
+  // can leave RPROP's basin: the covariance grows by this much (one sigma) and the scan
+  // is matched from a 3 x 3 x 3 grid of starts spanning it around the prediction; the
+  // lowest cost on the same points wins (METHOD §2's criterion).
+  double gap_search_xy_m = 0.3;
+  double gap_search_theta_rad = 0.1745;  // 10 deg (gap_search_theta_deg)
+  // Robust outlier handling of a degraded match: the scan is matched again from the
+  // prediction without the points farther than this from the map there (phantom
+  // returns, people: short ranges in free space), if at least 1 - outlier_max_fraction
+  // of the points remain. Its inlier fraction still counts every point of the scan.
+  double outlier_distance_m = 0.3;
+  double outlier_max_fraction = 0.5;
 };
 
 enum class OdometryFault {
@@ -57,6 +79,8 @@ enum class OdometryFault {
   kDisagrees,     // the match is outside the prediction's gate
   kStall,         // ... and the odometry says the robot stood still
   kMatchDegraded, // ... and the match explains few points: the odometry carries the step
+  kOutliersRemoved, // ... and matched again without the points far from the map
+  kAfterGap,      // ... right after a gap in the scans: unvouched, the odometry carries it
 };
 const char* toString(OdometryFault f);
 
@@ -70,6 +94,12 @@ bool isStill(const OdometryIncrement& inc, const OdometryCheckParams& params);
 
 // Rule 2: squared Mahalanobis distance of b - a (angle wrapped) under cov.
 double mahalanobis2(const Pose2D& a, const Pose2D& b, const Eigen::Matrix3d& cov);
+
+// The match covariance widened so that (match - prediction) lies on the gate:
+// P_match + (m2 / gate - 1) (P_pred + P_match), for m2 > gate. The update then moves the
+// estimate by no more than a gate's worth: the prediction carries the step.
+Eigen::Matrix3d widenedToGate(const Eigen::Matrix3d& p_match, const Eigen::Matrix3d& p_pred,
+                              double m2, double gate_chi2);
 
 // The process noise of a step whose odometry is not trusted: the robot may have moved
 // anywhere its physical limits allow in dt seconds (one sigma = the limit), so the

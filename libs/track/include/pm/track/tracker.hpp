@@ -97,6 +97,11 @@ class Tracker {
   std::optional<double> odom_latest_t_;
   std::optional<double> last_scan_t_;
   OdometryFault odom_time_fault_ = OdometryFault::kNone;  // since the last step
+  // docs/odometry-faults.md: cost per point of the recent good matches (low-pass) and
+  // the typical scan interval, for the degraded-match and after-gap rules.
+  std::optional<double> typical_cost_per_point_;
+  std::optional<double> typical_dt_;
+  bool degraded(const match::MatchResult& m) const;
 };
 
 }  // namespace pm::track
