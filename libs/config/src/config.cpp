@@ -128,7 +128,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getInRange("odometry_check", "recheck_cost_ratio", oc.recheck_cost_ratio, 0.01, 1.0);
   r.getInRange("odometry_check", "degraded_inlier_fraction", oc.degraded_inlier_fraction, 0.0,
                1.0);
-  r.getInRange("odometry_check", "degraded_cost_ratio", oc.degraded_cost_ratio, 1.0, 1e6);
+  r.getInRange("odometry_check", "degraded_cost_ratio", oc.degraded_cost_ratio, 0.0, 1e6);
   r.getInRange("odometry_check", "typical_cost_tau_s", oc.typical_cost_tau_s, 0.01, 3600.0);
   r.getInRange("odometry_check", "gap_factor", oc.gap_factor, 1.0, 1e6);
   r.getInRange("odometry_check", "gap_search_xy_m", oc.gap_search_xy_m, 0.0, 10.0);

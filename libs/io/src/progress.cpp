@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace pm::io {
@@ -12,7 +13,8 @@ constexpr auto kRedrawPeriod = std::chrono::milliseconds(100);  // ~10 redraws p
 constexpr int kBarWidth = 24;
 
 std::string clock(double seconds) {
-  const long s = seconds < 0.0 ? 0 : static_cast<long>(seconds + 0.5);
+  // Non-negative and finite below (a NaN would make lround undefined): rounded to the second.
+  const long s = !(seconds > 0.0) ? 0 : std::lround(std::min(seconds, 1e9));
   char buf[32];
   if (s >= 3600) {
     std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);

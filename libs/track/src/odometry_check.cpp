@@ -17,7 +17,6 @@ const char* toString(OdometryFault f) {
     case OdometryFault::kStall: return "stall";
     case OdometryFault::kMatchDegraded: return "match_degraded";
     case OdometryFault::kOutliersRemoved: return "outliers_removed";
-    case OdometryFault::kAfterGap: return "after_gap";
   }
   return "unknown";
 }

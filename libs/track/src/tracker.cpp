@@ -7,25 +7,52 @@
 namespace pm::track {
 namespace {
 
-// The points of the scan closer than max_d_m to the map when the robot is at `pose`
-// (docs/odometry-faults.md, robust outlier handling). Non-finite points are left out.
-PointCloud pointsNearMap(const field::DistanceField& field, const PointCloud& points,
-                         const Pose2D& pose, double max_d_m) {
+// The scan without its outliers (docs/odometry-faults.md, robust outlier handling) when
+// the robot is at `pose`: a point farther than max_d_m from the map is dropped when it is
+// short of the map, i.e. its beam from the robot reaches it without passing a mapped wall
+// (the field along the beam never falls below one cell): phantom returns and people are
+// such short ranges in free space. A far point beyond a wall is kept: it is evidence
+// against the pose, not an outlier. Non-finite points are left out.
+PointCloud withoutShortOutliers(const field::DistanceField& field, const PointCloud& points,
+                                const Pose2D& pose, double max_d_m) {
   const Eigen::Vector2d o = field.localOrigin();
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double res = field.resolution();
   const Eigen::Index n = points.cols();
+  const auto toLocal = [&](double x, double y, float z, Eigen::Ref<Eigen::Vector3f> out) {
+    out(0) = static_cast<float>(c * x - s * y + (pose.x - o.x()));
+    out(1) = static_cast<float>(s * x + c * y + (pose.y - o.y()));
+    out(2) = z;
+  };
   Eigen::Matrix3Xf local(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double x = points(0, i), y = points(1, i);
-    local(0, i) = static_cast<float>(c * x - s * y + (pose.x - o.x()));
-    local(1, i) = static_cast<float>(s * x + c * y + (pose.y - o.y()));
-    local(2, i) = points(2, i);
-  }
+  for (Eigen::Index i = 0; i < n; ++i) toLocal(points(0, i), points(1, i), points(2, i), local.col(i));
   std::vector<field::Sample> d(static_cast<std::size_t>(n));
   field.sampleLocal(local, d.data());
   std::vector<Eigen::Index> keep;
+  std::vector<field::Sample> beam;
   for (Eigen::Index i = 0; i < n; ++i) {
-    if (local.col(i).allFinite() && d[static_cast<std::size_t>(i)].d < max_d_m) keep.push_back(i);
+    if (!local.col(i).allFinite()) continue;
+    if (d[static_cast<std::size_t>(i)].d < max_d_m) {
+      keep.push_back(i);
+      continue;
+    }
+    // Does the beam pass a wall before the point? Samples every cell along it, from
+    // two cells off the robot to max_d_m short of the point.
+    const double range = std::hypot(points(0, i), points(1, i));
+    const double stop = range - max_d_m;
+    const double first = 2.0 * res;
+    if (!(res > 0) || stop <= first) continue;  // a short beam in free space: an outlier
+    const auto steps = static_cast<Eigen::Index>(std::min((stop - first) / res, 1e5)) + 1;
+    Eigen::Matrix3Xf along(3, steps);
+    for (Eigen::Index k = 0; k < steps; ++k) {
+      const double r = first + static_cast<double>(k) * res;
+      toLocal(points(0, i) * r / range, points(1, i) * r / range, points(2, i), along.col(k));
+    }
+    beam.resize(static_cast<std::size_t>(steps));
+    field.sampleLocal(along, beam.data());
+    bool through_wall = false;
+    for (const field::Sample& b : beam) through_wall = through_wall || b.d < res;
+    if (through_wall) keep.push_back(i);
   }
   PointCloud out(3, static_cast<Eigen::Index>(keep.size()));
   for (std::size_t k = 0; k < keep.size(); ++k) {
@@ -95,7 +122,7 @@ bool Tracker::usable(const match::MatchResult& m) const {
 bool Tracker::degraded(const match::MatchResult& m) const {
   const OdometryCheckParams& oc = params_.odometry_check;
   if (m.inlier_fraction < oc.degraded_inlier_fraction) return true;
-  return typical_cost_per_point_ && m.points_used > 0 &&
+  return oc.degraded_cost_ratio > 0 && typical_cost_per_point_ && m.points_used > 0 &&
          m.cost / static_cast<double>(m.points_used) >
              oc.degraded_cost_ratio * *typical_cost_per_point_;
 }
@@ -107,9 +134,13 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
   last_scan_t_ = t;
   const OdometryCheckParams& oc = params_.odometry_check;
   // A gap: far longer than the typical scan interval (dropped scans, a blocked driver).
-  const bool after_gap = std::isfinite(dt) && typical_dt_ && dt > oc.gap_factor * *typical_dt_;
-  if (std::isfinite(dt) && dt >= 0.0 && !after_gap) {
-    typical_dt_ = typical_dt_ ? *typical_dt_ + 0.05 * (dt - *typical_dt_) : dt;
+  // Intervals shorter than min_step_dt_s are timestamp jitter (a logger that stamps
+  // scans in bunches, as Intel's does) and count as that long, as in rule 2.
+  const double dt_step = std::isfinite(dt) ? std::max(dt, oc.min_step_dt_s) : dt;
+  const bool after_gap =
+      std::isfinite(dt_step) && typical_dt_ && dt_step > oc.gap_factor * *typical_dt_;
+  if (std::isfinite(dt_step) && !after_gap) {
+    typical_dt_ = typical_dt_ ? *typical_dt_ + 0.05 * (dt_step - *typical_dt_) : dt_step;
   }
   const EkfState prior = state_;  // the last corrected pose
   std::optional<OdometryIncrement> inc;
@@ -125,12 +156,17 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
   }
   out.points = static_cast<std::size_t>(points.cols());
   out.match = matcher_.match(*field_, points, state_.pose);
+  bool gap_searched = false;
   if (oc.enabled && inc && after_gap && (oc.gap_search_xy_m > 0 || oc.gap_search_theta_rad > 0)) {
-    // After a gap: the odometry of the whole gap is in the prediction. Its covariance
-    // grows by the search region, and the lowest-cost match from a grid of starts
-    // spanning that region wins (docs/odometry-faults.md).
+    // After a gap: the odometry of the whole gap is in the prediction. The scan is
+    // matched from a grid of starts spanning the search region around it; the lowest
+    // cost wins when it is clearly lower than the prediction's own match (below
+    // recheck_cost_ratio of it: two runs into the same minimum differ by a few per
+    // cent, and where the map is poor neighbouring minima cost about the same). Then
+    // the prediction's covariance grows by the search region, so the update follows it
+    // (docs/odometry-faults.md).
     const double sxy = oc.gap_search_xy_m, sth = oc.gap_search_theta_rad;
-    state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+    match::MatchResult best;
     for (int i = -1; i <= 1; ++i) {
       for (int j = -1; j <= 1; ++j) {
         for (int k = -1; k <= 1; ++k) {
@@ -138,9 +174,14 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
           const Pose2D start{state_.pose.x + i * sxy, state_.pose.y + j * sxy,
                              wrapAngle(state_.pose.theta + k * sth)};
           match::MatchResult m = matcher_.match(*field_, points, start);
-          if (usable(m) && (!usable(out.match) || m.cost < out.match.cost)) out.match = std::move(m);
+          if (usable(m) && (!usable(best) || m.cost < best.cost)) best = std::move(m);
         }
       }
+    }
+    if (usable(best) && (!usable(out.match) || best.cost < oc.recheck_cost_ratio * out.match.cost)) {
+      out.match = std::move(best);
+      state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+      gap_searched = true;
     }
   }
   if (oc.enabled && inc) {
@@ -218,7 +259,7 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
         bool robust_sound = false;
         Pose2D at = state_.pose;
         for (int round = 0; round < 2; ++round) {
-          const PointCloud kept = pointsNearMap(*field_, points, at, oc.outlier_distance_m);
+          const PointCloud kept = withoutShortOutliers(*field_, points, at, oc.outlier_distance_m);
           const auto n_kept = static_cast<std::size_t>(kept.cols());
           if (n_kept < (1.0 - oc.outlier_max_fraction) * static_cast<double>(all) ||
               n_kept >= all) {
@@ -254,14 +295,6 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
         const double sxy = params_.tracking.no_odometry_sigma_xy_m;
         const double sth = params_.tracking.no_odometry_sigma_theta_rad;
         state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
-      } else if (fault == OdometryFault::kDisagrees && after_gap) {
-        // The first match after a gap spans the motion of the whole gap: outside the
-        // gate nothing vouches for it (RPROP may have slid into a neighbouring minimum),
-        // so it counts as degraded and the odometry carries this step; the next scan,
-        // a normal interval later, matches from there.
-        out.match.covariance = widenedToGate(out.match.covariance, state_.covariance, m2,
-                                             oc.gate_chi2);
-        fault = OdometryFault::kAfterGap;
       }
       // Otherwise (a disagreement the odometry's own match explains as well, timestamps
       // out of order) the step goes on as METHOD §3 says: which of the two is wrong
@@ -276,10 +309,12 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
                         : fault == OdometryFault::kOutliersRemoved
                             ? ": the match is degraded, matched again without the points far "
                               "from the map"
-                        : fault == OdometryFault::kAfterGap
-                            ? ": first match after a gap in the scans, its covariance widened"
                             : ": odometry kept");
     }
+  }
+  if (gap_searched) {
+    out.note = (out.note.empty() ? std::string() : out.note + "; ") +
+               "after a gap in the scans: the match from the search around the prediction";
   }
   odom_time_fault_ = OdometryFault::kNone;
   const TrackingParams& tp = params_.tracking;
@@ -315,8 +350,7 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
   }
   if (out.step_state == StepState::kTracking && out.match.points_used > 0 &&
       out.odometry_fault != OdometryFault::kMatchDegraded &&
-      out.odometry_fault != OdometryFault::kOutliersRemoved &&
-      out.odometry_fault != OdometryFault::kAfterGap) {
+      out.odometry_fault != OdometryFault::kOutliersRemoved) {
     // The typical cost per point of good matches, low-passed over typical_cost_tau_s.
     const double c = out.match.cost / static_cast<double>(out.match.points_used);
     const double step = std::isfinite(dt) ? std::clamp(dt, 0.0, oc.typical_cost_tau_s) : 0.0;

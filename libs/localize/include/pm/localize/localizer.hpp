@@ -38,7 +38,7 @@ struct LostParams {
   double filter_tau_s = 1.0;
   double time_s = 2.5;
   double evidence_inlier_fraction = 0.4;
-  double evidence_limit = 0.05;
+  double evidence_limit = 0.2;
   double evidence_max_step_s = 0.5;
   // A LOST within this long after a decision made with the compass restarts without the
   // compass: a compass that is wrong all the time leads to wrong decisions that do not

@@ -48,27 +48,34 @@ struct OdometryCheckParams {
   // its points is degraded (phantom returns, people): the odometry carries the step.
   double degraded_inlier_fraction = 0.6;
   // ... or whose cost per point is above this multiple of the typical cost per point of
-  // the recent good matches (low-pass, time constant typical_cost_tau_s): phantom returns
-  // pull the matcher while most beams still fit, and the cost jumps first.
-  double degraded_cost_ratio = 4.0;
+  // the recent good matches (low-pass, time constant typical_cost_tau_s; 0 turns it
+  // off, the default): phantom returns pull the matcher while most beams still fit, and
+  // the cost jumps first; but the typical cost differs 50x between a clean corridor and
+  // a cluttered room, so on Intel the rule fired where the map changes and made the
+  // worst error 0.48 m (docs/odometry-faults.md).
+  double degraded_cost_ratio = 0.0;
   double typical_cost_tau_s = 5.0;
   // A scan that follows the previous one after more than gap_factor times the typical
-  // scan interval (running mean over about 20 intervals, gaps left out) comes after a gap
-  // (dropped scans, a blocked driver): the prediction spans a long stretch of motion, so
-  // its match is vouched for only inside the gate; outside it, it counts as degraded.
+  // scan interval (running mean over about 20 intervals, gaps left out, intervals below
+  // min_step_dt_s counted as that long) comes after a gap (dropped scans, a blocked
+  // driver): the prediction spans a long stretch of motion.
   double gap_factor = 4.0;
   // After a gap the prediction's uncertainty is the odometry's over the whole gap, which
-  // can leave RPROP's basin: the covariance grows by this much (one sigma) and the scan
-  // is matched from a 3 x 3 x 3 grid of starts spanning it around the prediction; the
-  // lowest cost on the same points wins (METHOD §2's criterion).
+  // can leave RPROP's basin: the scan is matched from a 3 x 3 x 3 grid of starts this far
+  // apart around the prediction; the lowest cost on the same points wins (METHOD §2's
+  // criterion) when it is below recheck_cost_ratio of the prediction's own match, and
+  // then the prediction's covariance grows by the search region (one sigma).
   double gap_search_xy_m = 0.3;
   double gap_search_theta_rad = 0.1745;  // 10 deg (gap_search_theta_deg)
-  // Robust outlier handling of a degraded match: the scan is matched again from the
-  // prediction without the points farther than this from the map there (phantom
-  // returns, people: short ranges in free space), if at least 1 - outlier_max_fraction
-  // of the points remain. Its inlier fraction still counts every point of the scan.
+  // Robust outlier handling of a degraded match (off by default: outlier_max_fraction =
+  // 0): the scan is matched again from the prediction without the points farther than
+  // outlier_distance_m from the map there whose beams pass no wall (phantom returns,
+  // people: short ranges in free space), if at least 1 - outlier_max_fraction of the
+  // points remain. Its inlier fraction still counts every point of the scan. It fixes
+  // FR079's phantom returns but drifts 0.49 m in Intel's poorly mapped places, where
+  // trimming keeps the points that fit a wrong pose (docs/odometry-faults.md).
   double outlier_distance_m = 0.3;
-  double outlier_max_fraction = 0.5;
+  double outlier_max_fraction = 0.0;
 };
 
 enum class OdometryFault {
@@ -80,7 +87,6 @@ enum class OdometryFault {
   kStall,         // ... and the odometry says the robot stood still
   kMatchDegraded, // ... and the match explains few points: the odometry carries the step
   kOutliersRemoved, // ... and matched again without the points far from the map
-  kAfterGap,      // ... right after a gap in the scans: unvouched, the odometry carries it
 };
 const char* toString(OdometryFault f);
 
