@@ -90,6 +90,7 @@ ChartLayout frame(const Style& st, int width_px, int height_px, const std::strin
 
 std::vector<std::string> tickTexts(const std::vector<double>& ticks) {
   std::vector<std::string> out;
+  out.reserve(ticks.size());
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
   for (double t : ticks) out.push_back(tickText(t, step));
   return out;
