@@ -20,11 +20,14 @@ target_compile_definitions(localize_tool_dataset_test PRIVATE PM_TEST_BAGS="${PM
 
 
 # Odometry and sensor faults injected into the Radish logs (docs/odometry-faults.md).
+# Each test is six whole-log runs (the clean log and five faults; Intel: 13,600 steps
+# each): about 30 s a run on an idle machine, up to 2 min on two cores shared with other
+# builds, hence 900 s. A time limit against hangs, not a speed assertion.
 pm_add_test(localize_fault_dataset_test
   SOURCES fault_dataset_test.cpp
   DEPS pm::localize_tool pm::mapbuild pm::io
   LABELS dataset
-  TIMEOUT 300)
+  TIMEOUT 900)
 
 # MSL: simulated camera logs (pm-simulate msl) through pm-localize with configs/msl.ini.
 pm_add_test(localize_tool_msl_test
