@@ -206,6 +206,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   r.getInRange("lost", "evidence_inlier_fraction", l.evidence_inlier_fraction, 0, 1);
   r.getInRange("lost", "evidence_limit", l.evidence_limit, 0, 3600);
   r.getInRange("lost", "evidence_max_step_s", l.evidence_max_step_s, 0.001, 3600);
+  r.getInRange("lost", "evidence_min_scans", l.evidence_min_scans, 1, 1000000);
   r.getInRange("lost", "compass_trust_s", l.compass_trust_s, 0, 1000000);
 
   evaluation::ReferenceCompassParams& rc = c.compass;

@@ -35,6 +35,7 @@ void Localizer::startTracking(const Pose2D& pose, bool use_compass) {
   bad_since_.reset();
   inlier_filtered_ = 1.0;
   evidence_ = 0.0;
+  rejected_run_ = 0;
   last_t_.reset();
   decided_at_.reset();
   last_good_pose_ = pose;
@@ -78,7 +79,10 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
     // explain? Evidence of a loss accumulates while that stays below
     // evidence_inlier_fraction and drains while it is above.
     bool evidence_lost = false;
-    if (lp.evidence_limit > 0) {
+    // A scan with fewer points than the tracker matches says nothing about the pose.
+    const int min_points = std::max(params_.tracking.tracking.min_points, 1);
+    const bool informative = r.match.points_used >= static_cast<std::size_t>(min_points);
+    if (lp.evidence_limit > 0 && informative) {
       // f: the fraction of the scan the step's estimate explains (the pose this step
       // outputs); a match that explains the scan elsewhere and was rejected does not
       // vouch for it.
@@ -96,7 +100,8 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
       if (e < 0.0 || r.step_state != track::StepState::kTracking) {
         evidence_ = std::max(0.0, evidence_ + e);
       }
-      evidence_lost = evidence_ > lp.evidence_limit;
+      rejected_run_ = r.step_state == track::StepState::kTracking ? 0 : rejected_run_ + 1;
+      evidence_lost = evidence_ > lp.evidence_limit && rejected_run_ >= lp.evidence_min_scans;
     }
     if (inlier_filtered_ >= lp.min_inlier_fraction) {
       bad_since_.reset();
@@ -139,6 +144,7 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
     ++restarts_;
     bad_since_.reset();
     evidence_ = 0.0;
+    rejected_run_ = 0;
     state_ = LocalizerState::kInitialising;
     out.state = LocalizerState::kLost;
     out.pose_valid = false;
@@ -160,6 +166,7 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
     odom_at_good_ = odom_latest_;
     inlier_filtered_ = c.decision->inlier_fraction;
     evidence_ = 0.0;
+    rejected_run_ = 0;
     last_t_ = t;
     decided_at_ = t;
     decided_with_compass_ = c.with_compass;

@@ -31,7 +31,8 @@ namespace pm::localize {
 // match that explains the scan somewhere else does not vouch for it); any step with f
 // above it drains the sum by as much; the sum stays >= 0. dt is capped at
 // evidence_max_step_s. LOST when the sum exceeds evidence_limit (fraction x s): with f
-// about 0.3 that is half a second. evidence_limit = 0 turns the rule off.
+// about 0.3 that is half a second; and not before evidence_min_scans rejected matches in
+// a row. evidence_limit = 0 turns the rule off.
 struct LostParams {
   bool enabled = true;
   double min_inlier_fraction = 0.5;
@@ -40,6 +41,9 @@ struct LostParams {
   double evidence_inlier_fraction = 0.4;
   double evidence_limit = 0.2;
   double evidence_max_step_s = 0.5;
+  // ... and only after this many consecutive scans whose match the tracker could not use
+  // (a log of one scan a second must not go LOST on two bad scans).
+  int evidence_min_scans = 3;
   // A LOST within this long after a decision made with the compass restarts without the
   // compass: a compass that is wrong all the time leads to wrong decisions that do not
   // hold, and must not lead to the same one again.
@@ -105,6 +109,7 @@ class Localizer {
   double inlier_filtered_ = 1.0;
   double evidence_ = 0.0;  // the CUSUM of the fast rule
   double last_fit_ = 1.0;
+  int rejected_run_ = 0;  // consecutive tracking steps whose match was not used
   std::optional<double> last_t_;      // of the last tracking step
   std::optional<double> decided_at_;  // time of the last decision
   bool decided_with_compass_ = false;
