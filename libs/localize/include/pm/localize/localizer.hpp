@@ -31,7 +31,7 @@ namespace pm::localize {
 // match that explains the scan somewhere else does not vouch for it); any step with f
 // above it drains the sum by as much; the sum stays >= 0. dt is capped at
 // evidence_max_step_s. LOST when the sum exceeds evidence_limit (fraction x s): with f
-// about 0.3 that is half a second; and not before evidence_min_scans rejected matches in
+// about 0.3 that is two seconds; and not before evidence_min_scans rejected matches in
 // a row. evidence_limit = 0 turns the rule off.
 struct LostParams {
   bool enabled = true;
