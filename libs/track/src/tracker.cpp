@@ -25,7 +25,9 @@ PointCloud withoutShortOutliers(const field::DistanceField& field, const PointCl
     out(2) = z;
   };
   Eigen::Matrix3Xf local(3, n);
-  for (Eigen::Index i = 0; i < n; ++i) toLocal(points(0, i), points(1, i), points(2, i), local.col(i));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    toLocal(points(0, i), points(1, i), points(2, i), local.col(i));
+  }
   std::vector<field::Sample> d(static_cast<std::size_t>(n));
   field.sampleLocal(local, d.data());
   std::vector<Eigen::Index> keep;
@@ -178,7 +180,8 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
         }
       }
     }
-    if (usable(best) && (!usable(out.match) || best.cost < oc.recheck_cost_ratio * out.match.cost)) {
+    if (usable(best) &&
+        (!usable(out.match) || best.cost < oc.recheck_cost_ratio * out.match.cost)) {
       out.match = std::move(best);
       state_.covariance += Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
       gap_searched = true;
@@ -355,8 +358,9 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
     const double c = out.match.cost / static_cast<double>(out.match.points_used);
     const double step = std::isfinite(dt) ? std::clamp(dt, 0.0, oc.typical_cost_tau_s) : 0.0;
     const double gain = 1.0 - std::exp(-std::max(step, oc.min_step_dt_s) / oc.typical_cost_tau_s);
-    typical_cost_per_point_ =
-        typical_cost_per_point_ ? *typical_cost_per_point_ + gain * (c - *typical_cost_per_point_) : c;
+    typical_cost_per_point_ = typical_cost_per_point_
+                                  ? *typical_cost_per_point_ + gain * (c - *typical_cost_per_point_)
+                                  : c;
   }
   out.state = state_;
   return out;
