@@ -229,8 +229,8 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
   std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(s));
   auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
   if (!tree) throw InputError(path, "", "the OctoMap library could not read it as an OcTree");
-  any.release();
-  return std::unique_ptr<octomap::OcTree>(tree);
+  // The checked downcast above says what the released pointer is.
+  return std::unique_ptr<octomap::OcTree>(static_cast<octomap::OcTree*>(any.release()));
 }
 
 // Target cells whose centre lies in [c - half, c + half) along one axis (at least the cell

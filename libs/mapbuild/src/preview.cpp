@@ -55,9 +55,10 @@ std::vector<std::string> writePreview(const std::string& path, const pm::mapfile
     return {path};
   }
   if (z_m.empty()) z_m.push_back(map.field3d.geometry().origin_z);
-  const std::vector<std::string> paths = previewPaths(path, z_m);
+  std::vector<std::string> paths = previewPaths(path, z_m);
   // Every picture rendered before any is written: a bad height leaves no file behind.
   std::vector<std::string> pngs;
+  pngs.reserve(z_m.size());
   for (double z : z_m) pngs.push_back(renderPreviewPng(map, z));
   for (std::size_t i = 0; i < paths.size(); ++i) pm::io::writeFileAtomically(paths[i], pngs[i]);
   return paths;

@@ -229,7 +229,7 @@ MapData decodeBuffer(const std::shared_ptr<const FileBuffer>& file, const std::s
   const std::size_t size = file->size;
   // Magic first: a short file that is not a .pmmap at all should say so.
   if (size == 0 || std::memcmp(bytes, kMagic, std::min(size, sizeof(kMagic))) != 0) {
-    throw InputError(name, at(0), "wrong magic: not a .pmmap file (expected \"PMMAP\\r\\n\\x1a\")");
+    throw InputError(name, at(0), R"msg(wrong magic: not a .pmmap file (expected "PMMAP\r\n\x1a"))msg");
   }
   if (size < kHeaderBytes) {
     throw InputError(name, at(size),

@@ -144,8 +144,8 @@ std::optional<PoseMessage> decodeBinary(const std::string& b, std::string* why) 
 
 std::string encodeJson(const PoseMessage& m) {
   const Eigen::Matrix3d& P = m.covariance;
-  std::string o = "{\"v\":1,\"seq\":" + std::to_string(m.sequence) + ",\"stamp\":" + num(m.stamp_s) +
-                  ",\"state\":\"" + toString(m.state) + "\",\"reason\":" +
+  std::string o = R"({"v":1,"seq":)" + std::to_string(m.sequence) + ",\"stamp\":" + num(m.stamp_s) +
+                  R"(,"state":")" + toString(m.state) + R"(","reason":)" +
                   jsonString(m.reason.substr(0, PoseMessage::kMaxReasonBytes)) +
                   ",\"pose_valid\":" + (m.pose_valid ? "true" : "false") +
                   ",\"predicted\":" + (m.predicted ? "true" : "false");
@@ -155,7 +155,7 @@ std::string encodeJson(const PoseMessage& m) {
          "," + num(P(0, 2)) + "," + num(P(1, 1)) + "," + num(P(1, 2)) + "," + num(P(2, 2)) + "]";
   }
   if (m.command_valid) {
-    o += ",\"cmd\":{\"v\":" + num(m.command_v_mps) + ",\"w\":" + num(m.command_w_radps) + "}";
+    o += R"(,"cmd":{"v":)" + num(m.command_v_mps) + R"(,"w":)" + num(m.command_w_radps) + "}";
   }
   return o + "}";
 }

@@ -1,6 +1,6 @@
 #include "pm/robot/robot_loop.hpp"
 
-#include <signal.h>
+#include <csignal>
 
 #include <algorithm>
 #include <chrono>

@@ -165,7 +165,7 @@ ScanResult ScanLines::detect(const cv::Mat& bgr, const ColourLut& lut) const {
   }
   const std::uint8_t* p = bgr.ptr<std::uint8_t>();
   return run([p, &lut](int o) {
-    const std::uint8_t* q = p + 3 * o;
+    const std::uint8_t* q = p + 3 * static_cast<std::ptrdiff_t>(o);
     return std::uint8_t(lut.classify(q[0], q[1], q[2]));
   });
 }
