@@ -271,13 +271,8 @@ TEST_F(RadishFaults, Fr079StaysWithin30cmThroughEveryFault) {
   std::uint32_t seed = 230;
   for (const Fault f : {Fault::kStall, Fault::kJump, Fault::kSlip, Fault::kDrop, Fault::kPhantom}) {
     SCOPED_TRACE(name(f));
-    // NOT the 0.3 m yet for phantom returns on FR079 (docs/odometry-faults.md):
-    // at one place 3 s of phantoms meet a turn, the degraded match gives way to the
-    // odometry, and FR079's odometry drifts in turns. Measured 0.316 m (0.404 m before the
-    // degraded rule came ahead of the stall rule).
-    const double max_m = f == Fault::kPhantom ? 0.33 : 0.30;
     expectThroughEveryFault(run("fr079.clf.bz2", "freiburg-079-corrected.log.gz", f, ++seed),
-                            kFr079Keyframes, f == Fault::kDrop ? 20 * 10 : 0, max_m);
+                            kFr079Keyframes, f == Fault::kDrop ? 20 * 10 : 0);
   }
 }
 
