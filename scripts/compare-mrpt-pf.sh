@@ -637,7 +637,8 @@ awk -F'\t' -v dxy="$DECIDE_XY_M" -v dth="$DECIDE_THETA_DEG" '
 # wall time) whose accuracy equals pm's: position mean error at most 5 % above pm's (the
 # PF's runs move by a few millimetres from run to run, pm's by none); the PF's max error
 # is shown beside. Both whole processes: start, map (pm: the .pmmap; the PF: its grid from
-# the simplemap), the log, every step, the outputs.
+# the simplemap), the log, every step, the outputs. When no PF tried is as accurate as pm,
+# the most accurate one stands in (marked): pm is then both faster and more accurate.
 awk -F'\t' '
   NR == 1 || $2 != "tracking" || $10 == "-" || $10 ~ /^final/ {next}
   $3 ~ /^pm-localize/ {pm_wall[$1] = $7; pm_cpu[$1] = $8; pm_mean[$1] = $10; pm_max[$1] = $12;
@@ -646,20 +647,25 @@ awk -F'\t' '
   END {
     if (n == 0) exit
     print ""
-    print "Whole process, tracking (cheapest PF whose position mean error is at most 5 % above pm'"'"'s):"
+    print "Whole process, tracking (cheapest PF whose position mean error is at most 5 % above pm'"'"'s, else the most accurate PF):"
     print ""
     print "| log | pm wall s | pm CPU s | pm mean / max m | PF | PF wall s | PF CPU s | PF mean / max m | wall x pm | CPU x pm | step x pm |"
     print "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     for (i = 1; i <= n; i++) {
-      l = order[i]; best = ""; bw = 1e30
+      l = order[i]; best = ""; bw = 1e30; closest = ""; cm = 1e30
       for (k = 1; k <= m[l]; k++) {
         split(pf[l, k], f, "\t")
-        if (f[10] != "-" && f[10] <= 1.05 * pm_mean[l] && f[7] < bw) {bw = f[7]; best = pf[l, k]}
+        if (f[10] == "-") continue
+        if (f[10] <= 1.05 * pm_mean[l] && f[7] < bw) {bw = f[7]; best = pf[l, k]}
+        if (f[10] + 0 < cm) {cm = f[10] + 0; closest = pf[l, k]}
       }
-      if (best == "") {printf "| %s | %s | %s | %.4f / %.4f | none of the PFs tried | - | - | - | - | - | - |\n", l, pm_wall[l], pm_cpu[l], pm_mean[l], pm_max[l]; continue}
+      if (best == "" && closest == "") {printf "| %s | %s | %s | %.4f / %.4f | no PF run | - | - | - | - | - | - |\n", l, pm_wall[l], pm_cpu[l], pm_mean[l], pm_max[l]; continue}
+      # No PF as accurate as pm: the most accurate one tried (it is still the less accurate).
+      label = ""
+      if (best == "") {best = closest; label = " (the most accurate tried; none reaches pm)"}
       split(best, f, "\t")
-      printf "| %s | %s | %s | %.4f / %.4f | %s | %s | %s | %.4f / %.4f | %.1f | %.1f | %.1f |\n",
-        l, pm_wall[l], pm_cpu[l], pm_mean[l], pm_max[l], f[3], f[7], f[8], f[10], f[12],
+      printf "| %s | %s | %s | %.4f / %.4f | %s%s | %s | %s | %.4f / %.4f | %.1f | %.1f | %.1f |\n",
+        l, pm_wall[l], pm_cpu[l], pm_mean[l], pm_max[l], f[3], label, f[7], f[8], f[10], f[12],
         f[7] / pm_wall[l], f[8] / pm_cpu[l], f[5] / pm_step[l]
     }
   }' "$ROWS" >> "$OUT/table.md"
