@@ -11,34 +11,14 @@
 #include "pm/io/carmen.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "compress_test_util.hpp"
 #include "pm_test_util.hpp"
 
 namespace pm::io {
 namespace {
 
-std::string gzipMember(const std::string& data) {
-  z_stream zs{};
-  EXPECT_EQ(deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY), Z_OK);
-  std::string out(deflateBound(&zs, data.size()) + 64, '\0');
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  zs.avail_in = static_cast<uInt>(data.size());
-  zs.next_out = reinterpret_cast<Bytef*>(out.data());
-  zs.avail_out = static_cast<uInt>(out.size());
-  EXPECT_EQ(deflate(&zs, Z_FINISH), Z_STREAM_END);
-  out.resize(zs.total_out);
-  deflateEnd(&zs);
-  return out;
-}
-
-std::string bzip2Stream(const std::string& data, int block_100k = 9) {
-  std::string out(data.size() + data.size() / 100 + 1024, '\0');
-  unsigned len = static_cast<unsigned>(out.size());
-  EXPECT_EQ(BZ2_bzBuffToBuffCompress(out.data(), &len, const_cast<char*>(data.data()),
-                                     static_cast<unsigned>(data.size()), block_100k, 0, 0),
-            BZ_OK);
-  out.resize(len);
-  return out;
-}
+using compress_test::bzip2Stream;
+using compress_test::gzipMember;
 
 // CARMEN-like text, more than one 256 KB piece.
 std::string sampleLog(std::size_t lines, unsigned seed) {

@@ -1,7 +1,7 @@
 # pm::match: the analytic gradient against central differences, RPROP on pm::sim worlds,
 # the same match with the map at 0 and 5e6 m from zero.
 pm_add_test(match_oracle_test SOURCES gradient_test.cpp DEPS pm::match pm::sim LABELS oracle)
-# match()'s analytic second derivative against central differences of the gradient.
+# PerfectMatcher::curvature() (not used by match()) against central differences of the gradient.
 pm_add_test(match_hessian_test SOURCES hessian_test.cpp DEPS pm::match pm::sim LABELS oracle)
 # The AVX2 field lookups and cost sums against the scalar reference (2D and 3D fields).
 pm_add_test(match_kernel_test SOURCES kernel_test.cpp DEPS pm::match pm::sim LABELS oracle)

@@ -6,26 +6,11 @@
 
 #include "pm/match/perfect_match.hpp"
 #include "pm/sim/world.hpp"
+#include "match_test_scenes.hpp"
 
 namespace {
 
-// A smooth field with a closed-form gradient, so that the chain rule alone is tested.
-class AnalyticField final : public pm::field::DistanceField {
- public:
-  int dimensions() const override { return 2; }
-  float dMax() const override { return 10.0f; }
-  double resolution() const override { return 0.01; }
-  void sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, pm::field::Sample* out,
-              std::size_t* inside) const override {
-    for (Eigen::Index i = 0; i < world.cols(); ++i) {
-      const double x = world(0, i), y = world(1, i);
-      out[i].d = static_cast<float>(0.6 + 0.4 * std::sin(1.3 * x) * std::cos(0.7 * y) + 0.05 * x);
-      out[i].gx = static_cast<float>(0.4 * 1.3 * std::cos(1.3 * x) * std::cos(0.7 * y) + 0.05);
-      out[i].gy = static_cast<float>(-0.4 * 0.7 * std::sin(1.3 * x) * std::sin(0.7 * y));
-    }
-    if (inside) *inside = static_cast<std::size_t>(world.cols());
-  }
-};
+using pm::match_test::AnalyticField;
 
 Eigen::Vector3d numericGradient(pm::match::PerfectMatcher& m, const pm::field::DistanceField& f,
                                 const pm::PointCloud& pts, const pm::Pose2D& p, double h) {

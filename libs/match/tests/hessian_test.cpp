@@ -1,6 +1,6 @@
-// Oracle: match()'s analytic second derivative of E (METHOD §2, one pass at the
-// solution) against central differences of the analytic gradient, the method it replaced
-// (docs/perfect-match.md "Confidence").
+// Oracle: PerfectMatcher::curvature(), the analytic second derivative of E (METHOD §2,
+// one pass at the solution), against central differences of the analytic gradient, which
+// match() still uses (docs/perfect-match.md "Confidence": curvature() is not switched on).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,43 +10,11 @@
 #include "pm/field/grid3d.hpp"
 #include "pm/match/perfect_match.hpp"
 #include "pm/sim/world.hpp"
+#include "match_test_scenes.hpp"
 
 namespace {
 
-// A smooth field with a closed-form gradient (as gradient_test.cpp), so that the chain
-// rule alone is tested; its slopes come from DistanceField's default central differences.
-class AnalyticField final : public pm::field::DistanceField {
- public:
-  int dimensions() const override { return 2; }
-  float dMax() const override { return 10.0f; }
-  double resolution() const override { return 0.01; }
-  void sample(const Eigen::Ref<const Eigen::Matrix3Xf>& world, pm::field::Sample* out,
-              std::size_t* inside) const override {
-    for (Eigen::Index i = 0; i < world.cols(); ++i) {
-      const double x = world(0, i), y = world(1, i);
-      out[i].d = static_cast<float>(0.6 + 0.4 * std::sin(1.3 * x) * std::cos(0.7 * y) + 0.05 * x);
-      out[i].gx = static_cast<float>(0.4 * 1.3 * std::cos(1.3 * x) * std::cos(0.7 * y) + 0.05);
-      out[i].gy = static_cast<float>(-0.4 * 0.7 * std::sin(1.3 * x) * std::sin(0.7 * y));
-    }
-    if (inside) *inside = static_cast<std::size_t>(world.cols());
-  }
-  std::size_t sampleLocalSlopes(const Eigen::Ref<const Eigen::Matrix3Xf>& local,
-                                pm::field::SampleSlopes* out) const override {
-    for (Eigen::Index i = 0; i < local.cols(); ++i) {
-      sample(local.col(i), &out[i].s, nullptr);
-      const double x = local(0, i), y = local(1, i);
-      const double sx = std::sin(1.3 * x), cx = std::cos(1.3 * x);
-      const double sy = std::sin(0.7 * y), cy = std::cos(0.7 * y);
-      out[i].dx = out[i].s.gx;  // closed form: the gradient is D's own derivative
-      out[i].dy = out[i].s.gy;
-      out[i].gxx = static_cast<float>(-0.4 * 1.3 * 1.3 * sx * cy);
-      out[i].gxy = static_cast<float>(-0.4 * 1.3 * 0.7 * cx * sy);
-      out[i].gyx = static_cast<float>(-0.4 * 0.7 * 1.3 * cx * sy);
-      out[i].gyy = static_cast<float>(-0.4 * 0.7 * 0.7 * sx * cy);
-    }
-    return static_cast<std::size_t>(local.cols());
-  }
-};
+using pm::match_test::AnalyticField;
 
 double relErr(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
 

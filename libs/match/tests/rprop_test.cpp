@@ -7,21 +7,14 @@
 
 #include "pm/match/perfect_match.hpp"
 #include "pm/sim/world.hpp"
+#include "match_test_scenes.hpp"
 
 namespace {
 using pm::match::MatchStatus;
 using pm::match::PerfectMatcher;
 
-struct Rooms {
-  pm::sim::World world = pm::sim::roomsWorld();
-  pm::field::GridField2D field =
-      pm::field::GridField2D::build(pm::sim::rasterize(world, 0.02, 1.0), {2.0});
-};
-
-const Rooms& rooms() {
-  static const Rooms r;
-  return r;
-}
+using pm::match_test::rooms;
+using pm::match_test::Rooms;
 
 // Fraction of seeded trials ending within 1 cm / 0.2 deg of the truth.
 double successRate(double max_offset_m, double max_offset_deg, int trials, std::uint32_t seed) {

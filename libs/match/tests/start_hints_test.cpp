@@ -10,19 +10,13 @@
 
 #include "pm/match/perfect_match.hpp"
 #include "pm/sim/world.hpp"
+#include "match_test_scenes.hpp"
 
 namespace {
 using pm::match::PerfectMatcher;
 
-struct Rooms {
-  pm::sim::World world = pm::sim::roomsWorld();
-  pm::field::GridField2D field =
-      pm::field::GridField2D::build(pm::sim::rasterize(world, 0.02, 1.0), {2.0});
-};
-const Rooms& rooms() {
-  static const Rooms r;
-  return r;
-}
+using pm::match_test::rooms;
+using pm::match_test::Rooms;
 
 struct Outcome {
   double success = 0.0;     // within 1 cm / 0.2 deg of the truth
