@@ -4,7 +4,8 @@
 // before it, and stops its reader when it is dropped early.
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <atomic>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -91,10 +92,13 @@ TEST(CarmenLogSource, TimestampJumpBackIsTheSameErrorWhenMet) {
 // A source of n numbered events that throws after `fail_after` of them (if >= 0).
 class Counting : public LogSource {
  public:
-  Counting(int n, int fail_after) : n_(n), fail_after_(fail_after) {}
+  // `produced`, when given, counts the events handed out (read by the test thread).
+  Counting(int n, int fail_after, std::atomic<int>* produced = nullptr)
+      : n_(n), fail_after_(fail_after), produced_(produced) {}
   std::optional<ReplayEvent> next() override {
     if (k_ == fail_after_) throw std::runtime_error("broken at " + std::to_string(k_));
     if (k_ >= n_) return std::nullopt;
+    if (produced_) ++*produced_;
     ReplayEvent e;
     e.type = k_ % 2 ? ReplayEvent::Type::kScan : ReplayEvent::Type::kOdometry;
     e.t = k_;
@@ -105,6 +109,7 @@ class Counting : public LogSource {
 
  private:
   int n_, fail_after_, k_ = 0;
+  std::atomic<int>* produced_;
 };
 
 TEST(ThreadedLogSource, PassesEveryEventOnInOrderThroughASmallQueue) {
@@ -138,13 +143,17 @@ TEST(ThreadedLogSource, AnErrorOpeningTheSourceComesFromTheFirstNext) {
 }
 
 TEST(ThreadedLogSource, DroppedEarlyStopsItsReader) {
-  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<int> produced{0};
   {
-    ThreadedLogSource s([] { return std::make_unique<Counting>(100000000, -1); }, 64);
+    ThreadedLogSource s([&] { return std::make_unique<Counting>(100000000, -1, &produced); },
+                        64);
     for (int k = 0; k < 10; ++k) ASSERT_TRUE(s.next());
-  }  // the destructor must not wait for 1e8 events (it would take minutes)
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20))
-      << "the reader was not stopped";
+  }  // the destructor stops the reader and joins it
+  const int at_destruction = produced.load();
+  // The queue holds 64 events and the reader reads ahead in batches of 32: what it made
+  // before it stopped is a few batches; a reader that went on would be on its way to 1e8.
+  EXPECT_LT(at_destruction, 1000) << "the reader was not stopped";
+  EXPECT_EQ(produced.load(), at_destruction) << "the reader still runs after the destructor";
 }
 
 }  // namespace
