@@ -87,12 +87,19 @@ function(pm_add_test name)
     # Sanitized code runs 2-4x slower (the Radish fault runs took over 300 s under ASan).
     math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * 4")
   endif()
-  set(fixture_props "")
+  gtest_discover_tests(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} DISCOVERY_TIMEOUT 60)
+  # Labels and fixtures are set by a script ctest reads after the discovered tests: given
+  # in gtest_discover_tests' PROPERTIES, a list is split on its way through the generated
+  # script and only its first element holds (the rest become property names).
+  set(props "LABELS \"${ARG_LABELS}\"")
   if(ARG_FIXTURES)
-    set(fixture_props FIXTURES_REQUIRED "${ARG_FIXTURES}")
+    string(APPEND props " FIXTURES_REQUIRED \"${ARG_FIXTURES}\"")
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
-                       ${fixture_props} DISCOVERY_TIMEOUT 60)
+  set(script "${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake")
+  file(WRITE "${script}" "foreach(t IN LISTS ${name}_TESTS)\n"
+                         "  set_tests_properties(\"\${t}\" PROPERTIES ${props})\n"
+                         "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${script}")
 endfunction()
 
 # pm_add_benchmark(<name> SOURCES ... DEPS ...)
