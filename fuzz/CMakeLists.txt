@@ -29,7 +29,7 @@ function(pm_add_fuzzer name)
 endfunction()
 
 pm_add_fuzzer(pmmap DEPS pm::mapfile)
-pm_add_fuzzer(carmen DEPS pm::io)
+pm_add_fuzzer(carmen DEPS pm::carmen)
 pm_add_fuzzer(ini DEPS pm::io)
 pm_add_fuzzer(ros_yaml DEPS pm::mapbuild)
 pm_add_fuzzer(rawlog DEPS pm::mrpt_io pm::io)

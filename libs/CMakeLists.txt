@@ -10,7 +10,8 @@ set(PM_LIBS
   global      # Initial Position Computation, METHOD §4
   localize    # the Localizer state machine INITIALISING -> TRACKING -> LOST
   sim         # synthetic worlds and scans for tests, benchmarks and datasets/ (Eigen only)
-  io          # files: CARMEN logs, INI config, TUM, atomic output, progress bar
+  io          # files: INI config, TUM, compression, atomic output, progress bar, numbers
+  carmen      # CARMEN logs (the Radish logs), whole or streamed
   cli         # the one command-line parser of the tools
   command     # what a running localiser can be told; pm-robot's keyed command datagram
   mapfile     # the .pmmap format

@@ -22,7 +22,7 @@
 #include "pm/cli/command_line.hpp"
 #include "pm/common/pose.hpp"
 #include "pm/io/atomic_file.hpp"
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/io/tum.hpp"
 #include "pm/evaluation/evaluate.hpp"
 
@@ -46,10 +46,10 @@ std::string fmt(const char* f, double a) {
 
 int run(const Options& o) {
   using pm::evaluation::EstimatedPose;
-  const pm::io::CarmenLog raw = pm::io::readCarmenLog(o.log);
-  std::vector<const pm::io::CarmenLaser*> lasers;
-  for (const pm::io::CarmenLaser& l : raw.lasers) {
-    if (l.kind == pm::io::CarmenLaser::Kind::kFront || l.kind == pm::io::CarmenLaser::Kind::kRear) {
+  const pm::carmen::CarmenLog raw = pm::carmen::readCarmenLog(o.log);
+  std::vector<const pm::carmen::CarmenLaser*> lasers;
+  for (const pm::carmen::CarmenLaser& l : raw.lasers) {
+    if (l.kind == pm::carmen::CarmenLaser::Kind::kFront || l.kind == pm::carmen::CarmenLaser::Kind::kRear) {
       lasers.push_back(&l);
     }
   }
@@ -62,7 +62,7 @@ int run(const Options& o) {
   std::vector<EstimatedPose> est;
   est.reserve(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    const pm::io::CarmenLaser& l = *lasers[k];
+    const pm::carmen::CarmenLaser& l = *lasers[k];
     est.push_back({l.ipc_ts, l.logger_ts, rows[k].pose, pm::between(l.robot_pose, l.laser_pose),
                    pm::evaluation::scanFingerprint(l.ranges)});
   }

@@ -4,7 +4,8 @@
 pm_add_library(evaluation
   SOURCES src/evaluate.cpp src/relations.cpp src/reference_compass.cpp
           src/reference_compass_config.cpp
-  PUBLIC_DEPS pm::replay pm::sensors pm::io pm::common)
+  PUBLIC_DEPS pm::replay pm::sensors pm::io pm::common
+  PRIVATE_DEPS pm::carmen)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

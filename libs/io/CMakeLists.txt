@@ -1,4 +1,4 @@
-# Files: CARMEN logs, INI config, TUM trajectories, atomic output, progress bar, the OctoMap
+# Files: INI config, TUM trajectories, atomic output, progress bar, the OctoMap
 # file check, and the one number parser, file-kind dispatcher and requireFile every reader
 # uses.
 # No MRPT, no OpenCV (CONVENTIONS §1): the core libraries never see a file.
@@ -11,7 +11,6 @@ pm_add_library(io
     src/atomic_file.cpp
     src/progress.cpp
     src/compressed.cpp
-    src/carmen.cpp
     src/ini.cpp
     src/tum.cpp
     src/octomap_file.cpp

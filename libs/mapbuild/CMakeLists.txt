@@ -17,7 +17,7 @@ pm_add_library(mapbuild
     src/scan_grid.cpp
     src/tool.cpp
   PUBLIC_DEPS pm::mapfile pm::field pm::io pm::common
-  PRIVATE_DEPS pm::cli pm::plot pm::mrpt_io mrpt::maps mrpt::obs mrpt::io mrpt::serialization
+  PRIVATE_DEPS pm::cli pm::carmen pm::plot pm::mrpt_io mrpt::maps mrpt::obs mrpt::io mrpt::serialization
                mrpt::containers
                opencv_core opencv_imgcodecs ${OCTOMAP_LIBRARIES})
 target_include_directories(pm_mapbuild SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

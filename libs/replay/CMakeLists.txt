@@ -6,7 +6,7 @@ add_subdirectory(event)
 pm_add_library(replay
   SOURCES src/replay.cpp
   PUBLIC_DEPS pm::replay_event pm::sensors pm::common
-  PRIVATE_DEPS pm::io pm::mrpt_io pm::rosbag)
+  PRIVATE_DEPS pm::io pm::carmen pm::mrpt_io pm::rosbag)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -8,7 +8,7 @@
 #include <limits>
 #include <unordered_map>
 
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/file_kind.hpp"
 #include "pm/io/tum.hpp"
@@ -18,9 +18,9 @@ namespace pm::evaluation {
 Reference loadReference(const std::string& path) {
   Reference ref;
   if (io::fileKind(path) == io::FileKind::kCarmenLog) {
-    const io::CarmenLog log = io::readCarmenLog(path);
+    const carmen::CarmenLog log = carmen::readCarmenLog(path);
     if (!log.error.empty()) throw io::InputError(path, "", "reference log: " + log.error);
-    for (const io::CarmenLaser& l : log.lasers) {
+    for (const carmen::CarmenLaser& l : log.lasers) {
       ref.poses.push_back({l.logger_ts, l.laser_pose, scanFingerprint(l.ranges)});
     }
     ref.logger_time = true;

@@ -9,21 +9,10 @@
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/number.hpp"
+#include "pm/io/text.hpp"
 
 namespace pm::evaluation {
 namespace {
-
-std::vector<std::string_view> splitWhitespace(std::string_view s) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    const std::size_t start = i;
-    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    if (i > start) out.push_back(s.substr(start, i - start));
-  }
-  return out;
-}
 
 double mean(const std::vector<double>& v) {
   double sum = 0.0;
@@ -52,7 +41,8 @@ std::vector<Relation> parseRelations(const std::string& text, const std::string&
     ++line_no;
     const std::size_t hash = line.find('#');
     if (hash != std::string_view::npos) line = line.substr(0, hash);
-    const std::vector<std::string_view> tok = splitWhitespace(line);
+    std::vector<std::string_view> tok;
+    io::splitWhitespace(line, tok);
     if (tok.empty()) continue;
     const std::string place = "line " + std::to_string(line_no);
     if (tok.size() != 8) {

@@ -8,11 +8,12 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "parse_util.hpp"
 #include "pm/common/params.hpp"
 #include "pm/common/pose.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/number.hpp"
+#include "pm/io/text.hpp"
 
 namespace pm::io {
 namespace {
@@ -25,7 +26,7 @@ std::string_view stripComment(std::string_view s) {
     const char c = s[i];
     if (c == '"') in_quotes = !in_quotes;
     if (in_quotes) continue;
-    const bool at_word_start = i == 0 || detail::isSpace(s[i - 1]);
+    const bool at_word_start = i == 0 || io::isSpace(s[i - 1]);
     if (!at_word_start) continue;
     if (c == ';' || c == '#' || (c == '/' && i + 1 < s.size() && s[i + 1] == '/')) {
       return s.substr(0, i);
@@ -57,16 +58,16 @@ IniDocument IniDocument::parse(const std::string& text, const std::string& name)
   std::size_t line_no = 0;
   std::string_view raw;
   Section* current = nullptr;
-  while (detail::nextLine(text, pos, raw)) {
+  while (io::nextLine(text, pos, raw)) {
     ++line_no;
-    const std::string_view line = detail::trim(stripComment(detail::trim(raw)));
+    const std::string_view line = io::trim(stripComment(io::trim(raw)));
     if (line.empty()) continue;
     if (line.front() == '[') {
       if (line.back() != ']') {
         throw ConfigError(name, lineStr(line_no), "expected '[section]', got " +
-                                                      detail::quoted(line));
+                                                      io::quoted(line));
       }
-      const std::string section(detail::trim(line.substr(1, line.size() - 2)));
+      const std::string section(io::trim(line.substr(1, line.size() - 2)));
       if (section.empty()) throw ConfigError(name, lineStr(line_no), "empty section name '[]'");
       if (const Section* prev = doc.section(section)) {
         throw ConfigError(name, lineStr(line_no),
@@ -80,10 +81,10 @@ IniDocument IniDocument::parse(const std::string& text, const std::string& name)
     const std::size_t eq = line.find('=');
     if (eq == std::string_view::npos) {
       throw ConfigError(name, lineStr(line_no),
-                        "expected 'key = value' or '[section]', got " + detail::quoted(line));
+                        "expected 'key = value' or '[section]', got " + io::quoted(line));
     }
-    const std::string key(detail::trim(line.substr(0, eq)));
-    std::string_view value = detail::trim(line.substr(eq + 1));
+    const std::string key(io::trim(line.substr(0, eq)));
+    std::string_view value = io::trim(line.substr(eq + 1));
     if (key.empty()) throw ConfigError(name, lineStr(line_no), "missing key before '='");
     if (current == nullptr) {
       throw ConfigError(name, lineStr(line_no),
@@ -143,7 +144,7 @@ const IniDocument::Entry* ConfigReader::lookup(const std::string& section, const
 void ConfigReader::fail(const std::string& section, const std::string& key,
                         const IniDocument::Entry& entry, const std::string& expected) const {
   throw ConfigError(doc_.name(), lineStr(entry.line),
-                    "[" + section + "] " + key + " = " + detail::quoted(entry.value) +
+                    "[" + section + "] " + key + " = " + io::quoted(entry.value) +
                         ": expected " + expected);
 }
 
@@ -151,7 +152,7 @@ void ConfigReader::get(const std::string& section, const std::string& key, doubl
   const auto* e = lookup(section, key);
   if (e == nullptr) return;
   double v = 0.0;
-  if (!detail::parseFinite(e->value, v)) fail(section, key, *e, "a finite real number");
+  if (!io::parseFinite(e->value, v)) fail(section, key, *e, "a finite real number");
   value = v;
 }
 
@@ -159,7 +160,7 @@ void ConfigReader::get(const std::string& section, const std::string& key, int& 
   const auto* e = lookup(section, key);
   if (e == nullptr) return;
   int v = 0;
-  if (!detail::parseInteger(e->value, v)) fail(section, key, *e, "an integer");
+  if (!io::parseInteger(e->value, v)) fail(section, key, *e, "an integer");
   value = v;
 }
 
@@ -167,7 +168,7 @@ void ConfigReader::get(const std::string& section, const std::string& key, std::
   const auto* e = lookup(section, key);
   if (e == nullptr) return;
   std::size_t v = 0;
-  if (!detail::parseInteger(e->value, v)) fail(section, key, *e, "a non-negative integer");
+  if (!io::parseInteger(e->value, v)) fail(section, key, *e, "a non-negative integer");
   value = v;
 }
 
@@ -202,7 +203,7 @@ void ConfigReader::getDegrees(const std::string& section, const std::string& key
   const auto* e = lookup(section, key);
   if (e == nullptr) return;
   double deg = 0.0;
-  if (!detail::parseFinite(e->value, deg)) fail(section, key, *e, "a finite angle in degrees");
+  if (!io::parseFinite(e->value, deg)) fail(section, key, *e, "a finite angle in degrees");
   radians = pm::deg2rad(deg);
 }
 

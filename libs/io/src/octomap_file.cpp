@@ -4,8 +4,8 @@
 #include <cstring>
 #include <sstream>
 
-#include "parse_util.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/text.hpp"
 
 namespace pm::io {
 namespace {
@@ -27,7 +27,7 @@ OctoHeader parseHeader(const std::string& bytes, const std::string& path) {
       // A header line always ends in a newline: without one the file was cut here.
       throw InputError(
           path, at(bytes.size()),
-          "truncated inside the header (line " + detail::quoted(bytes.substr(pos)) + ")");
+          "truncated inside the header (line " + io::quoted(bytes.substr(pos)) + ")");
     } else {
       *line = bytes.substr(pos, end - pos);
       pos = end + 1;
@@ -61,27 +61,27 @@ OctoHeader parseHeader(const std::string& bytes, const std::string& path) {
     } else if (key == "size") {
       long long v = -1;
       if (!(in >> v) || v < 0)
-        throw InputError(path, at(line_off), "bad size line: " + detail::quoted(line));
+        throw InputError(path, at(line_off), "bad size line: " + io::quoted(line));
       h.size = static_cast<std::size_t>(v);
       h.size_given = true;
     } else if (key == "res") {
       if (!(in >> h.resolution) || !(h.resolution > 0) || !std::isfinite(h.resolution)) {
         throw InputError(path, at(line_off),
-                         "bad resolution line (expected res R > 0): " + detail::quoted(line));
+                         "bad resolution line (expected res R > 0): " + io::quoted(line));
       }
     } else {
-      throw InputError(path, at(line_off), "unknown header line " + detail::quoted(line));
+      throw InputError(path, at(line_off), "unknown header line " + io::quoted(line));
     }
   }
   h.data_offset = pos;
   if (!h.binary && h.id != "OcTree") {
     throw InputError(
         path, at(0),
-        "an OctoMap of type " + detail::quoted(h.id) + "; only OcTree (occupancy) maps are read");
+        "an OctoMap of type " + io::quoted(h.id) + "; only OcTree (occupancy) maps are read");
   }
   if (h.binary && !h.id.empty() && h.id != "OcTree") {
     throw InputError(path, at(0),
-                     "a binary OctoMap of type " + detail::quoted(h.id) + ", expected OcTree");
+                     "a binary OctoMap of type " + io::quoted(h.id) + ", expected OcTree");
   }
   if (!(h.resolution > 0)) throw InputError(path, at(0), "the header has no \"res\" line");
   return h;

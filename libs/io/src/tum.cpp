@@ -3,9 +3,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "parse_util.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/number.hpp"
+#include "pm/io/text.hpp"
 
 namespace pm::io {
 
@@ -16,11 +17,11 @@ std::vector<TumPose> parseTum(const std::string& text, const std::string& name) 
   std::size_t pos = 0;
   std::size_t line_no = 0;
   std::string_view line;
-  while (detail::nextLine(text, pos, line)) {
+  while (io::nextLine(text, pos, line)) {
     ++line_no;
-    const std::string_view body = detail::trim(line);
+    const std::string_view body = io::trim(line);
     if (body.empty() || body.front() == '#') continue;
-    detail::splitWhitespace(body, tok);
+    io::splitWhitespace(body, tok);
     if (tok.size() != 8) {
       throw InputError(name, std::to_string(line_no),
                        "expected 8 fields 't x y z qx qy qz qw', got " +
@@ -28,9 +29,9 @@ std::vector<TumPose> parseTum(const std::string& text, const std::string& name) 
     }
     double v[8];
     for (int i = 0; i < 8; ++i) {
-      if (!detail::parseFinite(tok[i], v[i])) {
+      if (!io::parseFinite(tok[i], v[i])) {
         throw InputError(name, std::to_string(line_no),
-                         std::string("field ") + kFields[i] + " is " + detail::quoted(tok[i]) +
+                         std::string("field ") + kFields[i] + " is " + io::quoted(tok[i]) +
                              ": expected a finite number");
       }
     }

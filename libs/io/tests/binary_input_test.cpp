@@ -1,11 +1,10 @@
 // A binary file handed to a text reader (an image given as --config, a PNG renamed .clf
 // or .tum): the error names the file and line and shows the bytes it quotes as \xNN,
-// never raw, for every text reader (INI, CARMEN, TUM).
+// never raw, for every text reader of pm::io (INI, TUM; CARMEN: libs/carmen/tests).
 #include <gtest/gtest.h>
 
 #include <cctype>
 
-#include "pm/io/carmen.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/ini.hpp"
 #include "pm/io/tum.hpp"
@@ -29,11 +28,6 @@ TEST(BinaryInput, EveryTextReaderQuotesBytesAsEscapes) {
   const std::string ini =
       test::thrownMessage<ConfigError>([&] { IniDocument::load(dir + "/intel.png"); });
   EXPECT_EQ(ini, dir + "/intel.png:1: expected 'key = value' or '[section]', got '\\x89PNG'");
-  test::writeFile(dir + "/image.clf", "FLASER 1 " + kPng.substr(0, 4) + " 0 0 0 0 0 0 1 h 1\n");
-  const std::string carmen =
-      test::thrownMessage<InputError>([&] { readCarmenLog(dir + "/image.clf"); });
-  EXPECT_NE(carmen.find("'\\x89PNG'"), std::string::npos) << carmen;
-  expectPrintable(carmen);
   test::writeFile(dir + "/image.tum", "1.0 " + kPng.substr(0, 4) + " 0 0 0 0 0 1\n");
   const std::string tum = test::thrownMessage<InputError>([&] { readTum(dir + "/image.tum"); });
   EXPECT_NE(tum.find("'\\x89PNG'"), std::string::npos) << tum;

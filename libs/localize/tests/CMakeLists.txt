@@ -8,6 +8,6 @@ pm_add_test(localize_unit_test
 
 pm_add_test(localize_dataset_test
   SOURCES radish_global_test.cpp
-  DEPS pm::localize pm::config pm::replay pm::evaluation pm::mapbuild pm::mapfile pm::io
+  DEPS pm::localize pm::config pm::replay pm::evaluation pm::mapbuild pm::mapfile pm::io pm::carmen
   LABELS dataset
   TIMEOUT 600)

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "pm/localize/localizer.hpp"
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/evaluation/reference_compass.hpp"
 #include "pm/config/config.hpp"
 #include "pm/evaluation/evaluate.hpp"
@@ -100,7 +100,7 @@ inline void readItems(RadishData& d) {
 
 // The corrected keyframes, each with the raw scan it was made from.
 struct Keyframes {
-  std::vector<io::CarmenLaser> ref;  // every keyframe, by logger time
+  std::vector<carmen::CarmenLaser> ref;  // every keyframe, by logger time
   std::vector<double> t;             // the matched ones: logger time of their scan,
   std::vector<std::size_t> k;        // index into ref,
   std::vector<std::size_t> scan;     // and the scan
@@ -113,12 +113,12 @@ struct Keyframes {
 // pm-localize's own evaluation pairs them).
 inline Keyframes matchKeyframes(const RadishData& d, const std::string& corrected) {
   Keyframes kf;
-  const io::CarmenLog corr = io::readCarmenLog(corrected);
-  for (const io::CarmenLaser& l : corr.lasers) {
-    if (l.kind != io::CarmenLaser::Kind::kRawLaser) kf.ref.push_back(l);
+  const carmen::CarmenLog corr = carmen::readCarmenLog(corrected);
+  for (const carmen::CarmenLaser& l : corr.lasers) {
+    if (l.kind != carmen::CarmenLaser::Kind::kRawLaser) kf.ref.push_back(l);
   }
   std::stable_sort(kf.ref.begin(), kf.ref.end(),
-                   [](const io::CarmenLaser& a, const io::CarmenLaser& b) {
+                   [](const carmen::CarmenLaser& a, const carmen::CarmenLaser& b) {
                      return a.logger_ts < b.logger_ts;
                    });
   std::vector<double> scan_t(d.scans.size());

@@ -36,7 +36,7 @@ target_compile_definitions(localize_tool_dataset_test PRIVATE PM_TEST_BAGS="${PM
 # builds, hence 900 s. A time limit against hangs, not a speed assertion.
 pm_add_test(localize_fault_dataset_test
   SOURCES fault_dataset_test.cpp
-  DEPS pm::localize_tool pm::mapbuild pm::io
+  DEPS pm::localize_tool pm::mapbuild pm::carmen pm::io
   LABELS dataset
   TIMEOUT 900)
 

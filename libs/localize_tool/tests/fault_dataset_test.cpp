@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "pm/common/pose.hpp"
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/io/ini.hpp"
 #include "pm/localize_tool/tool.hpp"
 #include "pm/mapbuild/tool.hpp"
@@ -74,7 +74,7 @@ std::string num(double v, const char* f = "%.6f") {
   return buf;
 }
 
-std::string flaser(const io::CarmenLaser& l) {
+std::string flaser(const carmen::CarmenLaser& l) {
   std::string s = "FLASER " + std::to_string(l.ranges.size());
   for (const float r : l.ranges) {
     char buf[32];
@@ -88,32 +88,32 @@ std::string flaser(const io::CarmenLaser& l) {
 }
 
 // Sets the odometry (robot) pose of a laser line, keeping its mounting.
-void setOdometry(io::CarmenLaser& l, const Pose2D& odom) {
+void setOdometry(carmen::CarmenLaser& l, const Pose2D& odom) {
   const Pose2D mount = between(l.robot_pose, l.laser_pose);
   l.robot_pose = odom;
   l.laser_pose = compose(odom, mount);
 }
 
-std::vector<io::CarmenLaser> frontLasers(const io::CarmenLog& log) {
-  std::vector<io::CarmenLaser> in;
-  for (const io::CarmenLaser& l : log.lasers) {
-    if (l.kind == io::CarmenLaser::Kind::kFront) in.push_back(l);
+std::vector<carmen::CarmenLaser> frontLasers(const carmen::CarmenLog& log) {
+  std::vector<carmen::CarmenLaser> in;
+  for (const carmen::CarmenLaser& l : log.lasers) {
+    if (l.kind == carmen::CarmenLaser::Kind::kFront) in.push_back(l);
   }
   return in;
 }
 
 // The raw log's front lasers with `fault` injected at each place.
-std::vector<io::CarmenLaser> inject(const io::CarmenLog& log, Fault fault,
+std::vector<carmen::CarmenLaser> inject(const carmen::CarmenLog& log, Fault fault,
                                     const std::vector<char>& tracked, std::uint32_t seed) {
-  const std::vector<io::CarmenLaser> in = frontLasers(log);
+  const std::vector<carmen::CarmenLaser> in = frontLasers(log);
   std::vector<double> times;
-  for (const io::CarmenLaser& l : in) times.push_back(l.ipc_ts);
+  for (const carmen::CarmenLaser& l : in) times.push_back(l.ipc_ts);
   const std::vector<std::size_t> at = places(times, tracked, seed);
   std::mt19937 rng(seed + 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<char> start(in.size(), 0);
   for (std::size_t i : at) start[i] = 1;
-  std::vector<io::CarmenLaser> out;
+  std::vector<carmen::CarmenLaser> out;
   // Odometry as increments, so a fault changes the motion from its place on and the
   // odometry frame carries the effect on, as a real odometry would.
   Pose2D odom = in.front().robot_pose;
@@ -121,7 +121,7 @@ std::vector<io::CarmenLaser> inject(const io::CarmenLog& log, Fault fault,
   Pose2D frozen;
   std::size_t drop_left = 0;
   for (std::size_t i = 0; i < in.size(); ++i) {
-    io::CarmenLaser l = in[i];
+    carmen::CarmenLaser l = in[i];
     const double t = l.ipc_ts;
     Pose2D inc = i == 0 ? Pose2D{} : between(in[i - 1].robot_pose, in[i].robot_pose);
     if (start[i]) {
@@ -191,16 +191,16 @@ class RadishFaults : public ::testing::Test {
                                             {kRadish + corrected, "--out", map, "--quiet"});
       EXPECT_EQ(b.code, 0) << b.err;
     }
-    static std::map<std::string, io::CarmenLog> logs;
+    static std::map<std::string, carmen::CarmenLog> logs;
     static std::map<std::string, std::vector<char>> tracked;  // per scan, in the clean run
-    if (!logs.count(raw)) logs[raw] = io::readCarmenLog(kRadish + raw);
-    const io::CarmenLog& log = logs[raw];
+    if (!logs.count(raw)) logs[raw] = carmen::readCarmenLog(kRadish + raw);
+    const carmen::CarmenLog& log = logs[raw];
     EXPECT_TRUE(log.error.empty()) << log.error;
     std::string params;
     for (const auto& [k, v] : log.params) params += "PARAM " + k + " " + v + " faults 0\n";
-    const auto localize = [&](const std::string& path, const std::vector<io::CarmenLaser>& ls) {
+    const auto localize = [&](const std::string& path, const std::vector<carmen::CarmenLaser>& ls) {
       std::string text = params;
-      for (const io::CarmenLaser& l : ls) text += flaser(l);
+      for (const carmen::CarmenLaser& l : ls) text += flaser(l);
       test::writeFile(path, text);
       const test::ToolRun r = test::runTool(
           localize_tool::runLocalizeTool, "pm-localize",

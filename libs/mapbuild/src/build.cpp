@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "mrpt_source.hpp"
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/file_kind.hpp"
@@ -78,15 +78,15 @@ SourceGrid gridFromScans(const std::vector<RangeScan>& scans, const BuildParams&
 
 SourceGrid loadCarmen(const std::string& path, const BuildParams& p, const ProgressFn& progress) {
   io::requireFile(path);
-  const pm::io::CarmenLog log = pm::io::readCarmenLog(path);
+  const pm::carmen::CarmenLog log = pm::carmen::readCarmenLog(path);
   if (!log.error.empty()) {
     // A map from half a log is a wrong map; refuse rather than build it.
     throw InputError(path, "", "bad CARMEN log: " + log.error);
   }
   std::vector<RangeScan> scans;
-  for (const pm::io::CarmenLaser& l : log.lasers) {
-    if (l.kind != pm::io::CarmenLaser::Kind::kFront &&
-        l.kind != pm::io::CarmenLaser::Kind::kRobotLaser) {
+  for (const pm::carmen::CarmenLaser& l : log.lasers) {
+    if (l.kind != pm::carmen::CarmenLaser::Kind::kFront &&
+        l.kind != pm::carmen::CarmenLaser::Kind::kRobotLaser) {
       continue;
     }
     scans.push_back({l.laser_pose, l.angle_start_rad, l.angle_step_rad, l.range_max_m, l.ranges});

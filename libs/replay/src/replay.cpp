@@ -10,7 +10,7 @@
 #include <thread>
 #include <utility>
 
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/file_kind.hpp"
 #include "pm/mrpt_io/rawlog.hpp"
@@ -24,8 +24,8 @@ namespace {
 // what the prediction needs, so that pose becomes an odometry event just before the scan.
 // ODOM lines are counted by the reader but not replayed (their poses are in the same
 // frame and would only add an interpolation). False for a RAWLASER line (no pose fields).
-bool carmenEvents(io::CarmenLaser& l, ReplayEvent& odo, ReplayEvent& scan) {
-  if (l.kind == io::CarmenLaser::Kind::kRawLaser) return false;
+bool carmenEvents(carmen::CarmenLaser& l, ReplayEvent& odo, ReplayEvent& scan) {
+  if (l.kind == carmen::CarmenLaser::Kind::kRawLaser) return false;
   const std::string where = "line " + std::to_string(l.line);
   odo = ReplayEvent::odometryAt(l.ipc_ts, l.logger_ts, l.robot_pose, where);
   sensors::LaserScan s;
@@ -44,8 +44,8 @@ bool carmenEvents(io::CarmenLaser& l, ReplayEvent& odo, ReplayEvent& scan) {
   return true;
 }
 
-io::CarmenReadOptions carmenOptions(const ReplayParams& params) {
-  io::CarmenReadOptions opts;
+carmen::CarmenReadOptions carmenOptions(const ReplayParams& params) {
+  carmen::CarmenReadOptions opts;
   opts.default_range_max_m = params.carmen_range_max_m;
   return opts;
 }
@@ -67,7 +67,7 @@ class CarmenReader : public LogReader {
     }
     ReplayEvent odo, scan;
     while (stream_.next(item_)) {
-      if (item_.type != io::CarmenRecord::Type::kLaser) continue;
+      if (item_.type != carmen::CarmenRecord::Type::kLaser) continue;
       if (!carmenEvents(item_.laser, odo, scan)) continue;
       info_.has_odometry = true;
       pending_ = std::move(scan);
@@ -78,8 +78,8 @@ class CarmenReader : public LogReader {
   }
 
  private:
-  io::CarmenStream stream_;
-  io::CarmenItem item_;
+  carmen::CarmenStream stream_;
+  carmen::CarmenItem item_;
   std::optional<ReplayEvent> pending_;  // the scan after the odometry just handed out
 };
 

@@ -9,12 +9,14 @@
 #include <memory>
 #include <string>
 
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
 
-namespace pm::io {
+namespace pm::carmen {
 namespace {
+
+using io::InputError;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
@@ -44,7 +46,7 @@ std::size_t countLasers(const CarmenLog& log, CarmenLaser::Kind kind, std::size_
 // Lines of the decompressed log per first word ("ODOM", "FLASER", "PARAM", ...): a count
 // that shares nothing with the reader but the decompression.
 std::map<std::string, std::size_t> linesByFirstWord(const std::string& name) {
-  const std::string text = readWholeFile(kRadish + name);
+  const std::string text = io::readWholeFile(kRadish + name);
   std::map<std::string, std::size_t> n;
   std::size_t pos = 0;
   while (pos < text.size()) {
@@ -199,7 +201,7 @@ TEST(CarmenDataset, Fr079CorrectedMatchesRawByLoggerTime) {
 
 TEST(CarmenDataset, TruncatedRealLogKeepsWhatCameBefore) {
   // The first 200,000 bytes of the Intel log end inside a line.
-  const std::string text = readWholeFile(kRadish + "intel.clf.bz2").substr(0, 200000);
+  const std::string text = io::readWholeFile(kRadish + "intel.clf.bz2").substr(0, 200000);
   const auto complete_lines =
       static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
   const CarmenLog log = parseCarmenLog(text, "intel-cut.clf");
@@ -219,7 +221,7 @@ TEST(CarmenDataset, TruncatedRealLogKeepsWhatCameBefore) {
 // time); the whole text parsed in one go must give the same log.
 TEST(CarmenDataset, StreamedReadIsTheWholeTextParsed) {
   for (const char* name : {"intel.clf.bz2", "fr079.clf.bz2"}) {
-    const CarmenLog whole = parseCarmenLog(readWholeFile(kRadish + name), kRadish + name);
+    const CarmenLog whole = parseCarmenLog(io::readWholeFile(kRadish + name), kRadish + name);
     const CarmenLog* streamed = load(name);
     ASSERT_NE(streamed, nullptr);
     ASSERT_EQ(streamed->records.size(), whole.records.size()) << name;
@@ -240,4 +242,4 @@ TEST(CarmenDataset, StreamedReadIsTheWholeTextParsed) {
 }
 
 }  // namespace
-}  // namespace pm::io
+}  // namespace pm::carmen

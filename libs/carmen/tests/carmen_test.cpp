@@ -1,13 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 #include "pm/io/error.hpp"
 #include "pm_test_util.hpp"
 
-namespace pm::io {
+namespace pm::carmen {
 namespace {
+
+using io::InputError;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
@@ -279,6 +282,18 @@ TEST(Carmen, ReadFileErrors) {
   EXPECT_EQ(ok.odometry.size(), 1u);
 }
 
+// A binary file renamed .clf (a PNG): the error quotes the bytes as \xNN, never raw, as
+// every text reader of pm::io does (libs/io/tests/binary_input_test.cpp).
+TEST(Carmen, BinaryBytesAreQuotedAsEscapes) {
+  const std::string dir = test::makeTempDir("carmen_binary");
+  const std::string png("\x89PNG", 4);
+  test::writeFile(dir + "/image.clf", "FLASER 1 " + png + " 0 0 0 0 0 0 1 h 1\n");
+  const std::string what =
+      test::thrownMessage<InputError>([&] { readCarmenLog(dir + "/image.clf"); });
+  EXPECT_NE(what.find("'\\x89PNG'"), std::string::npos) << what;
+  for (const char c : what) EXPECT_TRUE(std::isprint(static_cast<unsigned char>(c))) << what;
+}
+
 TEST(Carmen, TimeOrderAndMatching) {
   const std::string raw_text = odomLine(0, 10) + flaserLine(4, 1.0, 9.0) + flaserLine(4, 2.0, 8.0) +
                                flaserLine(4, 3.0, 1000.0) + flaserLine(4, 4.0, 1000.001);
@@ -304,4 +319,4 @@ TEST(Carmen, TimeOrderAndMatching) {
 }
 
 }  // namespace
-}  // namespace pm::io
+}  // namespace pm::carmen

@@ -1,5 +1,5 @@
 #pragma once
-// Reader of CARMEN logs (.log, .clf, optionally .gz/.bz2): ODOM, FLASER/RLASER,
+// Reader of CARMEN logs (the Radish logs, ../shared/datasets) (.log, .clf, optionally .gz/.bz2): ODOM, FLASER/RLASER,
 // ROBOTLASER1 and RAWLASER1..4 lines. Facts about the format: ../shared/datasets/README.md.
 
 #include <cstddef>
@@ -13,7 +13,7 @@
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
 
-namespace pm::io {
+namespace pm::carmen {
 
 struct CarmenOdom {
   double x = 0.0, y = 0.0, theta = 0.0;
@@ -102,7 +102,7 @@ struct CarmenItem {
 class CarmenStream {
  public:
   explicit CarmenStream(const std::string& path, const CarmenReadOptions& opts = {});
-  CarmenStream(TextStream text, const std::string& name, const CarmenReadOptions& opts = {});
+  CarmenStream(io::TextStream text, const std::string& name, const CarmenReadOptions& opts = {});
 
   // The next ODOM or laser record in file order; false at the end of the log, at the
   // first bad line when opts.stop_at_first_error, or where the compressed data of a file
@@ -121,14 +121,14 @@ class CarmenStream {
  private:
   bool nextLine(std::string_view& line);
 
-  TextStream text_;
+  io::TextStream text_;
   CarmenReadOptions opts_;
   CarmenLog info_;
   std::string buffer_;  // decompressed text not yet split into lines, from pos_
   std::size_t pos_ = 0;
   bool eof_ = false;
   bool stopped_ = false;
-  std::optional<CutShortError> cut_;  // where the compressed data ended early, if it did
+  std::optional<io::CutShortError> cut_;  // where the compressed data ended early, if it did
   std::size_t line_no_ = 0;
   std::size_t records_ = 0;
   std::vector<std::string_view> tok_;
@@ -156,4 +156,4 @@ std::vector<std::size_t> matchLasersByLoggerTime(const CarmenLog& raw, const Car
 // One-line summary: counts per record type, beams, time span, error if any.
 std::string describe(const CarmenLog& log);
 
-}  // namespace pm::io
+}  // namespace pm::carmen

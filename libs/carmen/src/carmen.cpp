@@ -1,4 +1,4 @@
-#include "pm/io/carmen.hpp"
+#include "pm/carmen/carmen.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,11 +8,17 @@
 #include <numeric>
 #include <optional>
 
-#include "parse_util.hpp"
 #include "pm/io/compressed.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/number.hpp"
+#include "pm/io/text.hpp"
 
-namespace pm::io {
+namespace pm::carmen {
+
+using io::CutShortError;
+using io::InputError;
+using io::TextStream;
+
 namespace {
 
 using Tokens = std::vector<std::string_view>;
@@ -35,18 +41,18 @@ class LineParser {
 
   double number(std::size_t i, const char* what) const {
     double v = 0.0;
-    if (!detail::parseFinite(tok_[i], v)) {
+    if (!io::parseFinite(tok_[i], v)) {
       throw LineError{std::string(tok_[0]) + " field " + std::to_string(i) + " (" + what +
-                      ") is " + detail::quoted(tok_[i]) + ": expected a finite number"};
+                      ") is " + io::quoted(tok_[i]) + ": expected a finite number"};
     }
     return v;
   }
 
   std::size_t count(std::size_t i, const char* what) const {
     std::size_t v = 0;
-    if (!detail::parseInteger(tok_[i], v)) {
+    if (!io::parseInteger(tok_[i], v)) {
       throw LineError{std::string(tok_[0]) + " field " + std::to_string(i) + " (" + what +
-                      ") is " + detail::quoted(tok_[i]) + ": expected a non-negative integer"};
+                      ") is " + io::quoted(tok_[i]) + ": expected a non-negative integer"};
     }
     return v;
   }
@@ -69,7 +75,7 @@ class LineParser {
       const double v = number(first + k, "range");
       if (v < 0.0) {
         throw LineError{std::string(tok_[0]) + " field " + std::to_string(first + k) +
-                        " (range " + std::to_string(k) + ") is " + detail::quoted(tok_[first + k]) +
+                        " (range " + std::to_string(k) + ") is " + io::quoted(tok_[first + k]) +
                         ": expected a range >= 0"};
       }
       r[k] = static_cast<float>(v);
@@ -99,7 +105,7 @@ std::optional<double> paramNumber(const std::map<std::string, std::string>& para
                                   const std::string& name) {
   const auto it = params.find(name);
   double v = 0.0;
-  if (it == params.end() || !detail::parseFinite(it->second, v)) return std::nullopt;
+  if (it == params.end() || !io::parseFinite(it->second, v)) return std::nullopt;
   return v;
 }
 
@@ -224,7 +230,7 @@ namespace {
 bool parseLine(std::string_view line, std::size_t line_no, CarmenLog& log,
                const CarmenReadOptions& opts, Tokens& tok, CarmenItem& item, bool* stop) {
   log.lines_read = line_no;
-  detail::splitWhitespace(line, tok);
+  io::splitWhitespace(line, tok);
   if (tok.empty() || tok[0].front() == '#') return false;
   const std::string_view type = tok[0];
   try {
@@ -251,7 +257,7 @@ bool parseLine(std::string_view line, std::size_t line_no, CarmenLog& log,
       ++log.ignored[std::string(type)];
     } else {
       throw LineError{"expected a message name (ODOM, FLASER, PARAM, ...) or '#', got " +
-                      detail::quoted(type)};
+                      io::quoted(type)};
     }
   } catch (const LineError& e) {
     if (log.error.empty()) log.error = log.file + ":" + std::to_string(line_no) + ": " + e.message;
@@ -282,7 +288,7 @@ CarmenLog parseCarmenLog(const std::string& text, const std::string& name,
   std::string_view line;
   std::size_t line_no = 0;
   bool stop = false;
-  while (!stop && detail::nextLine(text, pos, line)) {
+  while (!stop && io::nextLine(text, pos, line)) {
     if (parseLine(line, ++line_no, log, opts, tok, item, &stop)) keep(log, item);
   }
   return log;
@@ -447,4 +453,4 @@ std::string describe(const CarmenLog& log) {
   return s;
 }
 
-}  // namespace pm::io
+}  // namespace pm::carmen
