@@ -18,10 +18,15 @@ void writeSummaryText(std::ostream& out, const RunSummary& s) {
   out << "), " << s.prediction_only << " prediction-only";
   if (s.poses != s.steps) out << ", " << s.poses << " poses written";
   if (!s.has_odometry) out << ", no odometry in the log (matcher alone)";
-  if (s.backwards) {
-    out << ", " << s.backwards << " scans stamped before a record above them (kept in file order)";
-  }
   out << "\n";
+  // Said as what it is: the clock jitter of a log such as Intel's (1612 scans up to 0.9 s
+  // early), not a fault; the run uses every such scan.
+  if (s.backwards) {
+    out << "  " << s.backwards << (s.backwards == 1 ? " scan is" : " scans are") << " stamped up to " << fmt("%.2f", s.max_backwards_s)
+        << " s earlier than a line above them (the log's clock jitter, within "
+        << "max_time_backwards_s = " << fmt("%g", s.max_time_backwards_s)
+        << " s); they are replayed in file order\n";
+  }
   if (s.show_compass) out << "  compass: " << s.compass << "\n";
   if (s.global) {
     if (s.decision) {

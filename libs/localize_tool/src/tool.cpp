@@ -387,6 +387,8 @@ RunSummary summarize(const Options& o, const Inputs& in, const RunRecord& rec,
   s.start_scan = o.start_scan;
   s.has_odometry = in.log.has_odometry;
   s.backwards = in.log.backwards;
+  s.max_backwards_s = in.log.max_backwards_s;
+  s.max_time_backwards_s = in.cfg.replay.max_time_backwards_s;
   s.log_error = in.log.error;
   if (!rec.estimates.empty()) s.final_pose = rec.estimates.back().pose;
   s.show_compass = o.global || rec.lost > 0;

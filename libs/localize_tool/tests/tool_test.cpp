@@ -306,11 +306,16 @@ TEST_F(LocalizeTool, TimestampJumpingBackIsAnErrorNamingTheLine) {
 
 TEST_F(LocalizeTool, SmallTimestampJitterIsKeptInFileOrder) {
   Scenario s = scenario_;
-  s.t_logger[20] -= 0.5;  // stamped before the line above it, as in the Intel log
+  // Stamped before the line above it, as in the Intel log: the lines are 0.2 s apart, so
+  // 0.5 s back is 0.3 s before the line above.
+  s.t_logger[20] -= 0.5;
   writeFile(path("jitter.clf"), carmenLog(s));
   const ToolRun r = run(base(path("jitter.clf")));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(has(r.out, "stamped before a record above them")) << r.out;
+  EXPECT_TRUE(has(r.out, "1 scan is stamped up to 0.30 s earlier than a line above them (the log's "
+                         "clock jitter, within max_time_backwards_s = 1 s); they are replayed in "
+                         "file order"))
+      << r.out;
   EXPECT_LT(maxErrorAgainstTruth(), 0.03);
 }
 

@@ -26,7 +26,9 @@ struct RunSummary {
   int restarts = 0;
   long start_scan = 0;
   bool has_odometry = true;
-  std::size_t backwards = 0;  // scans stamped before a record above them
+  std::size_t backwards = 0;  // scans stamped earlier than a line above them (replayed in file order)
+  double max_backwards_s = 0.0;       // by how much at most
+  double max_time_backwards_s = 0.0;  // [log] max_time_backwards_s: beyond it, an error
   std::string log_error;      // non-empty when the log broke off
   std::optional<Pose2D> final_pose;
   // The compass line: shown with --global or after a LOST.
