@@ -8,6 +8,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "pm/io/number.hpp"
+
 namespace pm::devices {
 
 struct Camera::Shared {
@@ -21,10 +23,9 @@ struct Camera::Shared {
 
 Camera::Camera(const std::string& source) {
   auto cap = std::make_shared<cv::VideoCapture>();
-  char* end = nullptr;
-  const long index = std::strtol(source.c_str(), &end, 10);
-  const bool is_index = !source.empty() && *end == '\0';
-  const bool ok = is_index ? cap->open(static_cast<int>(index)) : cap->open(source);
+  int index = 0;  // a device number ("0") or a path / URL
+  const bool is_index = io::parseInteger(source, index);
+  const bool ok = is_index ? cap->open(index) : cap->open(source);
   if (!ok || !cap->isOpened()) {
     throw std::runtime_error("camera '" + source + "': OpenCV cannot open it (no such device or file)");
   }

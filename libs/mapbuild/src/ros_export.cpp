@@ -10,6 +10,7 @@
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/file_kind.hpp"
+#include "pm/io/number.hpp"
 
 namespace pm::mapbuild {
 namespace {
@@ -24,7 +25,8 @@ std::string num(double v) {
     std::ostringstream o;
     o.precision(digits);
     o << v;
-    if (digits >= 17 || std::stod(o.str()) == v) return o.str();
+    double back = 0.0;
+    if (digits >= 17 || (pm::io::parseFinite(o.str(), back) && back == v)) return o.str();
   }
 }
 
