@@ -299,6 +299,53 @@ def write_radish(lasers, out, name, kind):
     return path
 
 
+# ---- the tilting laser through tf: a joint's transforms on time, late, out of order ----
+
+TILT_T0 = 200  # s
+
+
+def tilt_deg(t_ns):
+    """The servo's triangle wave: -50 deg at 200 s, 0 deg at 201 s, -50 at 202 s, ...
+    (50 deg/s); its turns fall on joint samples, so interpolating them is exact."""
+    phase = ((t_ns - TILT_T0 * 1_000_000_000) % 2_000_000_000) / 1e9
+    return -50.0 + 50.0 * (phase if phase <= 1.0 else 2.0 - phase)
+
+
+def quat_pitch(store, pitch):
+    return T(store)['geometry_msgs/msg/Quaternion'](x=0.0, y=math.sin(pitch / 2), z=0.0,
+                                                    w=math.cos(pitch / 2))
+
+
+def write_tilt(out, kind, variant):
+    """base_link -> tilt_base (static, (0.1, 0, 0.5)) -> tilt_link (the joint: a pitch,
+    /tf at 200 Hz) -> laser (static, (0.05, 0, 0.02)); a 5-beam /scan at 40 Hz stamped
+    12.5 ms past a joint sample. variant: 'ontime' (joint received 0.1 ms after its
+    stamp), 'late' (30 ms after), 'shuffled' (30 ms late, each pair recorded in reverse)."""
+    b, path = open_bag(out, 'tilt-' + variant + '-' + kind, kind)
+    s = b.store
+    msgs = [('/tf_static', TF, tf_msg(s, [
+        transform(s, TILT_T0, 0, 'base_link', 'tilt_base', 0.1, 0.0, 0.5, quat_yaw(s, 0.0)),
+        transform(s, TILT_T0, 0, 'tilt_link', 'laser', 0.05, 0.0, 0.02, quat_yaw(s, 0.0))]),
+        TILT_T0 * 1_000_000_000)]
+    delay = 100_000 if variant == 'ontime' else 30_000_000
+    for k in range(4 * 200 + 1):
+        st = TILT_T0 * 1_000_000_000 + k * 5_000_000
+        rec = st + delay + (5_000_000 * (1 if k % 2 == 0 else -1) if variant == 'shuffled' else 0)
+        q = quat_pitch(s, math.radians(tilt_deg(st)))
+        msgs.append(('/tf', TF, tf_msg(s, [transform(s, st // 1_000_000_000, st % 1_000_000_000,
+                                                     'tilt_base', 'tilt_link', 0.0, 0.0, 0.0, q)]), rec))
+    for j in range(159):
+        st = TILT_T0 * 1_000_000_000 + 12_500_000 + j * 25_000_000
+        sec, nsec = st // 1_000_000_000, st % 1_000_000_000
+        msgs.append(('/odom', ODOM, odometry(s, sec, nsec, 0.01 * j, 0.0, 0.0), st + 1_000_000))
+        msgs.append(('/scan', SCAN, laser_scan(s, sec, nsec, 'laser', -1.0, 0.5, 5, 0.1, 30.0,
+                                               [3.0, 3.5, 4.0, 4.5, 5.0]), st + 1_000_000))
+    for topic, typ, msg, rec in sorted(msgs, key=lambda m: m[3]):
+        b.write(topic, typ, msg, rec)
+    b.close()
+    return path
+
+
 # ---- the long bags: memory must not grow with a bag's length -------------------------
 
 INTEL_SCANS = 13631
@@ -337,6 +384,9 @@ def main():
         write_known(out / 'unit', kind)
     for kind in ['db3', 'mcap', 'ros1']:
         write_bad(out / 'unit', kind)
+    for kind in ['ros1', 'mcap']:
+        for variant in ['ontime', 'late', 'shuffled']:
+            write_tilt(out / 'unit', kind, variant)
     for name in ['intel', 'fr079']:
         lasers = read_carmen(radish / (name + '.clf.bz2'))
         for kind in ['db3', 'mcap-zstd', 'ros1-lz4']:

@@ -14,6 +14,8 @@ pm_add_library(rosbag
     src/sqlite.cpp
     src/messages.cpp
     src/rosbag.cpp
+    src/tf_tree.cpp
+    src/ros1_writer.cpp
   PUBLIC_DEPS pm::common pm::sensors pm::replay_event Eigen3::Eigen
   PRIVATE_DEPS pm::io BZip2::BZip2 SQLite::SQLite3 PkgConfig::PM_ZSTD PkgConfig::PM_LZ4)
 # The test bags (scripts/make-test-bags.py), for this library's tests and pm-localize's.

@@ -22,6 +22,7 @@ void readLog(io::ConfigReader& r, replay::ReplayParams& p) {
   r.get(s, "odom_frame", p.odom_frame);
   r.get(s, "base_frame", p.base_frame);
   r.get(s, "camera_label", p.camera_label);
+  r.get(s, "lidar_label", p.lidar_label);
   r.validate(s, [&] { p.validate(); });
 }
 
@@ -56,6 +57,29 @@ void readTiltingLaser(io::ConfigReader& r, std::optional<sensors::TiltingLaserPa
   r.get(s, "decimation", p.decimation);
   r.validate(s, [&] { p.validate(); });
   out = p;
+}
+
+// [lidar3d]: read only when the section is there (its presence selects the 3D lidar's
+// stage, docs/lidar3d.md); not together with [tilting_laser].
+void readLidar3D(io::ConfigReader& r, LocalizeConfig& c) {
+  const std::string s = "lidar3d";
+  if (!r.document().hasSection(s)) return;
+  if (c.tilting) {
+    throw io::ConfigError(r.document().name(), std::to_string(r.document().section(s)->line),
+                          "[lidar3d] and [tilting_laser] both choose the sensor stage; keep one");
+  }
+  sensors::Lidar3DParams p;
+  r.get(s, "z_min_m", p.z_min_m);
+  r.get(s, "z_max_m", p.z_max_m);
+  r.get(s, "range_min_m", p.range_min_m);
+  r.get(s, "range_max_m", p.range_max_m);
+  r.get(s, "voxel_m", p.voxel_m);
+  r.get(s, "max_points", p.max_points);
+  r.get(s, "deskew", p.deskew);
+  r.get(s, "sweep_period_s", p.sweep_period_s);
+  r.get(s, "stamp_at_fraction", p.stamp_at_fraction);
+  r.validate(s, [&] { p.validate(); });
+  c.lidar = p;
 }
 
 void readTracking(io::ConfigReader& r, track::TrackingParams& p) {
@@ -214,6 +238,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   readLog(r, c.replay);
   readLaser(r, c.laser);
   readTiltingLaser(r, c.tilting);
+  readLidar3D(r, c);
   readTracking(r, c.localizer.tracking.tracking);
   readOdometry(r, c.localizer.tracking.odometry);
   readOdometryCheck(r, c.localizer.tracking.odometry_check);

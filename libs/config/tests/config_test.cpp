@@ -41,6 +41,7 @@ const std::map<std::string, Loader>& shippedConfigs() {
       {"robot-msl.ini", Loader::kRobot},          {"robot-replay.ini", Loader::kRobot},
       {"robot-robvigil.ini", Loader::kRobot},     {"msl-field-18x12.ini", Loader::kMslField},
       {"msl-field-lab.ini", Loader::kMslField},   {"msl-field-official.ini", Loader::kMslField},
+      {"lidar3d.ini", Loader::kLocalize},
   };
   return files;
 }
@@ -69,7 +70,7 @@ TEST(Config, EveryShippedConfigIsListedWithItsLoaderAndPmLocalizesOnesLoad) {
     EXPECT_NO_THROW(loadLocalizeConfig(PM_SOURCE_DIR "/configs/" + name)) << name;
     ++loaded;
   }
-  EXPECT_EQ(loaded, 4);
+  EXPECT_EQ(loaded, 5);
 }
 
 TEST(Config, EachSectionLandsInItsStage) {
@@ -126,6 +127,7 @@ ParamError validationError(const LocalizeConfig& c) {
     inSection("log", [&] { c.replay.validate(); });
     inSection("laser", [&] { c.laser.validate(); });
     if (c.tilting) inSection("tilting_laser", [&] { c.tilting->validate(); });
+    if (c.lidar) inSection("lidar3d", [&] { c.lidar->validate(); });
     c.localizer.validate();
   } catch (const ParamError& e) {
     return e;
@@ -139,6 +141,12 @@ TEST(Config, EachStructsRangeReachesTheFileWithItsLine) {
       {"laser", "decimation", "0", [](auto& c) { c.laser.decimation = 0; }},
       {"tilting_laser", "tilt_max_deg", "95",
        [](auto& c) { c.tilting.emplace().tilt_max_rad = deg2rad(95.0); }},
+      {"lidar3d", "voxel_m", "11", [](auto& c) { c.lidar.emplace().voxel_m = 11.0; }},
+      {"lidar3d", "max_points", "0", [](auto& c) { c.lidar.emplace().max_points = 0; }},
+      {"lidar3d", "sweep_period_s", "2", [](auto& c) { c.lidar.emplace().sweep_period_s = 2.0; }},
+      {"lidar3d", "stamp_at_fraction", "-1",
+       [](auto& c) { c.lidar.emplace().stamp_at_fraction = -1.0; }},
+      {"lidar3d", "range_min_m", "-1", [](auto& c) { c.lidar.emplace().range_min_m = -1.0; }},
       {"tracking", "min_points", "0",
        [](auto& c) { c.localizer.tracking.tracking.min_points = 0; }},
       {"odometry", "sigma_d_per_m", "11",
@@ -183,6 +191,35 @@ TEST(Config, TheDefaultsPassTheirOwnChecks) {
   LocalizeConfig with_tilting;
   with_tilting.tilting.emplace();
   EXPECT_EQ(validationError(with_tilting).key(), "");
+  LocalizeConfig with_lidar;
+  with_lidar.lidar.emplace();
+  EXPECT_EQ(validationError(with_lidar).key(), "");
+}
+
+// [lidar3d]: every key lands in its field; with [tilting_laser] too it is an error.
+TEST(Config, TheLidarSectionLandsInItsStageAndExcludesTheTiltingLaser) {
+  const LocalizeConfig c = fromText(
+      "[log]\nlidar_label = VLP\n[lidar3d]\nz_min_m = 2\nz_max_m = 3\nrange_min_m = 0.5\n"
+      "range_max_m = 50\nvoxel_m = 0.2\nmax_points = 900\ndeskew = false\n"
+      "sweep_period_s = 0.05\nstamp_at_fraction = 0\n");
+  ASSERT_TRUE(c.lidar);
+  EXPECT_EQ(c.replay.lidar_label, "VLP");
+  EXPECT_DOUBLE_EQ(c.lidar->z_min_m, 2.0);
+  EXPECT_DOUBLE_EQ(c.lidar->z_max_m, 3.0);
+  EXPECT_DOUBLE_EQ(c.lidar->range_min_m, 0.5);
+  EXPECT_DOUBLE_EQ(c.lidar->range_max_m, 50.0);
+  EXPECT_DOUBLE_EQ(c.lidar->voxel_m, 0.2);
+  EXPECT_EQ(c.lidar->max_points, 900);
+  EXPECT_FALSE(c.lidar->deskew);
+  EXPECT_DOUBLE_EQ(c.lidar->sweep_period_s, 0.05);
+  EXPECT_DOUBLE_EQ(c.lidar->stamp_at_fraction, 0.0);
+  const std::string msg = test::thrownMessage<io::ConfigError>(
+      [] { fromText("[tilting_laser]\nz_min_m = 1.8\n[lidar3d]\nz_min_m = 1.8\n"); });
+  EXPECT_EQ(msg, "test.ini:3: [lidar3d] and [tilting_laser] both choose the sensor stage; keep one");
+  // a cross-field check: z_max below z_min
+  EXPECT_NE(test::thrownMessage<io::ConfigError>([] { fromText("[lidar3d]\nz_max_m = 1\n"); })
+                .find("[lidar3d] z_max_m"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationImage.h>
 #include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CObservationPointCloud.h>
+#include <mrpt/obs/CObservationVelodyneScan.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/obs/registerAllClasses.h>
 #include <mrpt/poses/CPose2D.h>
@@ -279,12 +281,22 @@ class Converter {
                    OdometrySource::kObservation);
     } else if (const auto* cam = dynamic_cast<const mrpt::obs::CObservationImage*>(&obs)) {
       onImage(*cam, index);
+    } else if (const auto* pc = dynamic_cast<const mrpt::obs::CObservationPointCloud*>(&obs)) {
+      pushSweep(toPointSweep(*pc), index);
+    } else if (const auto* vel = dynamic_cast<const mrpt::obs::CObservationVelodyneScan*>(&obs)) {
+      pushSweep(toPointSweep(*vel), index);
     } else if (const auto* imu = dynamic_cast<const CObservationIMU*>(&obs)) {
       if (!imu->has(mrpt::obs::IMU_YAW) || !std::isfinite(imu->get(mrpt::obs::IMU_YAW))) return;
       const double t = mrpt::Clock::toDouble(imu->timestamp);
       push(ReplayEvent::compassAt(t, t, wrapAngle(imu->get(mrpt::obs::IMU_YAW)), entry(index)),
            imu->sensorLabel);
     }
+  }
+
+  void pushSweep(sensors::PointSweep sw, std::size_t index) {
+    const double t = sw.t;
+    std::string label = sw.label;
+    push(ReplayEvent::pointsAt(t, t, std::move(sw), entry(index)), label);
   }
 
   void onImage(const mrpt::obs::CObservationImage& cam, std::size_t index) {
@@ -368,6 +380,9 @@ void note(RawlogSurvey& s, const Tagged& t) {
     case ReplayEvent::Type::kImage:
       addLabel(s.image_labels, t.label);
       break;
+    case ReplayEvent::Type::kPoints:
+      addLabel(s.lidar_labels, t.label);
+      break;
   }
 }
 
@@ -438,6 +453,8 @@ class Selection {
       checkChoice(path, s.compass_labels, opts.compass_label,
                   {"compass (IMU with a yaw)", "compasses (IMUs with a yaw)", ""});
     }
+    checkChoice(path, s.lidar_labels, opts.lidar_label,
+                {"3D lidar", "3D lidars", " (lidar_label in [log])"});
     if (opts.read_images) {
       checkChoice(path, s.image_labels, opts.image_label,
                   {"camera", "cameras", " (camera_label in [log])"});
@@ -454,6 +471,8 @@ class Selection {
         return opts_.read_images && chosen(opts_.image_label);
       case ReplayEvent::Type::kScan:
         return chosen(opts_.sensor_label);
+      case ReplayEvent::Type::kPoints:
+        return chosen(opts_.lidar_label);
     }
     return false;
   }
@@ -472,6 +491,7 @@ struct RawlogSource::Impl {
   std::deque<Tagged> made;
   Converter conv;
   bool more = true;
+  replay::SweepOdometry recent;  // for the 3D lidar's deskew
   Impl(const std::string& path, const RawlogReadOptions& opts)
       : survey(surveyRawlog(path)),
         selection(survey, opts, path),
@@ -498,7 +518,9 @@ std::optional<ReplayEvent> RawlogSource::next() {
     if (m.made.empty()) return std::nullopt;
     Tagged t = std::move(m.made.front());
     m.made.pop_front();
-    if (m.selection.keep(t)) return std::move(t.event);
+    if (!m.selection.keep(t)) continue;
+    m.recent.pass(t.event);
+    return std::move(t.event);
   }
 }
 
@@ -512,6 +534,7 @@ RawlogContents readRawlog(const std::string& path, const RawlogReadOptions& opts
   out.laser_labels = s.laser_labels;
   out.compass_labels = s.compass_labels;
   out.image_labels = s.image_labels;
+  out.lidar_labels = s.lidar_labels;
   out.entries = s.entries;
   out.error = s.error;
   out.has_odometry = source.info().has_odometry;

@@ -10,6 +10,8 @@
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CObservationPointCloud.h>
+#include <mrpt/obs/CObservationVelodyneScan.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/poses/CPose2D.h>
 #include <mrpt/poses/CPose3D.h>
@@ -433,6 +435,77 @@ TEST(Rawlog, BackwardTimestampsKeepLogOrder) {
     EXPECT_EQ(log.events[i].where, "entry " + std::to_string(i));
     EXPECT_EQ(log.events[i].scan.t, mrpt::Clock::toDouble(stamp(times[i])));
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A 3D lidar's sweeps (issue 25): CObservationPointCloud (no per-point times in MRPT 2.5)
+// and CObservationVelodyneScan with a stored point cloud and its per-point timestamps;
+// each kPoints event carries the odometry handed out before it.
+TEST(RawlogPoints, PointCloudsAndVelodyneScansBecomeSweepsWithTheOdometryBefore) {
+  const mrpt::poses::CPose3D mount(0.1, -0.2, 0.9, pm::deg2rad(10.0), 0.0, 0.0);
+  auto pc = std::make_shared<mrpt::obs::CObservationPointCloud>();
+  pc->sensorLabel = "VLP";
+  pc->timestamp = stamp(100.1);
+  pc->sensorPose = mount;
+  auto map = std::make_shared<mrpt::maps::CSimplePointsMap>();
+  map->insertPoint(1.0f, 2.0f, 3.0f);
+  map->insertPoint(-4.0f, 0.5f, 2.5f);
+  pc->pointcloud = map;
+  auto vel = std::make_shared<mrpt::obs::CObservationVelodyneScan>();
+  vel->sensorLabel = "VLP";
+  vel->timestamp = stamp(100.2);
+  vel->sensorPose = mount;
+  vel->point_cloud.x = {5.0f, 6.0f};
+  vel->point_cloud.y = {0.0f, 1.0f};
+  vel->point_cloud.z = {2.0f, 2.2f};
+  vel->point_cloud.intensity = {1, 2};
+  vel->point_cloud.timestamp = {stamp(100.2), stamp(100.25)};
+  const std::string path = tempPath("points.rawlog");
+  writeRawlog(path, {makeOdometry(100.0, 0, 0, 0), makeOdometry(100.1, 0.1, 0, 0.01), pc,
+                     makeOdometry(100.2, 0.2, 0, 0.02), vel},
+              false);
+  const pm::mrpt_io::RawlogContents c = readRawlog(path);
+  EXPECT_EQ(c.error, "");
+  EXPECT_EQ(c.lidar_labels, std::vector<std::string>{"VLP"});
+  ASSERT_EQ(types(c.events), (std::vector<LogEvent::Type>{kOdo, kOdo, LogEvent::Type::kPoints, kOdo,
+                                                          LogEvent::Type::kPoints}));
+  const pm::sensors::PointSweep& a = c.events[2].sweep;
+  EXPECT_DOUBLE_EQ(c.events[2].t, mrpt::Clock::toDouble(stamp(100.1)));
+  EXPECT_EQ(a.label, "VLP");
+  ASSERT_EQ(a.points.cols(), 2);
+  EXPECT_EQ(a.points.col(1), Eigen::Vector3f(-4.0f, 0.5f, 2.5f));
+  EXPECT_TRUE(a.dt_s.empty());
+  EXPECT_TRUE(a.sensor_pose.matrix().isApprox(
+      mount.getHomogeneousMatrixVal<mrpt::math::CMatrixDouble44>().asEigen(), 1e-12));
+  ASSERT_EQ(a.odometry.size(), 2u);
+  EXPECT_DOUBLE_EQ(a.odometry[1].pose.x, 0.1);
+  const pm::sensors::PointSweep& b = c.events[4].sweep;
+  ASSERT_EQ(b.points.cols(), 2);
+  EXPECT_EQ(b.points.col(1), Eigen::Vector3f(6.0f, 1.0f, 2.2f));
+  ASSERT_EQ(b.dt_s.size(), 2u);
+  EXPECT_NEAR(b.dt_s[0], 0.0, 1e-6);
+  EXPECT_NEAR(b.dt_s[1], 0.05, 1e-6);
+  ASSERT_EQ(b.odometry.size(), 3u);
+  EXPECT_NEAR(b.odometry[2].pose.theta, 0.02, 1e-12);  // through MRPT's wrapped angle
+  // two lidars and none chosen: the choice is asked for, naming the option
+  auto other = std::make_shared<mrpt::obs::CObservationPointCloud>(*pc);
+  other->sensorLabel = "OS1";
+  writeRawlog(path, {pc, other}, false);
+  try {
+    readRawlog(path);
+    ADD_FAILURE() << "no error";
+  } catch (const pm::io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("several 3D lidars in the log, choose one of 'VLP', 'OS1' "
+                                         "(lidar_label in [log])"),
+              std::string::npos)
+        << e.what();
+  }
+  pm::mrpt_io::RawlogReadOptions o;
+  o.lidar_label = "OS1";
+  EXPECT_EQ(readRawlog(path, o).events.size(), 1u);
 }
 
 }  // namespace

@@ -88,6 +88,7 @@ std::unique_ptr<LogReader> openReader(const std::string& path, const ReplayParam
   if (rosbag::looksLikeBag(path)) {  // by content: ROS 1 / sqlite3 / MCAP magic, bag folder
     rosbag::RosbagReadOptions opts;
     opts.scan_topic = params.scan_topic;
+    opts.cloud_topic = params.lidar_label;
     opts.odom_topic = params.odom_topic;
     opts.odom_frame = params.odom_frame;
     opts.base_frame = params.base_frame;
@@ -103,6 +104,7 @@ std::unique_ptr<LogReader> openReader(const std::string& path, const ReplayParam
     opts.compass_label = compass.label;
     opts.read_images = params.read_images;
     opts.image_label = params.camera_label;
+    opts.lidar_label = params.lidar_label;
     return std::make_unique<mrpt_io::RawlogSource>(path, opts);
   }
   if (kind == io::FileKind::kCarmenLog) {
@@ -140,7 +142,8 @@ struct CheckedLog::Order {
       throw io::InputError(path, e.where, msg.str());
     }
     if (e.t_logger < latest &&
-        (e.type == ReplayEvent::Type::kScan || e.type == ReplayEvent::Type::kImage)) {
+        (e.type == ReplayEvent::Type::kScan || e.type == ReplayEvent::Type::kImage ||
+         e.type == ReplayEvent::Type::kPoints)) {
       ++info.backwards;
       info.max_backwards_s = std::max(info.max_backwards_s, latest - e.t_logger);
     }

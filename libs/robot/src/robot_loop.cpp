@@ -330,6 +330,7 @@ bool RobotLoop::pollReplay(Clock::time_point now) {
         if (m.rawlog) m.rawlog->addScan(e.scan);
         [[fallthrough]];
       case ReplayEvent::Type::kImage:
+      case ReplayEvent::Type::kPoints:
         if (!m.stage->isStep(e)) break;
         publish(m.step(e.t, sensor_stage::stepPoints(*m.stage, e, m.cfg.replay.log)));
         stepped = true;

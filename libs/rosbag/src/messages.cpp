@@ -108,6 +108,10 @@ class Reader {
     p.translation() = t;
     return p;
   }
+  std::string bytes(const char* what) {
+    const std::uint32_t n = count(1, what);
+    return std::string(c_.take(n, what));
+  }
   void skipDoubles(std::size_t n, const char* w) {
     for (std::size_t i = 0; i < n; ++i) f64(w);
   }
@@ -141,6 +145,50 @@ auto decode(std::string_view bytes, Encoding enc, Fn&& fn) {
   } catch (const detail::ByteError& e) {
     throw DecodeError(e.offset, e.what);
   }
+}
+
+// A field's value as a double, for the datatypes PointCloud2 has (little-endian data).
+double fieldValue(const char* p, std::uint8_t type) {
+  const auto as = [p](auto v) {
+    std::memcpy(&v, p, sizeof v);
+    return static_cast<double>(v);
+  };
+  switch (type) {
+    case 1: return as(std::int8_t{});
+    case 2: return as(std::uint8_t{});
+    case 3: return as(std::int16_t{});
+    case 4: return as(std::uint16_t{});
+    case 5: return as(std::int32_t{});
+    case 6: return as(std::uint32_t{});
+    case 7: return as(float{});
+    case 8: return as(double{});
+  }
+  return NAN;
+}
+
+std::size_t fieldSize(std::uint8_t type) {
+  static const std::size_t sizes[] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
+  return type <= 8 ? sizes[type] : 0;
+}
+
+const PointFieldMsg* findField(const PointCloud2Msg& m, const std::string& name) {
+  for (const PointFieldMsg& f : m.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+// The per-point time field and how it becomes seconds after the stamp.
+struct TimeField {
+  const PointFieldMsg* field = nullptr;
+  double scale = 1.0;     // to seconds
+  bool absolute = false;  // seconds since the epoch, not after the stamp
+};
+TimeField timeField(const PointCloud2Msg& m) {
+  if (const PointFieldMsg* f = findField(m, "time")) return {f, 1.0, false};
+  if (const PointFieldMsg* f = findField(m, "t")) return {f, f->datatype >= 7 ? 1.0 : 1e-9, false};
+  if (const PointFieldMsg* f = findField(m, "timestamp")) return {f, 1.0, true};
+  return {};
 }
 
 }  // namespace
@@ -218,6 +266,64 @@ std::vector<TransformMsg> decodeTfMessage(std::string_view bytes, Encoding enc) 
     r.done("TFMessage");
     return v;
   });
+}
+
+
+PointCloud2Msg decodePointCloud2(std::string_view bytes, Encoding enc) {
+  return decode(bytes, enc, [](Reader& r) {
+    PointCloud2Msg m;
+    m.header = r.header();
+    m.height = r.get<std::uint32_t>("height");
+    m.width = r.get<std::uint32_t>("width");
+    const std::uint32_t n = r.count(13, "fields");  // a PointField takes >= 4+1+4+1+4 bytes
+    m.fields.resize(n);
+    for (PointFieldMsg& f : m.fields) {
+      f.name = r.string("field name");
+      f.offset = r.get<std::uint32_t>("field offset");
+      f.datatype = r.get<std::uint8_t>("field datatype");
+      f.count = r.get<std::uint32_t>("field count");
+    }
+    m.is_bigendian = r.get<std::uint8_t>("is_bigendian") != 0;
+    m.point_step = r.get<std::uint32_t>("point_step");
+    m.row_step = r.get<std::uint32_t>("row_step");
+    m.data = r.bytes("data");
+    r.get<std::uint8_t>("is_dense");
+    r.done("PointCloud2");
+    return m;
+  });
+}
+
+sensors::PointSweep pointCloud2ToSweep(const PointCloud2Msg& m) {
+  const PointFieldMsg* f[3] = {findField(m, "x"), findField(m, "y"), findField(m, "z")};
+  const TimeField tf = timeField(m);
+  const std::uint64_t n = std::uint64_t{m.width} * m.height;
+  if (!f[0] || !f[1] || !f[2]) throw DecodeError(0, "PointCloud2 without x, y, z fields");
+  if (m.is_bigendian) throw DecodeError(0, "big-endian PointCloud2 data is not supported");
+  if (n * m.point_step > m.data.size()) {
+    throw DecodeError(0, "PointCloud2 data of " + std::to_string(m.data.size()) + " bytes, expected " +
+                             std::to_string(n) + " points of " + std::to_string(m.point_step));
+  }
+  for (const PointFieldMsg* p : {f[0], f[1], f[2], tf.field}) {
+    if (p && (fieldSize(p->datatype) == 0 || p->offset + fieldSize(p->datatype) > m.point_step))
+      throw DecodeError(0, "PointCloud2 field '" + p->name + "' lies outside the point");
+  }
+  sensors::PointSweep s;
+  s.t = m.header.stampSeconds();
+  s.points.resize(3, static_cast<Eigen::Index>(n));
+  Eigen::Index k = 0;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const char* p = m.data.data() + i * m.point_step;
+    const double x = fieldValue(p + f[0]->offset, f[0]->datatype);
+    const double y = fieldValue(p + f[1]->offset, f[1]->datatype);
+    const double z = fieldValue(p + f[2]->offset, f[2]->datatype);
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;  // no return
+    s.points.col(k++) << static_cast<float>(x), static_cast<float>(y), static_cast<float>(z);
+    if (!tf.field) continue;
+    const double v = fieldValue(p + tf.field->offset, tf.field->datatype) * tf.scale;
+    s.dt_s.push_back(static_cast<float>(tf.absolute ? v - s.t : v));
+  }
+  s.points.conservativeResize(3, k);
+  return s;
 }
 
 }  // namespace pm::rosbag

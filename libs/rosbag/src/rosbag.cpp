@@ -10,6 +10,7 @@
 
 #include "pm/io/error.hpp"
 #include "pm/rosbag/messages.hpp"
+#include "tf_tree.hpp"
 
 namespace pm::rosbag {
 namespace {
@@ -20,6 +21,7 @@ const std::string kLaserScan = "sensor_msgs/msg/LaserScan";
 const std::string kOdometry = "nav_msgs/msg/Odometry";
 const std::string kImu = "sensor_msgs/msg/Imu";
 const std::string kTf = "tf2_msgs/msg/TFMessage";
+const std::string kPointCloud2 = "sensor_msgs/msg/PointCloud2";
 
 std::string topicList(const std::vector<BagTopic>& topics) {
   if (topics.empty()) return "none";
@@ -70,97 +72,6 @@ const BagTopic* chooseTopic(const std::string& path, const std::vector<BagTopic>
   throw io::InputError(path, "", "several " + type + " topics (" + names + "); choose the " +
                                      what + " with its topic option");
 }
-
-std::string frameName(std::string f) {
-  if (!f.empty() && f.front() == '/') f.erase(0, 1);  // ROS 1 bags often write "/base_link"
-  return f;
-}
-
-// tf as the bag has it so far: each child frame's parent and latest transform. Static
-// links (/tf_static) are known from the start; dynamic ones from when they arrive.
-class TfTree {
- public:
-  void set(const TransformMsg& t, bool is_static) {
-    Link& l = links_[frameName(t.child_frame_id)];
-    l.parent = frameName(t.header.frame_id);
-    l.transform = t.transform;
-    l.is_static = l.is_static || is_static;
-    l.known = true;
-  }
-  void declare(const TransformMsg& t) {
-    Link& l = links_[frameName(t.child_frame_id)];
-    if (!l.known) l.parent = frameName(t.header.frame_id);
-  }
-
-  // Pose of `frame` in `target`, when both hang from one root through known links. When
-  // target is an ancestor of frame (base_link above laser), only the links between them
-  // are composed, so a mounting comes out as exactly the transform the bag holds.
-  std::optional<Eigen::Isometry3d> lookup(const std::string& target, const std::string& frame) const {
-    Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
-    std::string f = frame;
-    for (int i = 0; i < 64 && f != target; ++i) {
-      const auto it = links_.find(f);
-      if (it == links_.end() || !it->second.known) break;
-      up = i == 0 ? it->second.transform : it->second.transform * up;
-      f = it->second.parent;
-    }
-    if (f == target) return up;
-    const auto a = toRoot(target), b = toRoot(frame);
-    if (!a || !b || a->first != b->first) return std::nullopt;
-    return a->second.inverse() * b->second;
-  }
-  // The same, but with links that exist anywhere in the bag (known or not yet).
-  bool connected(const std::string& target, const std::string& frame) const {
-    const auto root = [&](std::string f) {
-      for (int i = 0; i < 64; ++i) {
-        const auto it = links_.find(f);
-        if (it == links_.end()) return f;
-        f = it->second.parent;
-      }
-      return std::string();
-    };
-    const std::string r = root(target);
-    return !r.empty() && r == root(frame);
-  }
-  // True when `child` is a link on the way from `frame` up to `ancestor`.
-  bool onPath(const std::string& child, const std::string& frame, const std::string& ancestor) const {
-    std::string f = frame;
-    for (int i = 0; i < 64 && f != ancestor; ++i) {
-      if (f == child) return true;
-      const auto it = links_.find(f);
-      if (it == links_.end()) return false;
-      f = it->second.parent;
-    }
-    return false;
-  }
-  std::string describe() const {
-    std::string s;
-    for (const auto& [child, l] : links_) {
-      s += (s.empty() ? "" : ", ") + l.parent + " -> " + child + (l.is_static ? " (static)" : "");
-    }
-    return s.empty() ? "none" : s;
-  }
-
- private:
-  struct Link {
-    std::string parent;
-    Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
-    bool is_static = false;
-    bool known = false;  // a value has arrived
-  };
-  std::optional<std::pair<std::string, Eigen::Isometry3d>> toRoot(std::string f) const {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    for (int i = 0; i < 64; ++i) {  // a tf loop is not a tree: give up
-      const auto it = links_.find(f);
-      if (it == links_.end()) return std::make_pair(f, T);
-      if (!it->second.known) return std::nullopt;
-      T = it->second.transform * T;
-      f = it->second.parent;
-    }
-    return std::nullopt;
-  }
-  std::map<std::string, Link> links_;
-};
 
 Pose2D planar(const Eigen::Isometry3d& T) {
   return {T.translation().x(), T.translation().y(), std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
@@ -252,7 +163,8 @@ Survey surveyBag(const std::string& path) {
 
 // What the events pass reads and how: the topics, the robot frame, the odometry source.
 struct Plan {
-  const BagTopic* scan = nullptr;
+  const BagTopic* scan = nullptr;   // none in a bag of point clouds only
+  const BagTopic* cloud = nullptr;  // a 3D lidar's PointCloud2, when the bag has one
   const BagTopic* odom = nullptr;
   const BagTopic* imu = nullptr;
   std::vector<std::string> wanted;
@@ -262,7 +174,10 @@ struct Plan {
 
 void chooseTopics(const std::string& path, const std::vector<BagTopic>& topics,
                   const RosbagReadOptions& options, Plan& p) {
-  p.scan = chooseTopic(path, topics, options.scan_topic, "/scan", kLaserScan, "laser scan", true);
+  p.cloud = chooseTopic(path, topics, options.cloud_topic, "/points", kPointCloud2, "point cloud",
+                        false);
+  p.scan = chooseTopic(path, topics, options.scan_topic, "/scan", kLaserScan, "laser scan",
+                       !p.cloud || !options.scan_topic.empty());
   if (!options.odom_topic.empty() || options.odom_frame.empty()) {
     p.odom = chooseTopic(path, topics, options.odom_topic, "/odom", kOdometry, "odometry", false);
   }
@@ -271,7 +186,8 @@ void chooseTopics(const std::string& path, const std::vector<BagTopic>& topics,
     // that is missing is an error
     p.imu = chooseTopic(path, topics, options.imu_topic, "/imu", kImu, "compass", false);
   }
-  p.wanted = {p.scan->name};
+  if (p.scan) p.wanted.push_back(p.scan->name);
+  if (p.cloud) p.wanted.push_back(p.cloud->name);
   if (p.odom) p.wanted.push_back(p.odom->name);
   if (p.imu) p.wanted.push_back(p.imu->name);
   for (const BagTopic& t : topics) {
@@ -311,9 +227,52 @@ struct RosbagSource::Impl {
   Plan plan;
   RosbagChoice choice;
   BagReader reader;
-  std::deque<ReplayEvent> ready;
+  // Events in bag order; a scan waits here until tf holds its mounting at its stamp.
+  struct Queued {
+    ReplayEvent e;
+    std::string frame;  // a waiting scan's frame
+    double t_bag = 0.0;
+    bool waiting = false;
+  };
+  // How long a scan waits (bag time) for the moving links of its mounting to pass its
+  // stamp: a joint-state publisher's transforms come tens of ms late; a link that stops
+  // being published is then held at its newest transform (docs/lidar3d.md).
+  static constexpr double kMaxWaitSeconds = 1.0;
+  std::deque<Queued> ready;
+  std::size_t waiting = 0;
+  replay::SweepOdometry sweep_odometry;  // for the 3D lidar's deskew
   bool mount_checked = false;
   std::size_t scans_without_tf = 0;
+
+  void push(ReplayEvent e) { ready.push_back({std::move(e), {}, 0.0, false}); }
+
+  // The waiting scans whose mounting is now known at their stamp (or whose wait is over,
+  // or the bag is): their sensor pose, or dropped when tf has none for that time.
+  void resolve(double now, bool at_end) {
+    for (auto it = ready.begin(); waiting > 0 && it != ready.end();) {
+      if (!it->waiting) {
+        ++it;
+        continue;
+      }
+      const double t = it->e.t;  // the scan's or the cloud's header stamp
+      if (!at_end && now - it->t_bag < kMaxWaitSeconds &&
+          !survey.tf.covers(plan.base_frame, it->frame, t)) {
+        ++it;
+        continue;
+      }
+      --waiting;
+      const auto mount = survey.tf.lookupAt(plan.base_frame, it->frame, t);
+      if (!mount) {
+        ++scans_without_tf;
+        it = ready.erase(it);
+        continue;
+      }
+      (it->e.type == ReplayEvent::Type::kPoints ? it->e.sweep.sensor_pose : it->e.scan.sensor_pose) =
+          *mount;
+      it->waiting = false;
+      ++it;
+    }
+  }
 
   Impl(const std::string& p, const RosbagReadOptions& options)
       : path(p),
@@ -324,7 +283,8 @@ struct RosbagSource::Impl {
         }) {
     choice.format = toString(survey.listing.format);
     choice.topics = survey.listing.topics;
-    choice.scan_topic = plan.scan->name;
+    choice.scan_topic = plan.scan ? plan.scan->name : "";
+    choice.cloud_topic = plan.cloud ? plan.cloud->name : "";
     choice.base_frame = plan.base_frame;
     choice.odom_source = plan.odom          ? plan.odom->name
                          : plan.tf_odometry ? "tf " + plan.odom_frame + " -> " + plan.base_frame
@@ -339,16 +299,18 @@ struct RosbagSource::Impl {
         onTf(m, t, t_bag);
       } else if (plan.odom && t.name == plan.odom->name) {
         const OdometryMsg o = decodeOdometry(m.data, t.encoding);
-        ready.push_back(ReplayEvent::odometryAt(o.header.stampSeconds(), t_bag, planar(o.pose),
+        push(ReplayEvent::odometryAt(o.header.stampSeconds(), t_bag, planar(o.pose),
                                                 where(m, reader.topics())));
       } else if (plan.imu && t.name == plan.imu->name) {
         const ImuMsg i = decodeImu(m.data, t.encoding);
         if (i.orientation_covariance0 == -1.0) return;  // ROS: no orientation estimate
-        ready.push_back(ReplayEvent::compassAt(i.header.stampSeconds(), t_bag,
+        push(ReplayEvent::compassAt(i.header.stampSeconds(), t_bag,
                                                yawOf(i.orientation.normalized()),
                                                where(m, reader.topics())));
-      } else if (t.name == plan.scan->name) {
+      } else if (plan.scan && t.name == plan.scan->name) {
         onScan(m, t, t_bag);
+      } else if (plan.cloud && t.name == plan.cloud->name) {
+        onCloud(m, t, t_bag);
       }
     } catch (const DecodeError& e) {
       throw decodeFailed(path, m, reader.topics(), e);
@@ -366,27 +328,39 @@ struct RosbagSource::Impl {
         continue;
       const auto pose = survey.tf.lookup(plan.odom_frame, plan.base_frame);
       if (!pose) continue;  // another link of the chain has not arrived yet
-      ready.push_back(ReplayEvent::odometryAt(x.header.stampSeconds(), t_bag, planar(*pose),
+      push(ReplayEvent::odometryAt(x.header.stampSeconds(), t_bag, planar(*pose),
                                               where(m, reader.topics())));
     }
+  }
+
+  // The sensor's frame must hang from the base frame somewhere in tf (checked once).
+  void checkMount(const std::string& frame, const std::string& at, const char* what) {
+    const TfTree& tf = survey.tf;
+    if (!mount_checked && frame != plan.base_frame && !tf.connected(plan.base_frame, frame)) {
+      throw io::InputError(path, at,
+                           "tf has no chain from " + plan.base_frame + " to the " + what + " frame '" +
+                               frame + "' (set the base frame?); its links: " + tf.describe());
+    }
+    mount_checked = true;
+  }
+
+  void onCloud(const BagMessage& m, const BagTopic& t, double t_bag) {
+    const PointCloud2Msg c = decodePointCloud2(m.data, t.encoding);
+    const std::string frame = frameName(c.header.frame_id);
+    const std::string at = where(m, reader.topics());
+    checkMount(frame, at, "lidar");
+    sensors::PointSweep sw = pointCloud2ToSweep(c);
+    sw.label = t.name;
+    const double stamp = sw.t;
+    ready.push_back({ReplayEvent::pointsAt(stamp, t_bag, std::move(sw), at), frame, t_bag, true});
+    ++waiting;
   }
 
   void onScan(const BagMessage& m, const BagTopic& t, double t_bag) {
     LaserScanMsg s = decodeLaserScan(m.data, t.encoding);
     const std::string frame = frameName(s.header.frame_id);
     const std::string at = where(m, reader.topics());
-    const TfTree& tf = survey.tf;
-    if (!mount_checked && frame != plan.base_frame && !tf.connected(plan.base_frame, frame)) {
-      throw io::InputError(path, at,
-                           "tf has no chain from " + plan.base_frame + " to the laser frame '" +
-                               frame + "' (set the base frame?); its links: " + tf.describe());
-    }
-    mount_checked = true;
-    const auto mount = tf.lookup(plan.base_frame, frame);
-    if (!mount) {
-      ++scans_without_tf;
-      return;
-    }
+    checkMount(frame, at, "laser");
     sensors::LaserScan l;
     l.t = s.header.stampSeconds();
     l.t_logger = t_bag;
@@ -396,9 +370,9 @@ struct RosbagSource::Impl {
     l.angle_step_rad = s.angle_increment;
     l.range_min_m = s.range_min;
     l.range_max_m = s.range_max;
-    l.sensor_pose = *mount;
     const double stamp = l.t;
-    ready.push_back(ReplayEvent::scanAt(stamp, t_bag, std::move(l), at));
+    ready.push_back({ReplayEvent::scanAt(stamp, t_bag, std::move(l), at), frame, t_bag, true});
+    ++waiting;
   }
 };
 
@@ -414,13 +388,19 @@ RosbagSource::~RosbagSource() = default;
 
 std::optional<ReplayEvent> RosbagSource::next() {
   Impl& b = *impl_;
-  while (b.ready.empty()) {
+  while (b.ready.empty() || b.ready.front().waiting) {
     BagMessage m;
-    if (!b.reader.next(m)) return std::nullopt;
+    if (!b.reader.next(m)) {
+      b.resolve(0.0, true);
+      if (b.ready.empty()) return std::nullopt;
+      continue;
+    }
     b.onMessage(m);
+    if (b.waiting > 0) b.resolve(seconds(m.log_time_ns), false);
   }
-  ReplayEvent e = std::move(b.ready.front());
+  ReplayEvent e = std::move(b.ready.front().e);
   b.ready.pop_front();
+  b.sweep_odometry.pass(e);
   if (e.type == ReplayEvent::Type::kOdometry) info_.has_odometry = true;
   return e;
 }
@@ -437,6 +417,7 @@ RosbagContents readRosbag(const std::string& path, const RosbagReadOptions& opti
   out.format = c.format;
   out.topics = c.topics;
   out.scan_topic = c.scan_topic;
+  out.cloud_topic = c.cloud_topic;
   out.odom_source = c.odom_source;
   out.base_frame = c.base_frame;
   out.scans_without_tf = source.scansWithoutTf();

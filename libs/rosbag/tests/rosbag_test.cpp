@@ -175,6 +175,62 @@ TEST_P(KnownBag, CompassIsTheImuYawWhereTheImuHasOne) {
 INSTANTIATE_TEST_SUITE_P(Containers, KnownBag, ::testing::ValuesIn(kKinds),
                          paramName);
 
+// The tilting laser through tf (issue 25): a joint at 200 Hz, scans at 40 Hz between its
+// samples. The mounting at each scan's stamp is the analytic one (the script's triangle
+// wave, its turns on joint samples, so interpolating the samples is exact), whether the
+// joint's transforms arrive on time, 30 ms late, or late and out of order.
+class TiltBag : public ::testing::TestWithParam<std::string> {};
+
+double tiltAt(double t) {  // scripts/make-test-bags.py's tilt_deg, in radians
+  const double phase = std::fmod(t - 200.0, 2.0);
+  return (-50.0 + 50.0 * (phase <= 1.0 ? phase : 2.0 - phase)) * M_PI / 180.0;
+}
+
+Eigen::Isometry3d tiltMount(double t) {
+  return Eigen::Translation3d(0.1, 0.0, 0.5) * Eigen::AngleAxisd(tiltAt(t), Eigen::Vector3d::UnitY()) *
+         Eigen::Translation3d(0.05, 0.0, 0.02);
+}
+
+std::vector<RosbagEvent> tiltScans(const std::string& variant, const std::string& kind) {
+  const RosbagContents c = readRosbag(bagPath("tilt-" + variant, kind));
+  EXPECT_TRUE(c.error.empty()) << c.error;
+  EXPECT_EQ(c.scans_without_tf, 0u) << variant;
+  std::vector<RosbagEvent> scans;
+  for (const RosbagEvent& e : c.events) {
+    if (e.type == RosbagEvent::Type::kScan) scans.push_back(e);
+  }
+  return scans;
+}
+
+TEST_P(TiltBag, MountingIsTheJointAtEachScansStampWhateverItsArrival) {
+  for (const std::string variant : {"ontime", "late", "shuffled"}) {
+    const std::vector<RosbagEvent> scans = tiltScans(variant, GetParam());
+    ASSERT_EQ(scans.size(), 159u) << variant;
+    double worst = 0.0;
+    for (const RosbagEvent& s : scans) {
+      const Eigen::Isometry3d want = tiltMount(s.t);
+      worst = std::max({worst, (s.scan.sensor_pose.translation() - want.translation()).norm(),
+                        (s.scan.sensor_pose.linear() - want.linear()).norm()});
+    }
+    EXPECT_LT(worst, 1e-9) << variant;
+  }
+}
+
+TEST_P(TiltBag, LateAndOnTimeJointsGiveTheSamePosesAndOrder) {
+  const std::vector<RosbagEvent> on = tiltScans("ontime", GetParam());
+  for (const std::string variant : {"late", "shuffled"}) {
+    const std::vector<RosbagEvent> late = tiltScans(variant, GetParam());
+    ASSERT_EQ(late.size(), on.size());
+    for (std::size_t i = 0; i < on.size(); ++i) {
+      EXPECT_EQ(late[i].t, on[i].t);
+      EXPECT_LT((late[i].scan.sensor_pose.matrix() - on[i].scan.sensor_pose.matrix()).norm(), 1e-12)
+          << variant << " scan " << i;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Containers, TiltBag, ::testing::Values("ros1", "mcap"));
+
 class BadBag : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadBag, NoLaserTopicListsTheTopicsThereAre) {

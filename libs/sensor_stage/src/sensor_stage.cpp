@@ -8,6 +8,7 @@
 #include "pm/msl/camera.hpp"
 #include "pm/msl/lut_file.hpp"
 #include "pm/rosbag/bag.hpp"
+#include "pm/sensors/lidar3d.hpp"
 #include "pm/sensors/tilting_laser.hpp"
 #include "pm/io/text.hpp"
 
@@ -51,6 +52,27 @@ class TiltingLaserStage : public SensorStage {
   sensors::TiltRateEstimator rates_;
 };
 
+// A 3D lidar's sweep: band, deskew, selection (pm/sensors/lidar3d.hpp). The sweep's
+// sensor pose is the log's (rawlog sensorPose, bag tf); sweeps without per-point times
+// get them from the azimuth.
+class LidarStage : public SensorStage {
+ public:
+  explicit LidarStage(const sensors::Lidar3DParams& p) : p_(p) { p_.validate(); }
+  const char* name() const override { return "3D lidar"; }
+  StepInput stepInput() const override { return StepInput::kPoints; }
+  PointCloud fromPoints(const PointScan& scan) override {
+    if (scan.dt_s.empty() && p_.sweep_period_s > 0) {
+      PointScan timed = scan;
+      timed.dt_s = sensors::azimuthTimes(scan.points, p_);
+      return sensors::lidarSweepToPoints(timed, p_);
+    }
+    return sensors::lidarSweepToPoints(scan, p_);
+  }
+
+ private:
+  sensors::Lidar3DParams p_;
+};
+
 class CameraStage : public SensorStage {
  public:
   CameraStage(const vision::VisionParams& p, vision::ColourLut lut) : camera_(p, std::move(lut)) {}
@@ -86,7 +108,7 @@ bool SensorStage::isStep(const ReplayEvent& e) const {
   switch (stepInput()) {
     case StepInput::kLaserScan: return e.type == ReplayEvent::Type::kScan;
     case StepInput::kImage: return e.type == ReplayEvent::Type::kImage;
-    case StepInput::kPoints: return false;  // no log event carries a point cloud yet
+    case StepInput::kPoints: return e.type == ReplayEvent::Type::kPoints;
   }
   return false;
 }
@@ -104,6 +126,7 @@ std::unique_ptr<SensorStage> makeSensorStage(const config::LocalizeConfig& cfg,
                          "--lut needs a config with the camera's [mirror] section (configs/msl.ini)");
   }
   if (cfg.tilting) return std::make_unique<TiltingLaserStage>(*cfg.tilting);
+  if (cfg.lidar) return std::make_unique<LidarStage>(*cfg.lidar);
   return std::make_unique<PlanarLaserStage>(cfg.laser);
 }
 
@@ -117,9 +140,11 @@ void checkMap(const config::LocalizeConfig& cfg, const mapfile::MapData& map,
                              fmt("%g", map.dMax()) + " m (" + names.map +
                              "); rebuild the map with --d-max >= Lc");
   }
-  if (cfg.tilting && !map.is3D()) {
-    throw io::InputError(names.map, "", "a 2D map, but the config's [tilting_laser] stage needs the "
-                                        "3D field of an OctoMap (pm-map-build MAP.bt)");
+  if ((cfg.tilting || cfg.lidar) && !map.is3D()) {
+    throw io::InputError(names.map, "", std::string("a 2D map, but the config's ") +
+                                            (cfg.lidar ? "[lidar3d]" : "[tilting_laser]") +
+                                            " stage needs the 3D field of an OctoMap "
+                                            "(pm-map-build MAP.bt)");
   }
 }
 
@@ -135,6 +160,11 @@ void requireLog(const std::string& path) {
 std::size_t countSteps(const SensorStage& stage, const replay::ReplayLog& log) {
   const auto n = static_cast<std::size_t>(std::count_if(
       log.events.begin(), log.events.end(), [&](const ReplayEvent& e) { return stage.isStep(e); }));
+  if (n == 0 && stage.stepInput() == StepInput::kPoints && log.error.empty()) {
+    throw io::InputError(log.file, "", "the config describes a 3D lidar ([lidar3d]) but the log holds "
+                                       "no point cloud (CObservationPointCloud, "
+                                       "CObservationVelodyneScan, sensor_msgs/PointCloud2)");
+  }
   if (n == 0 && stage.stepInput() == StepInput::kImage) {
     throw io::InputError(log.file, "", "the config describes a camera ([mirror]) but the log holds no "
                                        "camera image (CObservationImage)");
@@ -146,6 +176,10 @@ std::size_t countSteps(const SensorStage& stage, const replay::ReplayLog& log) {
 }
 
 std::string noStepsMessage(const SensorStage& stage) {
+  if (stage.stepInput() == StepInput::kPoints) {
+    return "the log holds no point cloud for the 3D lidar stage (only odometry, laser scans or "
+           "compass records, or none at all)";
+  }
   return std::string("the log holds no laser scan for the ") + stage.name() +
          " stage (only odometry or compass records, or none at all)";
 }
@@ -153,6 +187,7 @@ std::string noStepsMessage(const SensorStage& stage) {
 PointCloud stepPoints(SensorStage& stage, const ReplayEvent& e, const std::string& log) {
   try {
     if (e.type == ReplayEvent::Type::kImage) return stage.fromImage(msl::logFrame(e.image, log, e.where));
+    if (e.type == ReplayEvent::Type::kPoints) return stage.fromPoints(e.sweep);
     return stage.fromScan(e.scan);
   } catch (const StageError& bad) {
     throw io::InputError(log, e.where, bad.what());

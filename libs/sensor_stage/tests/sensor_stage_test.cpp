@@ -7,6 +7,7 @@
 
 #include "pm/io/error.hpp"
 #include "pm/sensor_stage/sensor_stage.hpp"
+#include "pm/sensors/lidar3d.hpp"
 #include "pm/sensors/tilting_laser.hpp"
 
 namespace pm::sensor_stage {
@@ -191,6 +192,47 @@ TEST(SensorStage, AReplayedStepsStageErrorNamesTheLogAndTheEntry) {
   e.scan.sensor_pose = Eigen::Isometry3d::Identity();
   const std::string msg = errorOf([&] { stepPoints(*stage, e, "run.rawlog"); });
   EXPECT_EQ(msg.rfind("run.rawlog:entry 7: ", 0), 0u) << msg;
+}
+
+// The 3D lidar's stage (issue 25): [lidar3d] chooses it, its steps are point clouds, a
+// sweep gives what pm/sensors' function gives it (with azimuth times when it has none),
+// a log without point clouds and a 2D map are errors that say so.
+TEST(SensorStage, TheLidarStageTakesPointCloudsThroughItsSensorsFunction) {
+  config::LocalizeConfig cfg;
+  cfg.lidar.emplace();
+  cfg.lidar->voxel_m = 0.0;
+  const auto stage = makeSensorStage(cfg, kNames);
+  EXPECT_STREQ(stage->name(), "3D lidar");
+  EXPECT_EQ(stage->stepInput(), StepInput::kPoints);
+  ReplayEvent e;
+  e.type = ReplayEvent::Type::kPoints;
+  e.sweep.t = 5.0;
+  e.sweep.points.resize(3, 3);
+  e.sweep.points << 3, 0, -3,  //
+      0, -3, 0,                //
+      2, 2.5, 1.0;             // the last one below z_min
+  e.sweep.odometry = {{4.9, {0, 0, 0}}, {5.0, {0.1, 0, 0.05}}};
+  EXPECT_TRUE(stage->isStep(e));
+  ReplayEvent scan;
+  scan.type = ReplayEvent::Type::kScan;
+  EXPECT_FALSE(stage->isStep(scan));
+  const PointCloud got = stepPoints(*stage, e, "run.rawlog");
+  sensors::PointSweep timed = e.sweep;
+  timed.dt_s = sensors::azimuthTimes(timed.points, *cfg.lidar);
+  const PointCloud want = sensors::lidarSweepToPoints(timed, *cfg.lidar);
+  ASSERT_EQ(got.cols(), 2);
+  EXPECT_EQ(got, want);
+  EXPECT_GT((got.col(0) - Eigen::Vector3f(3, 0, 2)).norm(), 0.05f);  // deskewed: it moved
+  replay::ReplayLog log;
+  log.file = "run.rawlog";
+  log.events = {scan};
+  EXPECT_EQ(errorOf([&] { countSteps(*stage, log); }),
+            "run.rawlog: the config describes a 3D lidar ([lidar3d]) but the log holds no point "
+            "cloud (CObservationPointCloud, CObservationVelodyneScan, sensor_msgs/PointCloud2)");
+  EXPECT_EQ(errorOf([&] { checkMap(cfg, map2D(2.0), kNames); }),
+            "site.pmmap: a 2D map, but the config's [lidar3d] stage needs the 3D field of an "
+            "OctoMap (pm-map-build MAP.bt)");
+  EXPECT_NO_THROW(checkMap(cfg, map3D(), kNames));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "pm/localize/localizer.hpp"
 #include "pm/replay/replay.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/lidar3d.hpp"
 #include "pm/sensors/tilting_laser.hpp"
 #include "pm/vision/params.hpp"
 
@@ -23,6 +24,9 @@ struct LocalizeConfig {
   // [tilting_laser]: when the section is present, scans go through the tilting laser's
   // 3D stage (its mount, sweep and z_min) instead of [laser] (docs/robvigil.md).
   std::optional<sensors::TiltingLaserParams> tilting;
+  // [lidar3d]: when the section is present, a 3D lidar's sweeps (point clouds) are the
+  // steps, through its band, deskew and selection (docs/lidar3d.md).
+  std::optional<sensors::Lidar3DParams> lidar;
   replay::ReplayParams replay;         // [log]
   // [lut], [mirror], [scan]: an MSL camera (docs/msl.md). Present when the file has a
   // [mirror] section; the log's camera images are then replayed (replay.read_images).
@@ -35,7 +39,7 @@ struct LocalizeConfig {
 // library does not depend on the evaluation code.
 inline constexpr const char* kReferenceCompassSection = "compass";
 
-// Sections: [log], [laser], [tilting_laser], [tracking], [odometry], [odometry_check],
+// Sections: [log], [laser], [tilting_laser], [lidar3d], [tracking], [odometry], [odometry_check],
 // [match], [rprop], [global], [lost], and for an MSL camera [lut], [mirror], [scan].
 void readConfig(io::ConfigReader& reader, LocalizeConfig& config);
 // readConfig on the file, then its unknown keys rejected; a [compass] section is allowed

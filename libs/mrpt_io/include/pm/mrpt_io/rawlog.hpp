@@ -32,6 +32,10 @@ struct RawlogReadOptions {
   // keeps them in, "<rawlog name without extension>_Images" beside the rawlog.
   bool read_images = false;
   std::string image_label;
+  // Which 3D lidar (CObservationPointCloud, CObservationVelodyneScan) to keep; empty: the
+  // only one. Each sweep's event carries the odometry events handed out in the second
+  // before it (PointSweep::odometry), for the deskew.
+  std::string lidar_label;
 };
 
 // What a pass over the whole rawlog finds, before any event is handed out: the labels
@@ -40,6 +44,7 @@ struct RawlogSurvey {
   std::vector<std::string> laser_labels;    // every 2D laser label, in first-seen order
   std::vector<std::string> compass_labels;  // every IMU label with a valid yaw, likewise
   std::vector<std::string> image_labels;    // every camera (CObservationImage) label
+  std::vector<std::string> lidar_labels;    // every 3D lidar label (point clouds, Velodyne)
   bool action_odometry = false;             // CActionRobotMovement2D increments
   bool observation_odometry = false;        // CObservationOdometry poses
   // True for the action/sensory-frame layout, false for a stream of observations.
@@ -83,6 +88,7 @@ struct RawlogContents {
   std::vector<std::string> laser_labels;  // as RawlogSurvey
   std::vector<std::string> compass_labels;
   std::vector<std::string> image_labels;
+  std::vector<std::string> lidar_labels;
   std::size_t entries = 0;  // entries read completely
   std::string error;        // as RawlogSurvey::error
   bool has_odometry = false;

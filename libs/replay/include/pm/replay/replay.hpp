@@ -39,6 +39,10 @@ struct ReplayParams {
   std::string base_frame;
   // Which camera of a rawlog (CObservationImage; empty: the only one).
   std::string camera_label;
+  // Which 3D lidar of a rawlog (CObservationPointCloud / CObservationVelodyneScan; empty:
+  // the only one), or the sensor_msgs/PointCloud2 topic of a ROS bag (empty: /points,
+  // else the only one), docs/lidar3d.md.
+  std::string lidar_label;
   // Camera images become kImage events (set by the config when it has the vision
   // sections, docs/msl.md); off, a log's images are skipped.
   bool read_images = false;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pm/rosbag/bag.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::rosbag {
 
@@ -58,10 +59,35 @@ struct TransformMsg {
   Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();  // child in parent
 };
 
+// sensor_msgs/PointCloud2 (issue 25): the layout and the raw point bytes.
+struct PointFieldMsg {
+  std::string name;
+  std::uint32_t offset = 0;
+  std::uint8_t datatype = 0;  // 1..8: INT8 UINT8 INT16 UINT16 INT32 UINT32 FLOAT32 FLOAT64
+  std::uint32_t count = 1;
+};
+struct PointCloud2Msg {
+  Header header;
+  std::uint32_t height = 0, width = 0;
+  std::vector<PointFieldMsg> fields;
+  bool is_bigendian = false;
+  std::uint32_t point_step = 0, row_step = 0;
+  std::string data;
+};
+
 LaserScanMsg decodeLaserScan(std::string_view bytes, Encoding enc);
 OdometryMsg decodeOdometry(std::string_view bytes, Encoding enc);
 ImuMsg decodeImu(std::string_view bytes, Encoding enc);
 std::vector<TransformMsg> decodeTfMessage(std::string_view bytes, Encoding enc);
+PointCloud2Msg decodePointCloud2(std::string_view bytes, Encoding enc);
+
+// A PointCloud2's points as a sweep (sensor frame; sensor_pose and odometry left to the
+// caller): x, y, z (FLOAT32 or FLOAT64; NaN points dropped) and the per-point time where
+// the drivers write one: `time` (FLOAT32/64 seconds after the stamp: Velodyne), `t`
+// (UINT32 nanoseconds after the stamp: Ouster) or `timestamp` (FLOAT64 absolute seconds:
+// Hesai). Throws DecodeError (byte 0) for a layout without x, y, z, a field outside the
+// point, data shorter than width * height * point_step, or big-endian data.
+sensors::PointSweep pointCloud2ToSweep(const PointCloud2Msg& m);
 
 // The double nearest to sec + nanosec / 1e9, correctly rounded (through the decimal
 // text): a stamp split exactly from a decimal time (a CARMEN log's "976052857.337530")

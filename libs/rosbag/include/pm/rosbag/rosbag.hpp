@@ -16,8 +16,13 @@
 namespace pm::rosbag {
 
 struct RosbagReadOptions {
-  // Empty: "/scan" when the bag has it, else the only sensor_msgs/LaserScan topic.
+  // Empty: "/scan" when the bag has it, else the only sensor_msgs/LaserScan topic (none
+  // needed in a bag with a point cloud topic).
   std::string scan_topic;
+  // A 3D lidar's sensor_msgs/PointCloud2 (issue 25). Empty: "/points" when the bag has it,
+  // else the only PointCloud2 topic, else none. Its sweeps become kPoints events with the
+  // mounting from tf at their stamps and the odometry of the second before them.
+  std::string cloud_topic;
   // nav_msgs/Odometry topic. Empty: "/odom" when the bag has it and odom_frame is empty,
   // else tf (odom_frame -> base_frame) when /tf links them, else no odometry. A topic
   // named here wins over odom_frame.
@@ -40,6 +45,7 @@ struct RosbagChoice {
   std::string format;                               // toString(BagFormat)
   std::vector<BagTopic> topics;                     // everything the bag holds, with counts
   std::string scan_topic, odom_source, base_frame;  // odom_source: "/odom" or "tf odom -> ..."
+  std::string cloud_topic;                          // "" without a point cloud topic
 };
 
 // A bag read while it is replayed. Opening it reads the bag once through, decoding only
@@ -54,7 +60,13 @@ struct RosbagChoice {
 // message that does not decode, no tf chain from the base frame to the odometry frame,
 // and BagReader's errors. next() throws for a message that does not decode (naming the
 // message and byte) and for no tf chain from the base frame to the laser frame (at the
-// first scan). A truncated or damaged bag keeps the events before the place: info().error
+// first scan).
+//
+// A scan's (or a cloud's) mounting is tf at its header stamp: a moving link (a tilt joint
+// in /tf) interpolated between its transforms around the stamp, whatever order they were
+// recorded in; the scan waits (up to 1 s of bag time) for the link's transforms to pass
+// its stamp, so joint transforms recorded late give the same poses as on-time ones
+// (docs/lidar3d.md). Events keep bag order. A truncated or damaged bag keeps the events before the place: info().error
 // says where.
 class RosbagSource : public replay::LogReader {
  public:
@@ -78,6 +90,7 @@ struct RosbagContents {
   std::vector<BagTopic> topics;     // everything the bag holds, with counts
   std::vector<RosbagEvent> events;  // bag (file) order
   std::string scan_topic, odom_source, base_frame;  // as RosbagChoice
+  std::string cloud_topic;
   std::size_t scans_without_tf = 0;  // scans before their mounting's tf arrived (dropped)
   bool has_odometry = false;
   bool has_compass = false;

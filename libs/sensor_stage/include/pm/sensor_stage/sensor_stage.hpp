@@ -9,6 +9,7 @@
 //   config has           stage           steps are        map
 //   neither below        planar laser    laser scans      2D or 3D
 //   [tilting_laser]      tilting laser   laser scans      3D (an OctoMap's field)
+//   [lidar3d]            3D lidar        point clouds     3D (an OctoMap's field)
 //   [mirror] ...         MSL camera      camera images    the field's
 //
 // No I/O in the stages themselves: a logged camera frame is read from its file by
@@ -26,19 +27,16 @@
 #include "pm/mapfile/pmmap.hpp"
 #include "pm/replay/replay.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::sensor_stage {
 
-// What a stage takes as its steps (kPoints: issue 25's 3D lidar; no stage takes it yet).
+// What a stage takes as its steps (kPoints: a 3D lidar's sweeps, docs/lidar3d.md).
 enum class StepInput { kLaserScan, kImage, kPoints };
 
-// A 3D lidar's sweep: points in the sensor's frame and the sensor's pose in the vehicle
-// frame (the seam issue 25's point-cloud stage fills).
-struct PointScan {
-  double t = 0.0;
-  PointCloud points = PointCloud(3, 0);
-  Eigen::Isometry3d sensor_pose = Eigen::Isometry3d::Identity();
-};
+// A 3D lidar's sweep: points in the sensor's frame, their times, the sensor's pose in the
+// vehicle frame and the odometry before it (pm/sensors/lidar3d.hpp).
+using PointScan = sensors::PointSweep;
 
 // A reading the stage cannot use (a tilting laser's pose that is no tilt of its mount, a
 // camera frame of another size than the first). The caller names the file and the entry.
@@ -50,7 +48,7 @@ class StageError : public std::runtime_error {
 class SensorStage {
  public:
   virtual ~SensorStage() = default;
-  virtual const char* name() const = 0;  // "planar laser", "tilting laser", "MSL camera"
+  virtual const char* name() const = 0;  // "planar laser", "tilting laser", "3D lidar", "MSL camera"
   virtual StepInput stepInput() const = 0;
 
   // A laser scan -> vehicle-frame points. `measured_tilt_rad`: a live tilting laser's
@@ -62,8 +60,8 @@ class SensorStage {
   // An 8-bit BGR camera image -> vehicle-frame points. Throws StageError (size or type
   // unlike the first image's); std::logic_error for a stage whose steps are not images.
   virtual PointCloud fromImage(const cv::Mat& bgr);
-  // A point cloud -> vehicle-frame points (issue 25: the 3D lidar's stage overrides it;
-  // every stage today throws std::logic_error).
+  // A 3D lidar's sweep -> vehicle-frame points (the 3D lidar's stage; the others throw
+  // std::logic_error).
   virtual PointCloud fromPoints(const PointScan& scan);
 
   // Whether a replayed event is one of this stage's steps (a scan for the lasers, an

@@ -5,6 +5,7 @@
 // localiser and the on-robot program consume these without knowing the format.
 
 #include <cstddef>
+#include <deque>
 #include <optional>
 #include <string>
 #include <utility>
@@ -13,17 +14,19 @@
 #include "pm/common/pose.hpp"
 #include "pm/sensors/camera_image.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::replay {
 
 struct ReplayEvent {
-  enum class Type { kOdometry, kScan, kCompass, kImage };
+  enum class Type { kOdometry, kScan, kCompass, kImage, kPoints };
   Type type = Type::kOdometry;
   double t = 0.0;         // the timestamp outputs use (CARMEN: ipc_ts; bag: header stamp)
   double t_logger = 0.0;  // CARMEN logger_ts / bag receive time (the logs' shared clock); else = t
   Pose2D odometry;        // kOdometry: cumulative odometry pose
   sensors::LaserScan scan;           // kScan
   sensors::CameraImage image;        // kImage: the camera frame (file or pixels)
+  sensors::PointSweep sweep;         // kPoints: a 3D lidar's sweep (issue 25)
   double compass_heading_rad = 0.0;  // kCompass: heading in the compass's frame
   std::string where;                 // "line 123" / "entry 45" / "message 6 (/scan)", for messages
 
@@ -43,6 +46,11 @@ struct ReplayEvent {
     e.compass_heading_rad = heading_rad;
     return e;
   }
+  static ReplayEvent pointsAt(double t, double t_logger, sensors::PointSweep s, std::string where) {
+    ReplayEvent e = at(Type::kPoints, t, t_logger, std::move(where));
+    e.sweep = std::move(s);
+    return e;
+  }
   static ReplayEvent imageAt(double t, sensors::CameraImage image, std::string where) {
     ReplayEvent e = at(Type::kImage, t, t, std::move(where));
     e.image = std::move(image);
@@ -58,6 +66,25 @@ struct ReplayEvent {
     e.where = std::move(where);
     return e;
   }
+};
+
+// The odometry handed out in the last second, attached to each 3D lidar sweep as it is
+// handed out (PointSweep::odometry, what its stage's deskew interpolates): the readers
+// pass every event they hand out through pass().
+class SweepOdometry {
+ public:
+  void pass(ReplayEvent& e) {
+    constexpr double kKeepSeconds = 1.0;
+    if (e.type == ReplayEvent::Type::kOdometry) {
+      recent_.push_back({e.t, e.odometry});
+      while (recent_.size() > 2 && recent_.front().t < e.t - kKeepSeconds) recent_.pop_front();
+    } else if (e.type == ReplayEvent::Type::kPoints) {
+      e.sweep.odometry.assign(recent_.begin(), recent_.end());
+    }
+  }
+
+ private:
+  std::deque<sensors::OdometrySample> recent_;
 };
 
 struct ReplayLog {
