@@ -1,6 +1,8 @@
 #include "pm/sim_robvigil/simulate.hpp"
 
 #include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/maps/CSimplePointsMap.h>
+#include <mrpt/obs/CObservationPointCloud.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationOdometry.h>
@@ -24,6 +26,7 @@
 #include "pm/io/error.hpp"
 #include "pm/io/octomap_file.hpp"
 #include "pm/io/tum.hpp"
+#include "pm/rosbag/ros1_writer.hpp"
 
 namespace pm::sim_robvigil {
 namespace {
@@ -360,17 +363,26 @@ class Simulation {
   }
 
   SimSummary run(const std::string& dir) {
-    double t = 0.0, next_scan = 0.0, next_compass = 0.0;
+    double t = 0.0, next_scan = 0.0, next_compass = 0.0, next_odometry = 0.0;
+    const bool lidar = p_.sensor == SimSensor::kLidar3D;
+    const double scan_period = lidar ? p_.lidar.sweep_s : p_.scan_period_s;
     while (t <= p_.seconds + 1e-9) {
       if (t >= next_scan - 1e-9) {
-        next_scan += p_.scan_period_s;
+        next_scan += scan_period;
         emitScans(t);
+      } else if (lidar && t >= next_odometry - 1e-9) {
+        emitOdometry(t);
       }
+      if (lidar && t >= next_odometry - 1e-9) next_odometry += 1.0 / p_.odometry_rate_hz;
       if (t >= next_compass - 1e-9) {
         next_compass += 1.0 / p_.compass_rate_hz;
         emitCompass(t);
       }
+      if (!p_.bag_path.empty()) step_times_.push_back(t);
+      const Eigen::Vector2d pos0 = robot_.pos;
+      const double heading0 = robot_.heading;
       const auto [d, dth] = driveRobot();
+      if (lidar) fireLidar(t, pos0, heading0);
       countOdometry(d, dth);
       walkPeople();
       t += kDt;
@@ -474,15 +486,92 @@ class Simulation {
     return s;
   }
 
-  // Odometry, the tilting laser and the planar laser at the scan time, and the truth.
-  void emitScans(double t) {
+  void emitOdometry(double t) {
     auto o = std::make_shared<mrpt::obs::CObservationOdometry>();
     o->sensorLabel = "ODOMETRY";
     o->timestamp = mrpt::Clock::fromDouble(kT0 + t);
     o->odometry = odo_;
     objs_.push_back(o);
-    const double tilt0 = servoTilt(p_.mount, t);
-    objs_.push_back(scanObs("TILT_LASER", laserOnVehicle(p_.mount, tilt0), t, true));
+  }
+
+  CPose3D lidarMount() const { return CPose3D(p_.lidar.x_m, p_.lidar.y_m, p_.lidar.z_m, 0, 0, 0); }
+
+  // The lidar's firings in the drive step [t, t + kDt): each at its own time, from the
+  // robot's pose then (between its poses before and after the step), into the sweep.
+  void fireLidar(double t, const Eigen::Vector2d& pos0, double heading0) {
+    const LidarSimParams& L = p_.lidar;
+    const int per_turn = static_cast<int>(std::lround(360.0 / L.azimuth_step_deg));
+    const double fire_dt = L.sweep_s / per_turn;
+    const CPose3D mount = lidarMount();
+    for (;;) {
+      const double tf = sweep_t0_ + fired_ * fire_dt;  // the next firing's time
+      if (tf >= t + kDt - 1e-12) break;
+      const double f = std::clamp((tf - t) / kDt, 0.0, 1.0);
+      const double th = heading0 + f * wrap(robot_.heading - heading0);
+      const Eigen::Vector2d xy = pos0 + f * (robot_.pos - pos0);
+      const CPose3D sensor = CPose3D(xy.x(), xy.y(), 0.0, th, 0, 0) + mount;
+      const double az = (fired_ % per_turn) * L.azimuth_step_deg * kPi / 180.0;
+      for (int b = 0; b < L.beams; ++b) {
+        const double el = (L.elevation_min_deg + b * L.elevation_step_deg) * kPi / 180.0;
+        // clockwise seen from above: azimuth a points along (cos a, -sin a)
+        const Eigen::Vector3d dir(std::cos(el) * std::cos(az), -std::cos(el) * std::sin(az), std::sin(el));
+        const double r = lidarRange(sensor, dir);
+        if (r > 0) {
+          sweep_.push_back((r * dir).cast<float>());
+          sweep_dt_.push_back(static_cast<float>(tf - (sweep_t0_ + L.sweep_s)));
+        }
+      }
+      ++fired_;
+    }
+  }
+
+  // One lidar firing: the range along dir (sensor frame) from `world`, or 0 for no echo.
+  double lidarRange(const CPose3D& world, const Eigen::Vector3d& dir) {
+    const mrpt::math::TPoint3D tip = world.composePoint(mrpt::math::TPoint3D(dir.x(), dir.y(), dir.z()));
+    const Eigen::Vector3d o(world.x(), world.y(), world.z());
+    const Eigen::Vector3d d = Eigen::Vector3d(tip.x, tip.y, tip.z) - o;
+    double r = p_.lidar.range_max_m;
+    octomap::point3d end;
+    const octomap::point3d oo(float(o.x()), float(o.y()), float(o.z()));
+    const octomap::point3d dd(float(d.x()), float(d.y()), float(d.z()));
+    if (tree_->castRay(oo, dd, end, true, p_.lidar.range_max_m)) r = surfaceRange(*tree_, oo, dd, end);
+    r = hitPeople(people_, p_.person_radius_m, o, d, r);
+    const bool echo = r < p_.lidar.range_max_m && uni_(rng_) >= p_.lidar.dropout;
+    const double noise = p_.lidar.sigma_m * gauss_(rng_);
+    return echo ? std::max(r + noise, 0.01) : 0.0;
+  }
+
+  // The sweep that ended at t as a CObservationPointCloud (points in the sensor frame, in
+  // firing order), stamped at its end; the next sweep starts at t.
+  void emitSweep(double t) {
+    if (!sweep_.empty()) {
+      auto pc = std::make_shared<mrpt::obs::CObservationPointCloud>();
+      pc->sensorLabel = "LIDAR3D";
+      pc->timestamp = mrpt::Clock::fromDouble(kT0 + t);
+      pc->sensorPose = lidarMount();
+      auto map = std::make_shared<mrpt::maps::CSimplePointsMap>();
+      map->reserve(sweep_.size());
+      for (const Eigen::Vector3f& q : sweep_) map->insertPointFast(q.x(), q.y(), q.z());
+      pc->pointcloud = map;
+      objs_.push_back(pc);
+      sum_.lidar_points += sweep_.size();
+      sweep_times_.push_back(sweep_dt_);
+    }
+    sweep_.clear();
+    sweep_dt_.clear();
+    sweep_t0_ = t;
+    fired_ = 0;
+  }
+
+  // Odometry, the main sensor and the planar laser at the scan time, and the truth.
+  void emitScans(double t) {
+    emitOdometry(t);
+    if (p_.sensor == SimSensor::kTilting) {
+      const double tilt0 = servoTilt(p_.mount, t);
+      objs_.push_back(scanObs("TILT_LASER", laserOnVehicle(p_.mount, tilt0), t, true));
+    } else if (p_.sensor == SimSensor::kLidar3D) {
+      emitSweep(t);
+    }
     if (p_.planar_laser) {
       objs_.push_back(
           scanObs("LASER_2D", CPose3D(p_.planar_x_m, 0, p_.planar_height_m, 0, 0, 0), t, false));
@@ -571,12 +660,78 @@ class Simulation {
       for (const auto& o : objs_) ar << *o;
     }
     std::filesystem::rename(tmp, log_path);
+    if (!p_.bag_path.empty()) writeBag();
     std::vector<pm::io::TumPose> truth;
     for (std::size_t i = 0; i < sum_.truth.size(); ++i) truth.push_back({sum_.t[i], sum_.truth[i]});
     pm::io::writeFileAtomically(
         dir + "/truth.tum",
         pm::io::formatTum(truth,
                           "pm-simulate robvigil ground truth: the vehicle pose at each scan"));
+  }
+
+  // The run as a ROS 1 bag, message by message in time order (see SimParams::bag_path).
+  void writeBag() const {
+    using rosbag::RosTime;
+    rosbag::Ros1BagWriter bag(p_.bag_path);
+    const RosTime t0 = RosTime::fromSeconds(kT0);
+    std::vector<rosbag::Ros1Transform> mounts = {
+        {t0, "base_link", "lidar", isometry(lidarMount())},
+        {t0, "base_link", "laser_2d", isometry(CPose3D(p_.planar_x_m, 0, p_.planar_height_m, 0, 0, 0))}};
+    bag.tf("/tf_static", mounts, t0);
+    std::size_t joint = 0, sweep = 0;
+    const bool tilting = p_.sensor == SimSensor::kTilting;
+    for (const auto& obj : objs_) {
+      const double t = mrpt::Clock::toDouble(dynamic_cast<const mrpt::obs::CObservation&>(*obj).timestamp);
+      // the tilt joint up to this message's time (the samples at the scan times included)
+      for (; tilting && joint < step_times_.size() && kT0 + step_times_[joint] <= t; ++joint) {
+        const RosTime st = RosTime::fromSeconds(kT0 + step_times_[joint]);
+        const CPose3D laser = laserOnVehicle(p_.mount, servoTilt(p_.mount, step_times_[joint]));
+        bag.tf("/tf", {{st, "base_link", "laser", isometry(laser)}}, st);
+      }
+      writeBagMessage(bag, *obj, sweep);
+    }
+    bag.close();
+  }
+
+  void writeBagMessage(rosbag::Ros1BagWriter& bag, const mrpt::serialization::CSerializable& obj,
+                       std::size_t& sweep) const {
+    using rosbag::RosTime;
+    if (const auto* o = dynamic_cast<const mrpt::obs::CObservationOdometry*>(&obj)) {
+      const RosTime st = RosTime::fromSeconds(mrpt::Clock::toDouble(o->timestamp));
+      const Pose2D pose{o->odometry.x(), o->odometry.y(), o->odometry.phi()};
+      bag.tf("/tf", {{st, "odom", "base_link", isometry(CPose3D(pose.x, pose.y, 0, pose.theta, 0, 0))}}, st);
+      bag.odometry("/odom", st, "odom", "base_link", pose, st);
+    } else if (const auto* pc = dynamic_cast<const mrpt::obs::CObservationPointCloud*>(&obj)) {
+      rosbag::Ros1PointCloud c;
+      c.stamp = RosTime::fromSeconds(mrpt::Clock::toDouble(pc->timestamp));
+      c.frame = "lidar";
+      const auto& xs = pc->pointcloud->getPointsBufferRef_x();
+      const auto& ys = pc->pointcloud->getPointsBufferRef_y();
+      const auto& zs = pc->pointcloud->getPointsBufferRef_z();
+      for (std::size_t i = 0; i < xs.size(); ++i) c.points.emplace_back(xs[i], ys[i], zs[i]);
+      c.time_s = sweep_times_[sweep++];
+      bag.pointCloud("/points", c, c.stamp);
+    } else if (const auto* sc = dynamic_cast<const mrpt::obs::CObservation2DRangeScan*>(&obj)) {
+      rosbag::Ros1LaserScan l;
+      l.stamp = RosTime::fromSeconds(mrpt::Clock::toDouble(sc->timestamp));
+      const bool tilt = sc->sensorLabel == "TILT_LASER";
+      l.frame = tilt ? "laser" : "laser_2d";
+      const std::size_t n = sc->getScanSize();
+      l.angle_min = -0.5f * sc->aperture;
+      l.angle_increment = n > 1 ? sc->aperture / static_cast<float>(n - 1) : 0.0f;
+      l.time_increment = static_cast<float>(p_.mount.beam_period_s);
+      l.range_max = sc->maxRange;
+      for (std::size_t i = 0; i < n; ++i)  // no echo: reported at range_max, as ROS drivers do
+        l.ranges.push_back(sc->getScanRangeValidity(i) ? sc->getScanRange(i) : sc->maxRange);
+      bag.laserScan(tilt ? "/scan" : "/scan_2d", l, l.stamp);
+    }
+  }
+
+  static Eigen::Isometry3d isometry(const CPose3D& p) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = p.getRotationMatrix().asEigen();
+    t.translation() = Eigen::Vector3d(p.x(), p.y(), p.z());
+    return t;
   }
 
   const SimParams& p_;
@@ -593,6 +748,12 @@ class Simulation {
   std::vector<mrpt::serialization::CSerializable::Ptr> objs_;
   mrpt::poses::CPose2D odo_{0, 0, 0};
   double slip_left_ = 0.0, slip_rate_ = 0.0;
+  std::vector<Eigen::Vector3f> sweep_;  // the lidar's returns since sweep_t0_
+  std::vector<float> sweep_dt_;         // their firing times after the sweep's end (<= 0)
+  std::vector<std::vector<float>> sweep_times_;  // each written sweep's, for the bag
+  std::vector<double> step_times_;      // the simulation's steps, for the bag's tilt joint
+  double sweep_t0_ = 0.0;
+  long fired_ = 0;  // firings of this sweep so far
 };
 
 }  // namespace

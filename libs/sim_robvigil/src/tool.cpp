@@ -15,6 +15,7 @@ using cli::UsageError;
 std::string usage() {
   return "usage: pm-simulate robvigil --map MAP.bt --out DIR [--seconds S] [--people N]\n"
          "                            [--seed K] [--no-planar] [--start X,Y]\n"
+         "                            [--sensor tilting|planar|lidar3d] [--speed V] [--bag FILE]\n"
          "       pm-simulate robvigil --help | pm-simulate --version\n";
 }
 
@@ -29,6 +30,13 @@ std::string help() {
          "  --seed K       random seed, an integer >= 0 (default 1): a seed gives the same log\n"
          "  --no-planar    no planar laser (LASER_2D) in the log\n"
          "  --start X,Y    where the robot starts (free space at its height; default: drawn)\n"
+         "  --sensor S     the main sensor: tilting (default: TILT_LASER), planar (LASER_2D\n"
+         "                 only) or lidar3d (a VLP-16, LIDAR3D as CObservationPointCloud,\n"
+         "                 odometry at 50 Hz; docs/lidar3d.md)\n"
+         "  --speed V      the robot's cruise speed in m/s, in (0, 3] (default 0.4)\n"
+         "  --bag FILE     also the same run as a ROS 1 bag: /odom, /tf, /tf_static, the\n"
+         "                 tilting laser /scan (its frame moving in /tf) or the lidar /points\n"
+         "                 (PointCloud2 with per-point time), the planar laser /scan_2d\n"
          "\nExit codes: 0 ok, 1 bad input, 2 bad command line.\n";
 }
 
@@ -52,11 +60,20 @@ Options parse(int argc, const char* const* argv) {
   Options o;
   SimParams& p = o.params;
   bool no_planar = false;
+  std::string sensor = "tilting";
   cli::CommandLine cl;
   cl.flag("--help", &o.help, "-h")
       .option("--map", &o.map)
       .option("--out", &o.dir)
       .flag("--no-planar", &no_planar)
+      .option("--sensor", &sensor)
+      .option("--bag", &p.bag_path)
+      .option("--speed",
+              [&p](const std::string& v) {
+                p.speed_m_s = cli::number("--speed", v);
+                if (!(p.speed_m_s > 0 && p.speed_m_s <= 3.0))
+                  throw UsageError("--speed must be in (0, 3] m/s, got " + v);
+              })
       .option("--seconds",
               [&p](const std::string& v) {
                 p.seconds = cli::number("--seconds", v);
@@ -80,6 +97,16 @@ Options parse(int argc, const char* const* argv) {
       });
   cl.parse(argc, argv);
   p.planar_laser = !no_planar;
+  if (sensor == "tilting") {
+    p.sensor = SimSensor::kTilting;
+  } else if (sensor == "planar") {
+    p.sensor = SimSensor::kPlanar;
+    if (no_planar) throw UsageError("--sensor planar and --no-planar leave no sensor");
+  } else if (sensor == "lidar3d") {
+    p.sensor = SimSensor::kLidar3D;
+  } else {
+    throw UsageError("--sensor must be tilting, planar or lidar3d, got " + sensor);
+  }
   if (o.help) return o;
   if (o.map.empty()) throw UsageError("--map MAP.bt is required");
   if (o.dir.empty()) throw UsageError("--out DIR is required");

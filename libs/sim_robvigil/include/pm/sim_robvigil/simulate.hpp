@@ -27,6 +27,23 @@ struct HokuyoParams {  // URG-04LX-UG01
   int decimation = 2;              // beams written to the log: every N-th
 };
 
+// A 16-beam spinning lidar (Velodyne VLP-16 geometry, issue 25): beams from -15 to +15
+// deg, 2 deg apart, one turn per sweep (10 Hz) in 0.2 deg azimuth steps, each firing at
+// its own time while the robot moves; turning clockwise seen from above, azimuth 0 on the
+// sensor's x axis at the sweep's start; the sweep is stamped at its end.
+struct LidarSimParams {
+  int beams = 16;
+  double elevation_min_deg = -15.0, elevation_step_deg = 2.0;
+  double azimuth_step_deg = 0.2;
+  double sweep_s = 0.1;
+  double range_max_m = 100.0;
+  double sigma_m = 0.015;   // VLP-16 datasheet: +-3 cm typical
+  double dropout = 0.02;    // no echo, per firing
+  double x_m = 0.0, y_m = 0.0, z_m = 1.0;  // mount in the vehicle frame, axes the vehicle's
+};
+
+enum class SimSensor { kTilting, kPlanar, kLidar3D };
+
 struct SimParams {
   double seconds = 60.0;
   int people = 0;
@@ -38,6 +55,9 @@ struct SimParams {
   double robot_z_min_m = 0.1, robot_z_max_m = 1.2, robot_radius_m = 0.35;
   double route_clearance_m = 0.55;  // the route stays this far from obstacles
   HokuyoParams laser;
+  SimSensor sensor = SimSensor::kTilting;  // the main sensor (the planar laser as below)
+  LidarSimParams lidar;
+  double odometry_rate_hz = 50.0;  // with the lidar: odometry between the sweeps (deskew)
   sensors::TiltingLaserParams mount;  // the tilting laser's mount and sweep
   bool planar_laser = true;            // also the planar laser at 0.3 m
   double planar_height_m = 0.3;
@@ -58,6 +78,11 @@ struct SimParams {
   double tall_fraction = 0.2;
   double start_x_m = 0.0, start_y_m = 0.0;  // used when start_given
   bool start_given = false;
+  // Also the same run as a ROS 1 bag (empty: none): /odom and tf odom -> base_link, the
+  // tilting laser as /scan in frame `laser` moving in /tf (base_link -> laser at 100 Hz),
+  // the lidar as /points (PointCloud2 x, y, z, time) in frame `lidar` and the planar
+  // laser as /scan_2d, their mounts in /tf_static; no compass (docs/lidar3d.md).
+  std::string bag_path;
 };
 
 struct SimSummary {
@@ -66,6 +91,7 @@ struct SimSummary {
   std::vector<pm::Pose2D> truth;  // at each scan time
   std::vector<double> t;
   std::size_t tilting_points_above_z_min = 0;
+  std::size_t lidar_points = 0;  // lidar returns written
   double route_area_m2 = 0.0;  // the free space the route may use
 };
 

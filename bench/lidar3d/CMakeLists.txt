@@ -1,0 +1,4 @@
+# One 3D lidar step (docs/lidar3d.md): band, deskew, selection and the match of one
+# simulated VLP-16 sweep in geb079.
+pm_add_benchmark(bench_lidar3d SOURCES lidar3d_bench.cpp
+                 DEPS pm::sensors pm::match pm::mapbuild pm::mapfile pm::mrpt_io pm::sim_robvigil pm::io)
