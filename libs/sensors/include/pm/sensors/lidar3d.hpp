@@ -49,7 +49,7 @@ struct Lidar3DParams {
   double z_max_m = 0.0;    // 0: no upper cut; else drop points above (the map's band top)
   double range_min_m = 1.0;   // VLP-16: returns closer than ~1 m are the robot itself
   double range_max_m = 100.0;
-  double voxel_m = 0.3;    // one point per voxel of this size (0: no voxel grid)
+  double voxel_m = 0.05;   // one point per voxel of this size (0: no voxel grid)
   int max_points = 765;    // per sweep (the tilting laser's per 100 ms, the paper's count)
   bool deskew = true;
   // For sweeps without per-point times (a rawlog CObservationPointCloud): a spinning
