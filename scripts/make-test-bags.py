@@ -4,8 +4,9 @@ writer: pure Python, from PyPI), never with this project's own code.
 
     make-test-bags.py OUT_DIR RADISH_DIR
 
-OUT_DIR/unit/     small bags with known values (one of each container and compression)
-                  and the bad inputs (no laser topic, a /scan of the wrong type, a scan
+OUT_DIR/unit/     small bags with known values (one of each container and compression),
+                  a tilting laser's joint in /tf on time, late and out of order, a 3D
+                  lidar's PointCloud2 in the Ouster layout, and the bad inputs (no laser topic, a /scan of the wrong type, a scan
                   frame that tf does not link to base_link)
 OUT_DIR/radish/   the Intel and FR079 CARMEN logs as ROS 2 (sqlite3, MCAP) and ROS 1 bags
 OUT_DIR/long/     a generated drive as long as the Intel log (13,631 scans) and ten times
@@ -346,6 +347,48 @@ def write_tilt(out, kind, variant):
     return path
 
 
+# ---- a 3D lidar's PointCloud2 as an Ouster driver writes it ---------------------------
+
+CLOUD = 'sensor_msgs/msg/PointCloud2'
+
+
+def point_cloud(store, sec, nsec, frame, points):
+    """points: (x, y, z, t_ns, ring) rows, laid out as the Ouster driver does: x, y, z
+    float32, 4 bytes of padding, intensity float32, t uint32 (ns after the stamp), ring
+    uint16, then padding to 32 bytes a point; one NaN point (no return)."""
+    t = T(store)
+    PF = t['sensor_msgs/msg/PointField']
+    fields = [PF(name='x', offset=0, datatype=7, count=1), PF(name='y', offset=4, datatype=7, count=1),
+              PF(name='z', offset=8, datatype=7, count=1),
+              PF(name='intensity', offset=16, datatype=7, count=1),
+              PF(name='t', offset=20, datatype=6, count=1), PF(name='ring', offset=24, datatype=4, count=1)]
+    rec = np.zeros(len(points), dtype=np.dtype({'names': ['x', 'y', 'z', 'intensity', 't', 'ring'],
+                                                'formats': ['<f4', '<f4', '<f4', '<f4', '<u4', '<u2'],
+                                                'offsets': [0, 4, 8, 16, 20, 24], 'itemsize': 32}))
+    for i, (x, y, z, tn, ring) in enumerate(points):
+        rec[i] = (x, y, z, 100.0, tn, ring)
+    data = np.frombuffer(rec.tobytes(), dtype=np.uint8)
+    kw = dict(header=header(store, sec, nsec, frame), height=1, width=len(points), fields=fields,
+              is_bigendian=False, point_step=32, row_step=32 * len(points), data=data, is_dense=False)
+    return t[CLOUD](**kw)
+
+
+def write_cloud(out, kind):
+    """/points in frame os_lidar, mounted by /tf_static base_link -> os_lidar (0.1, 0, 0.8,
+    yaw 0.3); two clouds of three points (the middle one NaN) after /odom readings."""
+    b, _ = open_bag(out, 'cloud-' + kind, kind)
+    s = b.store
+    b.write('/tf_static', TF, tf_msg(s, [transform(s, 300, 0, 'base_link', 'os_lidar', 0.1, 0.0, 0.8,
+                                                   quat_yaw(s, 0.3))]), 300_000_000_000)
+    nan = float('nan')
+    for k in range(2):
+        sec = 300 + k
+        b.write('/odom', ODOM, odometry(s, sec, 0, 0.5 * k, 0.0, 0.0), sec * 1_000_000_000 + 1000)
+        pts = [(1.0 + k, 2.0, 3.0, 0, 0), (nan, nan, nan, 50_000_000, 1), (-4.0, 0.5, 2.5, 99_000_000, 15)]
+        b.write('/points', CLOUD, point_cloud(s, sec, 0, 'os_lidar', pts), sec * 1_000_000_000 + 2000)
+    b.close()
+
+
 # ---- the long bags: memory must not grow with a bag's length -------------------------
 
 INTEL_SCANS = 13631
@@ -385,6 +428,7 @@ def main():
     for kind in ['db3', 'mcap', 'ros1']:
         write_bad(out / 'unit', kind)
     for kind in ['ros1', 'mcap']:
+        write_cloud(out / 'unit', kind)
         for variant in ['ontime', 'late', 'shuffled']:
             write_tilt(out / 'unit', kind, variant)
     for name in ['intel', 'fr079']:

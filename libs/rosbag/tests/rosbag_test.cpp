@@ -231,6 +231,41 @@ TEST_P(TiltBag, LateAndOnTimeJointsGiveTheSamePosesAndOrder) {
 
 INSTANTIATE_TEST_SUITE_P(Containers, TiltBag, ::testing::Values("ros1", "mcap"));
 
+// A 3D lidar's PointCloud2 in the Ouster driver's layout (padding, intensity, `t` in ns,
+// ring), written by rosbags: the points in the sensor frame without the NaN one, their
+// times in seconds, the mounting from tf, the odometry read before each cloud; a bag of
+// clouds needs no LaserScan topic.
+class CloudBag : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CloudBag, PointsTimesMountingAndOdometryAreTheWrittenOnes) {
+  const RosbagContents c = readRosbag(bagPath("cloud", GetParam()));
+  EXPECT_TRUE(c.error.empty()) << c.error;
+  EXPECT_EQ(c.cloud_topic, "/points");
+  EXPECT_EQ(c.scan_topic, "");
+  std::vector<const RosbagEvent*> clouds;
+  for (const RosbagEvent& e : c.events) {
+    if (e.type == RosbagEvent::Type::kPoints) clouds.push_back(&e);
+  }
+  ASSERT_EQ(clouds.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const sensors::PointSweep& s = clouds[k]->sweep;
+    EXPECT_DOUBLE_EQ(clouds[k]->t, 300.0 + static_cast<double>(k));
+    EXPECT_EQ(s.label, "/points");
+    ASSERT_EQ(s.points.cols(), 2);
+    EXPECT_EQ(s.points.col(0), Eigen::Vector3f(1.0f + static_cast<float>(k), 2.0f, 3.0f));
+    EXPECT_EQ(s.points.col(1), Eigen::Vector3f(-4.0f, 0.5f, 2.5f));
+    ASSERT_EQ(s.dt_s.size(), 2u);
+    EXPECT_FLOAT_EQ(s.dt_s[0], 0.0f);
+    EXPECT_FLOAT_EQ(s.dt_s[1], 0.099f);
+    EXPECT_NEAR((s.sensor_pose.translation() - Eigen::Vector3d(0.1, 0.0, 0.8)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(yaw(s.sensor_pose), 0.3, 1e-15);
+    ASSERT_EQ(s.odometry.size(), k + 1);
+    EXPECT_DOUBLE_EQ(s.odometry.back().pose.x, 0.5 * static_cast<double>(k));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Containers, CloudBag, ::testing::Values("ros1", "mcap"));
+
 class BadBag : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadBag, NoLaserTopicListsTheTopicsThereAre) {
