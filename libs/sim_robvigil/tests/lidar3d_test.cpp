@@ -12,6 +12,15 @@
 namespace pm::lidar3d_test {
 namespace {
 
+// The runs are large (a sweep holds ~28,000 points: ~35 MB of rawlog and 45 MB of bag per
+// 10 s run): removed when the tests end.
+class RemoveRuns : public ::testing::Environment {
+ public:
+  void TearDown() override { std::filesystem::remove_all(tempDir()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveRuns =
+    ::testing::AddGlobalTestEnvironment(new RemoveRuns);
+
 // The bar at 1 m/s with 25 people: mean error <= 0.01 m and <= 0.15 deg.
 void expectAccurate(const LidarRun& spec, double max_pos_m) {
   const LidarResult r = localise(spec, false);
