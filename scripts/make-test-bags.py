@@ -4,8 +4,9 @@ writer: pure Python, from PyPI), never with this project's own code.
 
     make-test-bags.py OUT_DIR RADISH_DIR
 
-OUT_DIR/unit/     small bags with known values (one of each container and compression)
-                  and the bad inputs (no laser topic, a /scan of the wrong type, a scan
+OUT_DIR/unit/     small bags with known values (one of each container and compression),
+                  a tilting laser's joint in /tf on time, late and out of order, a 3D
+                  lidar's PointCloud2 in the Ouster layout, and the bad inputs (no laser topic, a /scan of the wrong type, a scan
                   frame that tf does not link to base_link)
 OUT_DIR/radish/   the Intel and FR079 CARMEN logs as ROS 2 (sqlite3, MCAP) and ROS 1 bags
 OUT_DIR/long/     a generated drive as long as the Intel log (13,631 scans) and ten times
@@ -299,6 +300,95 @@ def write_radish(lasers, out, name, kind):
     return path
 
 
+# ---- the tilting laser through tf: a joint's transforms on time, late, out of order ----
+
+TILT_T0 = 200  # s
+
+
+def tilt_deg(t_ns):
+    """The servo's triangle wave: -50 deg at 200 s, 0 deg at 201 s, -50 at 202 s, ...
+    (50 deg/s); its turns fall on joint samples, so interpolating them is exact."""
+    phase = ((t_ns - TILT_T0 * 1_000_000_000) % 2_000_000_000) / 1e9
+    return -50.0 + 50.0 * (phase if phase <= 1.0 else 2.0 - phase)
+
+
+def quat_pitch(store, pitch):
+    return T(store)['geometry_msgs/msg/Quaternion'](x=0.0, y=math.sin(pitch / 2), z=0.0,
+                                                    w=math.cos(pitch / 2))
+
+
+def write_tilt(out, kind, variant):
+    """base_link -> tilt_base (static, (0.1, 0, 0.5)) -> tilt_link (the joint: a pitch,
+    /tf at 200 Hz) -> laser (static, (0.05, 0, 0.02)); a 5-beam /scan at 40 Hz stamped
+    12.5 ms past a joint sample. variant: 'ontime' (joint received 0.1 ms after its
+    stamp), 'late' (30 ms after), 'shuffled' (30 ms late, each pair recorded in reverse)."""
+    b, path = open_bag(out, 'tilt-' + variant + '-' + kind, kind)
+    s = b.store
+    msgs = [('/tf_static', TF, tf_msg(s, [
+        transform(s, TILT_T0, 0, 'base_link', 'tilt_base', 0.1, 0.0, 0.5, quat_yaw(s, 0.0)),
+        transform(s, TILT_T0, 0, 'tilt_link', 'laser', 0.05, 0.0, 0.02, quat_yaw(s, 0.0))]),
+        TILT_T0 * 1_000_000_000)]
+    delay = 100_000 if variant == 'ontime' else 30_000_000
+    for k in range(4 * 200 + 1):
+        st = TILT_T0 * 1_000_000_000 + k * 5_000_000
+        rec = st + delay + (5_000_000 * (1 if k % 2 == 0 else -1) if variant == 'shuffled' else 0)
+        q = quat_pitch(s, math.radians(tilt_deg(st)))
+        msgs.append(('/tf', TF, tf_msg(s, [transform(s, st // 1_000_000_000, st % 1_000_000_000,
+                                                     'tilt_base', 'tilt_link', 0.0, 0.0, 0.0, q)]), rec))
+    for j in range(159):
+        st = TILT_T0 * 1_000_000_000 + 12_500_000 + j * 25_000_000
+        sec, nsec = st // 1_000_000_000, st % 1_000_000_000
+        msgs.append(('/odom', ODOM, odometry(s, sec, nsec, 0.01 * j, 0.0, 0.0), st + 1_000_000))
+        msgs.append(('/scan', SCAN, laser_scan(s, sec, nsec, 'laser', -1.0, 0.5, 5, 0.1, 30.0,
+                                               [3.0, 3.5, 4.0, 4.5, 5.0]), st + 1_000_000))
+    for topic, typ, msg, rec in sorted(msgs, key=lambda m: m[3]):
+        b.write(topic, typ, msg, rec)
+    b.close()
+    return path
+
+
+# ---- a 3D lidar's PointCloud2 as an Ouster driver writes it ---------------------------
+
+CLOUD = 'sensor_msgs/msg/PointCloud2'
+
+
+def point_cloud(store, sec, nsec, frame, points):
+    """points: (x, y, z, t_ns, ring) rows, laid out as the Ouster driver does: x, y, z
+    float32, 4 bytes of padding, intensity float32, t uint32 (ns after the stamp), ring
+    uint16, then padding to 32 bytes a point; one NaN point (no return)."""
+    t = T(store)
+    PF = t['sensor_msgs/msg/PointField']
+    fields = [PF(name='x', offset=0, datatype=7, count=1), PF(name='y', offset=4, datatype=7, count=1),
+              PF(name='z', offset=8, datatype=7, count=1),
+              PF(name='intensity', offset=16, datatype=7, count=1),
+              PF(name='t', offset=20, datatype=6, count=1), PF(name='ring', offset=24, datatype=4, count=1)]
+    rec = np.zeros(len(points), dtype=np.dtype({'names': ['x', 'y', 'z', 'intensity', 't', 'ring'],
+                                                'formats': ['<f4', '<f4', '<f4', '<f4', '<u4', '<u2'],
+                                                'offsets': [0, 4, 8, 16, 20, 24], 'itemsize': 32}))
+    for i, (x, y, z, tn, ring) in enumerate(points):
+        rec[i] = (x, y, z, 100.0, tn, ring)
+    data = np.frombuffer(rec.tobytes(), dtype=np.uint8)
+    kw = dict(header=header(store, sec, nsec, frame), height=1, width=len(points), fields=fields,
+              is_bigendian=False, point_step=32, row_step=32 * len(points), data=data, is_dense=False)
+    return t[CLOUD](**kw)
+
+
+def write_cloud(out, kind):
+    """/points in frame os_lidar, mounted by /tf_static base_link -> os_lidar (0.1, 0, 0.8,
+    yaw 0.3); two clouds of three points (the middle one NaN) after /odom readings."""
+    b, _ = open_bag(out, 'cloud-' + kind, kind)
+    s = b.store
+    b.write('/tf_static', TF, tf_msg(s, [transform(s, 300, 0, 'base_link', 'os_lidar', 0.1, 0.0, 0.8,
+                                                   quat_yaw(s, 0.3))]), 300_000_000_000)
+    nan = float('nan')
+    for k in range(2):
+        sec = 300 + k
+        b.write('/odom', ODOM, odometry(s, sec, 0, 0.5 * k, 0.0, 0.0), sec * 1_000_000_000 + 1000)
+        pts = [(1.0 + k, 2.0, 3.0, 0, 0), (nan, nan, nan, 50_000_000, 1), (-4.0, 0.5, 2.5, 99_000_000, 15)]
+        b.write('/points', CLOUD, point_cloud(s, sec, 0, 'os_lidar', pts), sec * 1_000_000_000 + 2000)
+    b.close()
+
+
 # ---- the long bags: memory must not grow with a bag's length -------------------------
 
 INTEL_SCANS = 13631
@@ -337,6 +427,10 @@ def main():
         write_known(out / 'unit', kind)
     for kind in ['db3', 'mcap', 'ros1']:
         write_bad(out / 'unit', kind)
+    for kind in ['ros1', 'mcap']:
+        write_cloud(out / 'unit', kind)
+        for variant in ['ontime', 'late', 'shuffled']:
+            write_tilt(out / 'unit', kind, variant)
     for name in ['intel', 'fr079']:
         lasers = read_carmen(radish / (name + '.clf.bz2'))
         for kind in ['db3', 'mcap-zstd', 'ros1-lz4']:

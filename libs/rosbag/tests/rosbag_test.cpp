@@ -175,6 +175,97 @@ TEST_P(KnownBag, CompassIsTheImuYawWhereTheImuHasOne) {
 INSTANTIATE_TEST_SUITE_P(Containers, KnownBag, ::testing::ValuesIn(kKinds),
                          paramName);
 
+// The tilting laser through tf (issue 25): a joint at 200 Hz, scans at 40 Hz between its
+// samples. The mounting at each scan's stamp is the analytic one (the script's triangle
+// wave, its turns on joint samples, so interpolating the samples is exact), whether the
+// joint's transforms arrive on time, 30 ms late, or late and out of order.
+class TiltBag : public ::testing::TestWithParam<std::string> {};
+
+double tiltAt(double t) {  // scripts/make-test-bags.py's tilt_deg, in radians
+  const double phase = std::fmod(t - 200.0, 2.0);
+  return (-50.0 + 50.0 * (phase <= 1.0 ? phase : 2.0 - phase)) * M_PI / 180.0;
+}
+
+Eigen::Isometry3d tiltMount(double t) {
+  return Eigen::Translation3d(0.1, 0.0, 0.5) * Eigen::AngleAxisd(tiltAt(t), Eigen::Vector3d::UnitY()) *
+         Eigen::Translation3d(0.05, 0.0, 0.02);
+}
+
+std::vector<RosbagEvent> tiltScans(const std::string& variant, const std::string& kind) {
+  const RosbagContents c = readRosbag(bagPath("tilt-" + variant, kind));
+  EXPECT_TRUE(c.error.empty()) << c.error;
+  EXPECT_EQ(c.scans_without_tf, 0u) << variant;
+  std::vector<RosbagEvent> scans;
+  for (const RosbagEvent& e : c.events) {
+    if (e.type == RosbagEvent::Type::kScan) scans.push_back(e);
+  }
+  return scans;
+}
+
+TEST_P(TiltBag, MountingIsTheJointAtEachScansStampWhateverItsArrival) {
+  for (const std::string variant : {"ontime", "late", "shuffled"}) {
+    const std::vector<RosbagEvent> scans = tiltScans(variant, GetParam());
+    ASSERT_EQ(scans.size(), 159u) << variant;
+    double worst = 0.0;
+    for (const RosbagEvent& s : scans) {
+      const Eigen::Isometry3d want = tiltMount(s.t);
+      worst = std::max({worst, (s.scan.sensor_pose.translation() - want.translation()).norm(),
+                        (s.scan.sensor_pose.linear() - want.linear()).norm()});
+    }
+    EXPECT_LT(worst, 1e-9) << variant;
+  }
+}
+
+TEST_P(TiltBag, LateAndOnTimeJointsGiveTheSamePosesAndOrder) {
+  const std::vector<RosbagEvent> on = tiltScans("ontime", GetParam());
+  for (const std::string variant : {"late", "shuffled"}) {
+    const std::vector<RosbagEvent> late = tiltScans(variant, GetParam());
+    ASSERT_EQ(late.size(), on.size());
+    for (std::size_t i = 0; i < on.size(); ++i) {
+      EXPECT_EQ(late[i].t, on[i].t);
+      EXPECT_LT((late[i].scan.sensor_pose.matrix() - on[i].scan.sensor_pose.matrix()).norm(), 1e-12)
+          << variant << " scan " << i;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Containers, TiltBag, ::testing::Values("ros1", "mcap"));
+
+// A 3D lidar's PointCloud2 in the Ouster driver's layout (padding, intensity, `t` in ns,
+// ring), written by rosbags: the points in the sensor frame without the NaN one, their
+// times in seconds, the mounting from tf, the odometry read before each cloud; a bag of
+// clouds needs no LaserScan topic.
+class CloudBag : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CloudBag, PointsTimesMountingAndOdometryAreTheWrittenOnes) {
+  const RosbagContents c = readRosbag(bagPath("cloud", GetParam()));
+  EXPECT_TRUE(c.error.empty()) << c.error;
+  EXPECT_EQ(c.cloud_topic, "/points");
+  EXPECT_EQ(c.scan_topic, "");
+  std::vector<const RosbagEvent*> clouds;
+  for (const RosbagEvent& e : c.events) {
+    if (e.type == RosbagEvent::Type::kPoints) clouds.push_back(&e);
+  }
+  ASSERT_EQ(clouds.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const sensors::PointSweep& s = clouds[k]->sweep;
+    EXPECT_DOUBLE_EQ(clouds[k]->t, 300.0 + static_cast<double>(k));
+    EXPECT_EQ(s.label, "/points");
+    ASSERT_EQ(s.points.cols(), 2);
+    EXPECT_EQ(s.points.col(0), Eigen::Vector3f(1.0f + static_cast<float>(k), 2.0f, 3.0f));
+    EXPECT_EQ(s.points.col(1), Eigen::Vector3f(-4.0f, 0.5f, 2.5f));
+    ASSERT_EQ(s.dt_s.size(), 2u);
+    EXPECT_FLOAT_EQ(s.dt_s[0], 0.0f);
+    EXPECT_FLOAT_EQ(s.dt_s[1], 0.099f);
+    EXPECT_NEAR((s.sensor_pose.translation() - Eigen::Vector3d(0.1, 0.0, 0.8)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(yaw(s.sensor_pose), 0.3, 1e-15);
+    ASSERT_EQ(s.odometry.size(), k + 1);
+    EXPECT_DOUBLE_EQ(s.odometry.back().pose.x, 0.5 * static_cast<double>(k));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Containers, CloudBag, ::testing::Values("ros1", "mcap"));
+
 class BadBag : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadBag, NoLaserTopicListsTheTopicsThereAre) {
