@@ -121,7 +121,7 @@ Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
   }
   double travelled = 0.0;
   const ReferencePose* prev = nullptr;
-  std::vector<double> nees;
+  std::vector<double> nees, nees_position, nees_heading;
   for (const ReferencePose& r : ref.poses) {
     if (prev) travelled += std::hypot(r.pose.x - prev->pose.x, r.pose.y - prev->pose.y);
     prev = &r;
@@ -153,9 +153,14 @@ Comparison compare(const std::vector<EstimatedPose>& est, const Reference& ref,
     if (P.determinant() > 0) {
       const Eigen::Vector3d e(p.x - r.pose.x, p.y - r.pose.y, wrapAngle(p.theta - r.pose.theta));
       nees.push_back(e.dot(P.inverse() * e));
+      const Eigen::Vector2d exy = e.head<2>();
+      nees_position.push_back(exy.dot(P.topLeftCorner<2, 2>().inverse() * exy));
+      nees_heading.push_back(e.z() * e.z() / P(2, 2));
     }
   }
   c.nees = errorStats(nees);
+  c.nees_position = errorStats(nees_position);
+  c.nees_heading = errorStats(nees_heading);
   c.position = errorStats(c.position_error_m);
   c.heading = errorStats(c.heading_error_deg);
   return c;
@@ -183,7 +188,11 @@ std::string accuracyIniSection(const std::string& reference, const Comparison& c
       << "\nheading_median_deg = " << c.heading.median
       << "\nheading_p90_deg = " << c.heading.p90 << "\nheading_max_deg = " << c.heading.max
       << "\nby_scan_content = " << c.by_scan_content << "\nnees_mean = " << c.nees.mean
-      << "\nnees_median = " << c.nees.median << "\nnees_p90 = " << c.nees.p90 << "\n";
+      << "\nnees_median = " << c.nees.median << "\nnees_p90 = " << c.nees.p90
+      << "\nnees_position_mean = " << c.nees_position.mean
+      << "\nnees_position_median = " << c.nees_position.median
+      << "\nnees_heading_mean = " << c.nees_heading.mean
+      << "\nnees_heading_median = " << c.nees_heading.median << "\n";
   return ini.str();
 }
 

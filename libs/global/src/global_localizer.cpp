@@ -446,7 +446,14 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   out.merged = merged;
   // METHOD §4.2.4 convergence.
   converged_ = convergence_.add(t, kills.counted + merged, params_);
-  if (converged_ && !empty_scan) decide(points, out);
+  reportMargin(out);
+  if (!empty_scan) {
+    if (params_.margin_rule) {
+      decide(marginChoice(live_, t - attempt_t_, params_), points, out);
+    } else if (converged_) {
+      decide(scoreChoice(), points, out);
+    }
+  }
   for (const Hypothesis& h : live_) out.hypotheses.push_back(snapshot(h));
 
   out.with_compass = with_compass_;
@@ -517,6 +524,7 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
   const CompassRule compass_rule{&params_};
   const OffFreeRule off_free_rule{&params_, &free_};
   const double a_cost = lowPassGain(cycle.dt, params_.cost_filter_tau_s);
+  const double a_window = lowPassGain(cycle.dt, params_.margin_window_s);
   const auto update = [&](Hypothesis& h, match::PerfectMatcher& matcher) -> KillReason {
     if (const KillReason why = compass_rule.check(h, cycle); why != KillReason::kNone) {
       return why;
@@ -537,6 +545,12 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
       h.mean_cost_filtered = static_cast<float>(mean);
     } else {
       h.mean_cost_filtered += static_cast<float>(a_cost * (mean - h.mean_cost_filtered));
+    }
+    // The margin rule's window: every scan's fit counts (issue 27).
+    if (h.window_cost < 0) {
+      h.window_cost = static_cast<float>(mean);
+    } else {
+      h.window_cost += static_cast<float>(a_window * (mean - h.window_cost));
     }
     return off_free_rule.check(h, cycle);
   };
@@ -563,11 +577,29 @@ std::size_t GlobalLocalizer::merge(GlobalCycle& out) {
   return merged;
 }
 
-// METHOD §4.2.5 after convergence: the first hypothesis at h_score is the robot's pose,
-// once the polish and local check let it through.
-void GlobalLocalizer::decide(const PointCloud& points, GlobalCycle& out) {
-  Hypothesis* chosen = ScoringRule{&params_}.apply(live_);
-  if (!chosen) return;
+// METHOD §4.2.5 after convergence: the first hypothesis at h_score (or kNone).
+std::size_t GlobalLocalizer::scoreChoice() {
+  const Hypothesis* chosen = ScoringRule{&params_}.apply(live_);
+  return chosen ? static_cast<std::size_t>(chosen - live_.data()) : kNone;
+}
+
+// The margin rule's view of the cycle, reported whichever rule decides.
+void GlobalLocalizer::reportMargin(GlobalCycle& out) const {
+  const MarginView v = marginOf(live_);
+  if (v.best == kNone) return;
+  GlobalCycle::Margin m;
+  m.best_id = live_[v.best].id;
+  m.best_pose = live_[v.best].pose;
+  m.ratio = v.ratio;
+  m.inlier_fraction = live_[v.best].inlier_fraction;
+  out.margin = m;
+}
+
+// The hypothesis a rule chose (kNone: none) is the robot's pose once the polish and
+// local check let it through.
+void GlobalLocalizer::decide(std::size_t index, const PointCloud& points, GlobalCycle& out) {
+  if (index == kNone) return;
+  Hypothesis* chosen = &live_[index];
   GlobalDecision d;
   std::string why;
   if (polish(*chosen, points, &d, &why)) {
@@ -575,7 +607,8 @@ void GlobalLocalizer::decide(const PointCloud& points, GlobalCycle& out) {
     d.held = held_;
     decision_ = d;
   } else {
-    // It has to earn its h_score points again, with the robot seeing more meanwhile.
+    // It has to earn its h_score points (or its margin) again, with the robot seeing
+    // more meanwhile.
     ++held_;
     chosen->score = 0;
     out.note += (out.note.empty() ? "" : "; ") + why;

@@ -121,6 +121,37 @@ std::size_t scoreCycle(std::vector<Hypothesis>& live, const GlobalParams& p) {
   return best;
 }
 
+MarginView marginOf(const std::vector<Hypothesis>& live) {
+  MarginView v;
+  double best = INFINITY, second = INFINITY;
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    const double c = live[i].window_cost;
+    if (live[i].state != HypothesisState::kAlive || c < 0) continue;
+    if (c < best) {
+      second = best;
+      best = c;
+      v.best = i;
+    } else if (c < second) {
+      second = c;
+    }
+  }
+  if (v.best == kNone) return v;
+  // A perfect fit against a perfect fit is no margin; a perfect fit alone is.
+  v.ratio = std::isinf(second) ? 0.0 : (second > 0 ? best / second : 1.0);
+  return v;
+}
+
+std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
+                         const GlobalParams& p) {
+  if (age_s < p.margin_min_time_s) return kNone;
+  const MarginView v = marginOf(live);
+  if (v.best == kNone || v.ratio > p.margin_ratio ||
+      live[v.best].inlier_fraction < p.score_min_inlier_fraction) {
+    return kNone;
+  }
+  return v.best;
+}
+
 FreeMask::FreeMask(const field::OccupancyGrid2D& occ)
     : geometry_(occ.geometry), free_(occ.state.size(), false) {
   for (std::size_t i = 0; i < occ.state.size(); ++i) free_[i] = occ.state[i] == field::kFree;

@@ -1,5 +1,6 @@
 // METHOD §4.2's rules on constructed hypothesis sets: kill, merge (against a brute-force
-// greedy oracle), convergence and scoring; expected values worked out from the rules.
+// greedy oracle), convergence, scoring and the margin rule (issue 27); expected values
+// worked out from the rules.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -174,6 +175,43 @@ TEST(Scoring, OnlyACostAtMostHalfOfEveryOtherScores) {
   EXPECT_EQ(scoreCycle(one, p), 0u);
   std::vector<Hypothesis> none;
   EXPECT_EQ(scoreCycle(none, p), kNone);
+}
+
+Hypothesis windowed(std::uint32_t id, double window_cost, double inliers = 1.0) {
+  Hypothesis h = hyp(id, id, 0, 0, 0, inliers);
+  h.window_cost = static_cast<float>(window_cost);
+  return h;
+}
+
+TEST(MarginRule, TheViewIsTheLowestWindowedCostAgainstTheNextLowest) {
+  std::vector<Hypothesis> live = {windowed(1, 0.8), windowed(2, 0.2), windowed(3, 0.5),
+                                  windowed(4, -1.0)};  // 4: not matched yet, no part
+  const MarginView v = marginOf(live);
+  EXPECT_EQ(v.best, 1u);
+  EXPECT_NEAR(v.ratio, 0.2 / 0.5, 1e-6);  // costs are floats
+  live[2].state = HypothesisState::kKilled;  // dead ones take no part either
+  EXPECT_NEAR(marginOf(live).ratio, 0.2 / 0.8, 1e-6);
+  // Alone: ratio 0; nobody matched yet: no best.
+  EXPECT_DOUBLE_EQ(marginOf({windowed(9, 0.3)}).ratio, 0.0);
+  EXPECT_EQ(marginOf({windowed(9, -1.0)}).best, kNone);
+  // Two perfect fits: no margin at all.
+  EXPECT_DOUBLE_EQ(marginOf({windowed(1, 0.0), windowed(2, 0.0)}).ratio, 1.0);
+}
+
+TEST(MarginRule, ChoosesOnlyPastTheMinimumTimeWithTheMarginAndAGoodFit) {
+  GlobalParams p;
+  p.margin_ratio = 0.5;
+  p.margin_min_time_s = 2.0;  // score_min_inlier_fraction 0.7
+  std::vector<Hypothesis> live = {windowed(1, 1.0), windowed(2, 0.5), windowed(3, 1.5)};
+  EXPECT_EQ(marginChoice(live, 2.0, p), 1u);     // 0.5 = 0.5 x 1.0: at most, chosen
+  EXPECT_EQ(marginChoice(live, 1.99, p), kNone);  // too early
+  live[1].window_cost = 0.51f;                    // just above the margin
+  EXPECT_EQ(marginChoice(live, 5.0, p), kNone);
+  live[1].window_cost = 0.3f;
+  live[1].inlier_fraction = 0.69f;  // a best of bad fits is never chosen
+  EXPECT_EQ(marginChoice(live, 5.0, p), kNone);
+  live[1].inlier_fraction = 0.71f;
+  EXPECT_EQ(marginChoice(live, 5.0, p), 1u);
 }
 
 }  // namespace

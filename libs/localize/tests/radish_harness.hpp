@@ -176,17 +176,18 @@ inline void carryTruth(RadishData& d, const Keyframes& kf) {
 }
 
 // Builds the map from the corrected log (as pm-map-build does, 0.05 m), loads the raw log
-// with configs/radish.ini, makes the reference compass, and for every scan the reference
-// vehicle pose (carryTruth).
+// with `config` (configs/radish.ini unless given), makes the reference compass, and for
+// every scan the reference vehicle pose (carryTruth).
 inline RadishData loadRadish(const std::string& name, const std::string& raw,
                              const std::string& corrected,
-                             const evaluation::ReferenceCompassParams& compass) {
+                             const evaluation::ReferenceCompassParams& compass,
+                             const std::string& config = PM_SOURCE_DIR "/configs/radish.ini") {
   RadishData d;
   d.name = name;
   mapbuild::BuildParams bp;
   bp.resolution_m = 0.05;
   d.map = mapbuild::buildMap(corrected, bp);
-  d.config = config::loadLocalizeConfig(PM_SOURCE_DIR "/configs/radish.ini");
+  d.config = config::loadLocalizeConfig(config);
   d.log = replay::loadReplayLog(raw, d.config.replay);
   d.reference = evaluation::loadReference(corrected);
   evaluation::insertCompassEvents(d.log,

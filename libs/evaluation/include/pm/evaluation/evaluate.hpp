@@ -85,6 +85,10 @@ struct Comparison {
   // filter) over the pairs whose estimate carries a covariance. The reference has its
   // own error, so a value somewhat above 3 is expected even from a consistent filter.
   ErrorStats nees;
+  // The same split: position (x, y with their 2x2 block; 2 when consistent) and heading
+  // (1 when consistent), so a filter right in one and wrong in the other shows.
+  ErrorStats nees_position;
+  ErrorStats nees_heading;
   std::size_t unmatched = 0;  // reference poses with no estimate within the tolerance
   std::size_t by_scan_content = 0;  // of the paired, those paired by scan_id alone
 };

@@ -78,7 +78,9 @@ class GlobalLocalizer {
   void updateHypotheses(const CycleContext& cycle, const track::OdometryIncrement& inc,
                         bool empty_scan, CycleKills& kills);
   std::size_t merge(GlobalCycle& out);
-  void decide(const PointCloud& points, GlobalCycle& out);
+  std::size_t scoreChoice();
+  void reportMargin(GlobalCycle& out) const;
+  void decide(std::size_t index, const PointCloud& points, GlobalCycle& out);
   void restartIfStuck(double t, std::size_t killed, GlobalCycle& out);
 
   const field::DistanceField* field_;

@@ -61,6 +61,22 @@ class ConvergenceMonitor {
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 std::size_t scoreCycle(std::vector<Hypothesis>& live, const GlobalParams& params);
 
+// Extension (issue 27), the margin rule's view of a set: the live hypothesis with the
+// lowest windowed cost (Hypothesis::window_cost, the per-point cost filtered over
+// margin_window_s) and the ratio of that cost to the next lowest (0 when it is alone).
+// Hypotheses not matched yet (window_cost < 0) take no part; best is kNone when none is.
+struct MarginView {
+  std::size_t best = kNone;
+  double ratio = 0.0;
+};
+MarginView marginOf(const std::vector<Hypothesis>& live);
+
+// The margin rule: the best is chosen when ratio <= margin_ratio, its inlier fraction is
+// at least score_min_inlier_fraction and age_s (since the hypotheses were laid) at least
+// margin_min_time_s. Returns its index, or kNone.
+std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
+                         const GlobalParams& params);
+
 // ---- The rule objects of one cycle -------------------------------------------------
 
 // What a cycle's rules know besides the hypothesis: the log time, the time since the

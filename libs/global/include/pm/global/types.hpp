@@ -62,6 +62,20 @@ struct GlobalParams {
   // fraction in that cycle is at least this, so a best-of-bad pose is never chosen.
   double score_min_inlier_fraction = 0.7;
 
+  // Extension (issue 27), the margin rule: a decision as soon as one hypothesis is
+  // clearly the best over a short window of scans, instead of waiting out METHOD §4.2.4's
+  // convergence and §4.2.5's h_score points. Every cycle, every hypothesis' per-point cost
+  // (each propagated by the odometry and matched to every scan) is low-pass filtered with
+  // time constant margin_window_s; the best is chosen when its windowed cost is at most
+  // margin_ratio x the windowed cost of every other live hypothesis, its inlier fraction
+  // at least score_min_inlier_fraction, and at least margin_min_time_s have passed since
+  // the hypotheses were laid. The polish and local check below apply as before.
+  // margin_rule = false keeps METHOD's convergence and scoring (the rule before issue 27).
+  bool margin_rule = false;
+  double margin_ratio = 0.5;
+  double margin_window_s = 1.0;
+  double margin_min_time_s = 2.0;
+
   // Extension, polish and local check of the winner. A grid hypothesis stands for its
   // whole neighbourhood but may sit in a neighbouring, worse minimum, and a scan may not
   // fix the pose at all along a corridor. When a hypothesis reaches h_score, Perfect Match
@@ -147,6 +161,7 @@ struct Hypothesis {
   float compass_diff_filtered = 0.0f;  // rad
   float mean_cost_filtered = -1.0f;    // per point; < 0 before the first cycle
   float inlier_fraction = 0.0f;
+  float window_cost = -1.0f;           // per point, filtered over margin_window_s; < 0 before
   std::uint32_t id = 0;
   std::uint16_t score = 0;
   HypothesisState state = HypothesisState::kAlive;
@@ -198,6 +213,16 @@ struct GlobalCycle {
   bool converged = false;
   std::size_t points = 0;  // scan points given to each hypothesis this cycle
   std::optional<GlobalDecision> decision;
+  // The margin rule's view of this cycle (whichever rule decides): the live hypothesis
+  // with the lowest windowed cost and the ratio of its windowed cost to the next lowest
+  // (0 when it is the only one). Empty before the first match or with no live hypothesis.
+  struct Margin {
+    std::uint32_t best_id = 0;
+    Pose2D best_pose;
+    double ratio = 0.0;
+    double inlier_fraction = 0.0;
+  };
+  std::optional<Margin> margin;
   // Every hypothesis alive at the start of the cycle, with its state at the end (killed,
   // merged, chosen or alive), and the hypotheses laid by a (re)start in this cycle.
   std::vector<HypothesisSnapshot> hypotheses;

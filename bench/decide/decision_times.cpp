@@ -1,0 +1,239 @@
+// Decision times of Initial Position Computation on the Radish logs: for each log and
+// compass mode, global localisation from N start scans spread over the log (the dataset
+// test's starts: libs/localize/tests/radish_harness.hpp, spreadStarts), no start pose, until
+// a decision or --max-log-s of log time. Prints one line per start and a summary per log
+// and mode: correct / wrong / undecided, log time to the decision (median, share within
+// 15 s, max) and the CPU it took (median, max). docs/global-localisation.md quotes it.
+//
+//   nice -n 10 build/bench/decide/decision_times [--log intel|fr079|both]
+//       [--compass with|none|both] [--starts 50] [--max-log-s 60] [--config INI] [--quiet]
+//       [--trace]
+//
+// --config replaces configs/radish.ini (its [global] and [lost] are the rules measured).
+//
+// --trace: no decision at all (h_score out of reach, the margin rule off); every cycle's
+// margin view (GlobalCycle::margin: the best windowed cost against the next) is recorded
+// against the reference for --max-log-s, and the margin rule is replayed on the traces
+// for a few margin_ratio x margin_min_time_s: when it would have chosen, and whether that
+// hypothesis was the right place. Also the lowest ratio a wrong best ever reached
+// (farther than 1 m or 20 deg from the reference, inlier fraction above the gate): the
+// margin no wrong pair crossed.
+// Exit 0 when it ran; the figures are for reading, nothing is asserted here.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "radish_harness.hpp"
+
+namespace {
+
+struct Options {
+  std::vector<std::string> logs = {"intel", "fr079"};
+  std::vector<bool> compass = {true, false};
+  int starts = 50;
+  double max_log_s = 60.0;
+  std::string config = PM_SOURCE_DIR "/configs/radish.ini";
+  bool quiet = false;
+  bool trace = false;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr,
+               "decision_times: %s\nusage: decision_times [--log intel|fr079|both] "
+               "[--compass with|none|both] [--starts N] [--max-log-s S] [--config INI] [--quiet]\n"
+               "       [--trace]\n",
+               why.c_str());
+  std::exit(2);
+}
+
+double number(const std::string& opt, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi)) {
+    usage(opt + " takes a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+          "], got '" + v + "'");
+  }
+  return x;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quiet" || a == "--trace") {
+      (a == "--quiet" ? o.quiet : o.trace) = true;
+      continue;
+    }
+    if (i + 1 >= argc) usage(a + " needs a value (or is not an option)");
+    const std::string v = argv[++i];
+    if (a == "--log") {
+      if (v == "both") o.logs = {"intel", "fr079"};
+      else if (v == "intel" || v == "fr079") o.logs = {v};
+      else usage("--log takes intel, fr079 or both, got '" + v + "'");
+    } else if (a == "--compass") {
+      if (v == "both") o.compass = {true, false};
+      else if (v == "with" || v == "none") o.compass = {v == "with"};
+      else usage("--compass takes with, none or both, got '" + v + "'");
+    } else if (a == "--starts") {
+      o.starts = static_cast<int>(number(a, v, 1, 1000));
+    } else if (a == "--max-log-s") {
+      o.max_log_s = number(a, v, 1, 3600);
+    } else if (a == "--config") {
+      o.config = v;
+    } else {
+      usage("unknown option " + a);
+    }
+  }
+  return o;
+}
+
+// One thread: the CPU measured is the calling thread's, and the decisions are the same
+// bit for bit whatever the count (libs/global/tests/threads_test.cpp).
+pm::global::GlobalParams oneThread(const pm::test::RadishData& d) {
+  pm::global::GlobalParams gp = d.config.localizer.global;
+  gp.threads = 1;
+  return gp;
+}
+
+void run(const pm::test::RadishData& d, bool use_compass, const Options& o) {
+  using pm::evaluation::quantile;
+  const std::vector<std::size_t> starts = pm::test::spreadStarts(d, o.starts, o.max_log_s);
+  std::size_t correct = 0, wrong = 0, none = 0, within15 = 0;
+  std::vector<double> log_s, cpu_s;
+  for (const std::size_t s : starts) {
+    const pm::test::StartOutcome r =
+        pm::test::runGlobalFrom(d, s, use_compass, oneThread(d), o.max_log_s);
+    if (r.decided) {
+      (r.correct ? correct : wrong) += 1;
+      log_s.push_back(r.log_time_s);
+      cpu_s.push_back(r.cpu_s);
+      within15 += r.log_time_s <= 15.0;
+    } else {
+      ++none;
+    }
+    if (!o.quiet) {
+      std::printf("  %s %s start %5zu: %-11s %6.3f m %6.2f deg  log %5.1f s  cpu %.3f s\n",
+                  d.name.c_str(), use_compass ? "compass" : "none", s,
+                  r.decided ? (r.correct ? "correct" : "WRONG") : "undecided", r.position_error_m,
+                  r.heading_error_deg, r.log_time_s, r.cpu_s);
+    }
+  }
+  const double n = static_cast<double>(starts.size());
+  std::printf(
+      "%s, %s: %zu starts: %zu correct, %zu wrong, %zu undecided; log time median %.1f s, "
+      "%.0f %% within 15 s, max %.1f s; CPU median %.3f s, max %.3f s\n",
+      d.name.c_str(), use_compass ? "reference compass" : "no compass", starts.size(), correct,
+      wrong, none, quantile(log_s, 0.5), 100.0 * static_cast<double>(within15) / n,
+      quantile(log_s, 1.0), quantile(cpu_s, 0.5), quantile(cpu_s, 1.0));
+  std::fflush(stdout);
+}
+
+// One cycle of a trace: log time since the start, the margin view, and how far its best
+// was from the reference.
+struct TracePoint {
+  double t = 0.0, ratio = 1.0, inlier = 0.0, dist_m = 0.0, dth_deg = 0.0;
+};
+
+std::vector<TracePoint> trace(const pm::test::RadishData& d, std::size_t start, bool use_compass,
+                              double max_log_s) {
+  pm::global::GlobalParams gp = oneThread(d);
+  gp.margin_rule = false;
+  gp.h_score = 1000000;  // never decides: the whole window is traced
+  pm::localize::Localizer loc(d.map.field, d.map.occupancy, pm::test::localizerParams(d, gp));
+  loc.startGlobal({}, use_compass);
+  std::vector<TracePoint> out;
+  const double t0 = d.scans[start].t;
+  pm::test::replay(d, d.items, d.first_item[start], loc, use_compass,
+                   [&](const pm::test::Item& it, const pm::localize::LocalizerStep& step) {
+                     if (step.global && step.global->margin && step.global->attempt == 0) {
+                       const auto& m = *step.global->margin;
+                       TracePoint p;
+                       p.t = it.t - t0;
+                       p.ratio = m.ratio;
+                       p.inlier = m.inlier_fraction;
+                       pm::test::poseError(d.scans[it.scan], m.best_pose, &p.dist_m, &p.dth_deg);
+                       out.push_back(p);
+                     }
+                     return it.t - t0 < max_log_s;
+                   });
+  return out;
+}
+
+bool wrongPlace(const TracePoint& p) { return p.dist_m > 1.0 || p.dth_deg > 20.0; }
+bool rightPlace(const TracePoint& p) { return p.dist_m <= 0.3 && p.dth_deg <= 10.0; }
+
+// The margin rule replayed on the traces for a grid of its two parameters.
+void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_inlier,
+                const std::string& what) {
+  using pm::evaluation::quantile;
+  for (const double min_time : {1.0, 2.0, 3.0, 4.0}) {
+    for (const double ratio : {0.3, 0.4, 0.5, 0.6, 0.7}) {
+      std::size_t right = 0, near = 0, wrong = 0, none = 0, within15 = 0;
+      std::vector<double> when;
+      for (const std::vector<TracePoint>& tr : traces) {
+        const auto it = std::find_if(tr.begin(), tr.end(), [&](const TracePoint& p) {
+          return p.t >= min_time && p.ratio <= ratio && p.inlier >= min_inlier;
+        });
+        if (it == tr.end()) {
+          ++none;
+          continue;
+        }
+        when.push_back(it->t);
+        within15 += it->t <= 15.0;
+        (rightPlace(*it) ? right : (wrongPlace(*it) ? wrong : near)) += 1;
+      }
+      std::printf("%s: min_time %.0f s ratio %.1f: %zu right, %zu near, %zu WRONG, %zu undecided;"
+                  " median %.1f s, %zu within 15 s, max %.1f s\n",
+                  what.c_str(), min_time, ratio, right, near, wrong, none, quantile(when, 0.5),
+                  within15, quantile(when, 1.0));
+    }
+  }
+}
+
+void runTrace(const pm::test::RadishData& d, bool use_compass, const Options& o) {
+  const std::vector<std::size_t> starts = pm::test::spreadStarts(d, o.starts, o.max_log_s);
+  std::vector<std::vector<TracePoint>> traces;
+  const double gate = d.config.localizer.global.score_min_inlier_fraction;
+  double lowest_wrong = INFINITY;
+  for (const std::size_t s : starts) {
+    traces.push_back(trace(d, s, use_compass, o.max_log_s));
+    double low = INFINITY;
+    for (const TracePoint& p : traces.back()) {
+      if (wrongPlace(p) && p.inlier >= gate && p.t >= 1.0) low = std::min(low, p.ratio);
+    }
+    lowest_wrong = std::min(lowest_wrong, low);
+    if (!o.quiet) {
+      std::printf("  %s start %5zu: lowest ratio of a wrong best %.3f\n", d.name.c_str(), s, low);
+    }
+  }
+  const std::string what = d.name + (use_compass ? " compass" : " none");
+  std::printf("%s: lowest ratio a wrong best reached (after 1 s, inlier >= %.2f): %.3f\n",
+              what.c_str(), gate, lowest_wrong);
+  replayRule(traces, gate, what);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  const std::string dir = PM_SHARED_DATASETS "/radish/";
+  try {
+    for (const std::string& log : o.logs) {
+      const bool intel = log == "intel";
+      const pm::test::RadishData d = pm::test::loadRadish(
+          log, dir + (intel ? "intel.clf.bz2" : "fr079.clf.bz2"),
+          dir + (intel ? "intel-corrected.log.gz" : "freiburg-079-corrected.log.gz"),
+          pm::evaluation::ReferenceCompassParams{}, o.config);
+      for (const bool c : o.compass) (o.trace ? runTrace : run)(d, c, o);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "decision_times: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
