@@ -15,9 +15,10 @@
 // margin view (GlobalCycle::margin: the best windowed cost against the next) is recorded
 // against the reference for --max-log-s, and the margin rule is replayed on the traces
 // for a few margin_ratio x margin_min_time_s: when it would have chosen, and whether that
-// hypothesis was the right place. Also the lowest ratio a wrong best ever reached
-// (farther than 1 m or 20 deg from the reference, inlier fraction above the gate): the
-// margin no wrong pair crossed.
+// hypothesis was the right place (within 0.3 m and 10 deg; wrong: farther than 1 m or
+// 20 deg; near: between). Also the lowest ratio a wrong best reached from min_time on in
+// the whole trace, and before the replayed decision ("closest wrong before"): how near a
+// wrong pair came to the margin.
 // Exit 0 when it ran; the figures are for reading, nothing is asserted here.
 #include <algorithm>
 #include <cmath>
@@ -142,6 +143,7 @@ std::vector<TracePoint> trace(const pm::test::RadishData& d, std::size_t start, 
                               double max_log_s) {
   pm::global::GlobalParams gp = oneThread(d);
   gp.margin_rule = false;
+  gp.score_rule = true;
   gp.h_score = 1000000;  // never decides: the whole window is traced
   pm::localize::Localizer loc(d.map.field, d.map.occupancy, pm::test::localizerParams(d, gp));
   loc.startGlobal({}, use_compass);
@@ -171,13 +173,29 @@ void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_i
                 const std::string& what) {
   using pm::evaluation::quantile;
   for (const double min_time : {1.0, 2.0, 3.0, 4.0}) {
-    for (const double ratio : {0.3, 0.4, 0.5, 0.6, 0.7}) {
+    double lowest_wrong = INFINITY;
+    for (const std::vector<TracePoint>& tr : traces) {
+      for (const TracePoint& p : tr) {
+        if (wrongPlace(p) && p.inlier >= min_inlier && p.t >= min_time) {
+          lowest_wrong = std::min(lowest_wrong, p.ratio);
+        }
+      }
+    }
+    std::printf("%s: from %.0f s on, the lowest ratio a wrong best reached: %.3f\n", what.c_str(),
+                min_time, lowest_wrong);
+    for (const double ratio : {0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5}) {
       std::size_t right = 0, near = 0, wrong = 0, none = 0, within15 = 0;
       std::vector<double> when;
+      double closest = INFINITY;  // the lowest ratio of a wrong best before the decision
       for (const std::vector<TracePoint>& tr : traces) {
         const auto it = std::find_if(tr.begin(), tr.end(), [&](const TracePoint& p) {
           return p.t >= min_time && p.ratio <= ratio && p.inlier >= min_inlier;
         });
+        for (auto p = tr.begin(); p != it; ++p) {
+          if (wrongPlace(*p) && p->inlier >= min_inlier && p->t >= min_time) {
+            closest = std::min(closest, p->ratio);
+          }
+        }
         if (it == tr.end()) {
           ++none;
           continue;
@@ -186,10 +204,10 @@ void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_i
         within15 += it->t <= 15.0;
         (rightPlace(*it) ? right : (wrongPlace(*it) ? wrong : near)) += 1;
       }
-      std::printf("%s: min_time %.0f s ratio %.1f: %zu right, %zu near, %zu WRONG, %zu undecided;"
-                  " median %.1f s, %zu within 15 s, max %.1f s\n",
+      std::printf("%s: min_time %.0f s ratio %.2f: %zu right, %zu near, %zu WRONG, %zu undecided;"
+                  " median %.1f s, %zu within 15 s, max %.1f s; closest wrong before %.3f\n",
                   what.c_str(), min_time, ratio, right, near, wrong, none, quantile(when, 0.5),
-                  within15, quantile(when, 1.0));
+                  within15, quantile(when, 1.0), closest);
     }
   }
 }
@@ -198,21 +216,20 @@ void runTrace(const pm::test::RadishData& d, bool use_compass, const Options& o)
   const std::vector<std::size_t> starts = pm::test::spreadStarts(d, o.starts, o.max_log_s);
   std::vector<std::vector<TracePoint>> traces;
   const double gate = d.config.localizer.global.score_min_inlier_fraction;
-  double lowest_wrong = INFINITY;
   for (const std::size_t s : starts) {
     traces.push_back(trace(d, s, use_compass, o.max_log_s));
-    double low = INFINITY;
+    TracePoint low;
+    low.ratio = INFINITY;
     for (const TracePoint& p : traces.back()) {
-      if (wrongPlace(p) && p.inlier >= gate && p.t >= 1.0) low = std::min(low, p.ratio);
+      if (wrongPlace(p) && p.inlier >= gate && p.ratio < low.ratio) low = p;
     }
-    lowest_wrong = std::min(lowest_wrong, low);
     if (!o.quiet) {
-      std::printf("  %s start %5zu: lowest ratio of a wrong best %.3f\n", d.name.c_str(), s, low);
+      std::printf("  %s start %5zu: lowest ratio of a wrong best %.3f at %.1f s (%.2f m, %.1f "
+                  "deg)\n",
+                  d.name.c_str(), s, low.ratio, low.t, low.dist_m, low.dth_deg);
     }
   }
   const std::string what = d.name + (use_compass ? " compass" : " none");
-  std::printf("%s: lowest ratio a wrong best reached (after 1 s, inlier >= %.2f): %.3f\n",
-              what.c_str(), gate, lowest_wrong);
   replayRule(traces, gate, what);
   std::fflush(stdout);
 }

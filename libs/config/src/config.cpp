@@ -157,6 +157,7 @@ void readGlobal(io::ConfigReader& r, global::GlobalParams& g) {
   r.get(s, "score_ratio", g.score_ratio);
   r.get(s, "h_score", g.h_score);
   r.get(s, "score_min_inlier_fraction", g.score_min_inlier_fraction);
+  r.get(s, "score_rule", g.score_rule);
   r.get(s, "margin_rule", g.margin_rule);
   r.get(s, "margin_ratio", g.margin_ratio);
   r.get(s, "margin_window_s", g.margin_window_s);

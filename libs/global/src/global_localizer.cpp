@@ -447,13 +447,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   // METHOD §4.2.4 convergence.
   converged_ = convergence_.add(t, kills.counted + merged, params_);
   reportMargin(out);
-  if (!empty_scan) {
-    if (params_.margin_rule) {
-      decide(marginChoice(live_, t - attempt_t_, params_), points, out);
-    } else if (converged_) {
-      decide(scoreChoice(), points, out);
-    }
-  }
+  if (!empty_scan) decideByRules(t, points, out);
   for (const Hypothesis& h : live_) out.hypotheses.push_back(snapshot(h));
 
   out.with_compass = with_compass_;
@@ -581,6 +575,15 @@ std::size_t GlobalLocalizer::merge(GlobalCycle& out) {
 std::size_t GlobalLocalizer::scoreChoice() {
   const Hypothesis* chosen = ScoringRule{&params_}.apply(live_);
   return chosen ? static_cast<std::size_t>(chosen - live_.data()) : kNone;
+}
+
+// METHOD §4.2.5 after convergence and the margin rule, each when it is on: the first to
+// choose decides (the scores are counted every cycle after convergence either way).
+void GlobalLocalizer::decideByRules(double t, const PointCloud& points, GlobalCycle& out) {
+  const std::size_t by_score = params_.score_rule && converged_ ? scoreChoice() : kNone;
+  const std::size_t by_margin =
+      params_.margin_rule ? marginChoice(live_, t - attempt_t_, params_) : kNone;
+  decide(by_margin != kNone ? by_margin : by_score, points, out);
 }
 
 // The margin rule's view of the cycle, reported whichever rule decides.

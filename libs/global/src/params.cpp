@@ -20,6 +20,8 @@ void GlobalParams::validate() const {
   checkRange("score_ratio", score_ratio, 0.0, 1.0);
   checkRange("h_score", h_score, 0, 1000000);
   checkRange("score_min_inlier_fraction", score_min_inlier_fraction, 0.0, 1.0);
+  checkThat(score_rule || margin_rule, "margin_rule",
+            "true when score_rule is false (one decision rule at least)");
   checkRange("margin_ratio", margin_ratio, 0.0, 1.0);
   checkRange("margin_window_s", margin_window_s, 0.0, 3600.0);
   checkRange("margin_min_time_s", margin_min_time_s, 0.0, 3600.0);

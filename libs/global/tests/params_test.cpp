@@ -54,5 +54,19 @@ TEST(GlobalParams, ThePointsCapIsZeroOrAtLeastTheMinimum) {
   EXPECT_EQ(constructorError(p), "");
 }
 
+// With both decision rules off nothing would ever be chosen.
+TEST(GlobalParams, AtLeastOneDecisionRuleIsOn) {
+  GlobalParams p;
+  p.margin_rule = false;  // METHOD's scoring alone: the rule before issue 27
+  EXPECT_EQ(constructorError(p), "");
+  p.score_rule = false;
+  EXPECT_EQ(constructorError(p),
+            "margin_rule: expected true when score_rule is false (one decision rule at least)");
+  p.margin_rule = true;  // the margin rule alone
+  EXPECT_EQ(constructorError(p), "");
+  p.margin_ratio = 1.5;
+  EXPECT_EQ(constructorError(p), "margin_ratio = 1.5: expected a value in [0, 1]");
+}
+
 }  // namespace
 }  // namespace pm::global

@@ -79,6 +79,7 @@ class GlobalLocalizer {
                         bool empty_scan, CycleKills& kills);
   std::size_t merge(GlobalCycle& out);
   std::size_t scoreChoice();
+  void decideByRules(double t, const PointCloud& points, GlobalCycle& out);
   void reportMargin(GlobalCycle& out) const;
   void decide(std::size_t index, const PointCloud& points, GlobalCycle& out);
   void restartIfStuck(double t, std::size_t killed, GlobalCycle& out);

@@ -70,9 +70,16 @@ struct GlobalParams {
   // margin_ratio x the windowed cost of every other live hypothesis, its inlier fraction
   // at least score_min_inlier_fraction, and at least margin_min_time_s have passed since
   // the hypotheses were laid. The polish and local check below apply as before.
-  // margin_rule = false keeps METHOD's convergence and scoring (the rule before issue 27).
-  bool margin_rule = false;
-  double margin_ratio = 0.5;
+  // METHOD's convergence and scoring (score_rule) run beside it: whichever chooses first
+  // decides (each alone was right on every Radish start measured; together they are
+  // faster in the tail than either). score_rule alone is the rule before issue 27; at
+  // least one of the two must be on.
+  // The values: bench/decide/decision_times --trace on the Radish logs, 200 starts
+  // (docs/global-localisation.md, "The margin rule"): no wrong best came below 0.28
+  // from 2 s on before a right one crossed 0.25.
+  bool score_rule = true;
+  bool margin_rule = true;
+  double margin_ratio = 0.25;
   double margin_window_s = 1.0;
   double margin_min_time_s = 2.0;
 
