@@ -169,7 +169,7 @@ TEST(TrackerParams, EachPartOutOfRangeThrowsFromTheConstructorWithItsSectionAndK
   p = {};
   p.odometry_check.gate_chi2 = 0.0;
   EXPECT_EQ(constructorError(p),
-            "[odometry_check] gate_chi2 = 0: expected a value in [0.1, 1000000]");
+            "[odometry_check] gate_chi2 = 0: expected a value in [0.0001, 1000000]");
   p = {};
   p.match.lc_m = 0.0;
   EXPECT_EQ(constructorError(p), "[match] lc_m = 0: expected a value in [0.01, 100]");
