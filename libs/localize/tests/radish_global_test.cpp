@@ -87,7 +87,10 @@ void checkStarts(const RadishData& d, bool use_compass, double min_success) {
   ::testing::Test::RecordProperty("wrong", static_cast<int>(wrong));
   ::testing::Test::RecordProperty("no_decision", static_cast<int>(none));
   EXPECT_GE(static_cast<double>(correct) / n, min_success);
-  EXPECT_LE(static_cast<double>(wrong) / n, 0.02);
+  // Issue 27: no wrong decision, none undecided, and a median of at most 5 s of log.
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(none, 0u);
+  EXPECT_LE(evaluation::quantile(log_s, 0.5), 5.0);
 }
 
 TEST(RadishGlobal, IntelWithReferenceCompass) {
@@ -180,35 +183,39 @@ TEST(RadishGlobal, IntelKidnappedRobotRecoversWithin20s) {
 // A compass wrong by 90 degrees all the time on FR079 (orthogonal corridors, where a
 // rotated pose can fit for a while): every start ends tracking the right pose or without
 // a decision, and every wrong pose the localiser outputs ends in a LOST it reports, within
-// the time a wrong lock needs to fall below the lost threshold. The wrong compass must
-// lead to at least one wrong lock, or the test would show nothing about catching one
-// (measured: 1 of the 10 starts, scan 3718, wrong for 10.9 s, then LOST; the other starts'
-// compass attempts never decide and the compass-free restart decides right).
-TEST(RadishGlobal, Fr079CompassWrongBy90DegreesNeverLocksOnSilently) {
-  const auto d = load("fr079", 90.0);
-  ASSERT_TRUE(d);
-  const std::vector<std::size_t> starts = spreadStarts(*d, 10, 120.0);
-  const localize::LocalizerParams params = localizerParams(*d, global::GlobalParams{});
+// the time a wrong lock needs to fall below the lost threshold. Run with METHOD's scoring
+// alone (score_rule, the rule before issue 27), which must lead to at least one wrong
+// lock, or the test would show nothing about catching one (measured: 1 of the 10 starts,
+// scan 3718, wrong for 10.9 s, then LOST; the other starts' compass attempts never decide
+// and the compass-free restart decides right); and with the defaults (the margin rule
+// beside it), which must catch whatever wrong lock they make the same way.
+struct WrongCompassOutcome {
   int recovered = 0, wrong_locks = 0, caught = 0;
+};
+
+WrongCompassOutcome runWrongCompass(const RadishData& d, const global::GlobalParams& gp,
+                                    const char* rules) {
+  const std::vector<std::size_t> starts = spreadStarts(d, 10, 120.0);
+  const localize::LocalizerParams params = localizerParams(d, gp);
+  WrongCompassOutcome out;
   for (std::size_t s : starts) {
-    localize::Localizer loc(d->map.field, d->map.occupancy, params);
+    localize::Localizer loc(d.map.field, d.map.occupancy, params);
     loc.startGlobal({}, true);
-    const double t0 = d->scans[s].t;
-    bool in_wrong = false;
+    const double t0 = d.scans[s].t;
+    bool in_wrong = false, right_at_end = false, initialising_at_end = false;
     double wrong_since = 0.0, longest_wrong = 0.0;
-    bool right_at_end = false, initialising_at_end = false;
     int lost = 0, locks = 0;
-    replay(*d, d->items, d->first_item[s], loc, true,
+    replay(d, d.items, d.first_item[s], loc, true,
            [&](const Item& it, const localize::LocalizerStep& st) {
              double dist = 0.0, dth = 0.0;
-             if (st.pose_valid) poseError(d->scans[it.scan], st.estimate.pose, &dist, &dth);
+             if (st.pose_valid) poseError(d.scans[it.scan], st.estimate.pose, &dist, &dth);
              const bool wrong = st.pose_valid && (dist > 0.5 || dth > 10.0);
              if (wrong && !in_wrong) {
                wrong_since = it.t;
                ++locks;
              }
              // A wrong stretch that ends, ends in a LOST step (the localiser says so).
-             if (in_wrong && !wrong) caught += st.state == localize::LocalizerState::kLost;
+             if (in_wrong && !wrong) out.caught += st.state == localize::LocalizerState::kLost;
              in_wrong = wrong;
              if (in_wrong) longest_wrong = std::max(longest_wrong, it.t - wrong_since);
              lost += st.state == localize::LocalizerState::kLost;
@@ -217,20 +224,33 @@ TEST(RadishGlobal, Fr079CompassWrongBy90DegreesNeverLocksOnSilently) {
              return it.t - t0 < 120.0;
            });
     std::printf(
-        "fr079 compass +90 deg, start %zu: %s at the end, %d wrong lock(s), %d LOST, longest "
-        "wrong stretch %.1f s\n",
-        s, right_at_end ? "tracking right" : (initialising_at_end ? "initialising" : "WRONG"),
-        locks, lost, longest_wrong);
-    EXPECT_TRUE(right_at_end || initialising_at_end) << s;
+        "fr079 compass +90 deg, %s, start %zu: %s at the end, %d wrong lock(s), %d LOST, "
+        "longest wrong stretch %.1f s\n",
+        rules, s,
+        right_at_end ? "tracking right" : (initialising_at_end ? "initialising" : "WRONG"), locks,
+        lost, longest_wrong);
+    EXPECT_TRUE(right_at_end || initialising_at_end) << rules << ", start " << s;
     // Wrong poses last at most the time a wrong lock needs to fall below the lost
     // threshold (measured up to 18 s on FR079) plus the lost rule's time.
-    EXPECT_LT(longest_wrong, 25.0) << s;
-    recovered += right_at_end;
-    wrong_locks += locks;
+    EXPECT_LT(longest_wrong, 25.0) << rules << ", start " << s;
+    out.recovered += right_at_end;
+    out.wrong_locks += locks;
   }
-  EXPECT_GE(recovered, 8);
-  EXPECT_GE(wrong_locks, 1) << "the wrong compass never led to a wrong lock: nothing tested";
-  EXPECT_EQ(caught, wrong_locks) << "a wrong lock ended without a LOST";
+  return out;
+}
+
+TEST(RadishGlobal, Fr079CompassWrongBy90DegreesNeverLocksOnSilently) {
+  const auto d = load("fr079", 90.0);
+  ASSERT_TRUE(d);
+  global::GlobalParams score_only;
+  score_only.margin_rule = false;
+  const WrongCompassOutcome old = runWrongCompass(*d, score_only, "METHOD's scoring");
+  EXPECT_GE(old.recovered, 8);
+  EXPECT_GE(old.wrong_locks, 1) << "the wrong compass never led to a wrong lock: nothing tested";
+  EXPECT_EQ(old.caught, old.wrong_locks) << "a wrong lock ended without a LOST";
+  const WrongCompassOutcome now = runWrongCompass(*d, global::GlobalParams{}, "defaults");
+  EXPECT_GE(now.recovered, 8);
+  EXPECT_EQ(now.caught, now.wrong_locks) << "a wrong lock ended without a LOST";
 }
 
 // The trade-off table of docs/global-localisation.md: grid spacing and headings per grid
