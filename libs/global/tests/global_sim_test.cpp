@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <random>
 #include <string>
@@ -122,6 +123,37 @@ TEST(GlobalSim, ChoosesTheTruePoseWithoutACompass) {
     EXPECT_FALSE(r.cycles.front().with_compass);
     EXPECT_EQ(r.cycles.front().live + r.cycles.front().merged + r.cycles.front().killed,
               24u * GlobalParams{}.headings_without_compass);
+  }
+}
+
+// Issue 27: on the same runs the margin rule beside METHOD's scoring (the defaults)
+// chooses the same, true pose no later than METHOD's scoring alone, and every cycle
+// reports its view (the best and its ratio to the next) from the first match on.
+TEST(GlobalSim, TheMarginRuleChoosesTheTruePoseNoLaterThanScoringAlone) {
+  GlobalParams score_only;
+  score_only.margin_rule = false;
+  for (const bool use_compass : {true, false}) {
+    for (std::size_t from : {0u, 700u, 1500u}) {
+      const std::optional<double> bias = use_compass ? std::optional<double>(0.0) : std::nullopt;
+      const GlobalRun both = runGlobal(from, GlobalParams{}, use_compass, bias);
+      const GlobalRun old = runGlobal(from, score_only, use_compass, bias);
+      ASSERT_TRUE(both.decision && old.decision) << from << "\n" << both.notes << old.notes;
+      EXPECT_LT(positionError(both.decision->pose, both.truth), 0.1) << from;
+      EXPECT_LT(headingErrorDeg(both.decision->pose, both.truth), 2.0) << from;
+      EXPECT_LE(both.t_decision, old.t_decision) << from;
+      // Not before the rule's minimum time, unless METHOD's scoring chose first.
+      if (both.t_decision < old.t_decision) {
+        EXPECT_GE(both.t_decision, GlobalParams{}.margin_min_time_s) << from;
+      }
+      for (const GlobalCycle& c : both.cycles) {
+        if (c.live == 0) continue;
+        ASSERT_TRUE(c.margin) << from << " at " << c.t;
+        EXPECT_GE(c.margin->ratio, 0.0);
+        EXPECT_LE(c.margin->ratio, 1.0);
+      }
+      std::printf("start %zu %s: decided after %.1f s (METHOD's scoring alone %.1f s)\n", from,
+                  use_compass ? "with compass" : "no compass", both.t_decision, old.t_decision);
+    }
   }
 }
 
