@@ -180,6 +180,12 @@ std::vector<std::string> writeGlobalReport(
   if (!at_convergence.empty()) {
     write("hypotheses_converged.png",
           hypothesesPicture(map, at_convergence, chosen, "at convergence", false));
+  } else if (!at_decision.empty()) {
+    // The margin rule (issue 27) may choose before METHOD §4.2.4's convergence: the
+    // survivors at the decision stand in for Figs. 11 / 19, and the title says so.
+    write("hypotheses_converged.png",
+          hypothesesPicture(map, at_decision, chosen, "at the decision (before convergence)",
+                            false));
   }
   // Figs. 12-13 / 20-21.
   if (!at_decision.empty()) {
