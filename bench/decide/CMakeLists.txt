@@ -3,6 +3,6 @@
 # Localizer through the dataset tests' harness (libs/localize/tests/radish_harness.hpp),
 # so its starts and its "correct" are theirs.
 pm_add_benchmark(decision_times SOURCES decision_times.cpp
-  DEPS pm::localize pm::config pm::evaluation pm::io pm::mapbuild pm::mapfile pm::replay
+  DEPS pm::localize pm::config pm::evaluation pm::carmen pm::io pm::mapbuild pm::mapfile pm::replay
        pm::sensors)
 target_include_directories(decision_times PRIVATE ${PROJECT_SOURCE_DIR}/libs/localize/tests)
