@@ -17,6 +17,19 @@ target_compile_options(pm_ros1_node PRIVATE ${PM_WARNINGS})
 target_link_libraries(pm_ros1_node
   PUBLIC pm::robot pm::command pm::mapbuild pm::sensors pm::common pm_ros1::ros
   PRIVATE pm::rosbag pm::io mrpt::ros1bridge)
+# The node itself: the shell over pm-robot's loop object. Installed where roslaunch looks
+# for a package's executables (PREFIX/lib/pm_localize, catkin's libexec folder), in the
+# component `ros`.
+add_executable(pm_localize_node src/pm_localize_node.cpp)
+target_compile_options(pm_localize_node PRIVATE ${PM_WARNINGS})
+target_link_libraries(pm_localize_node PRIVATE pm::ros1_node pm::robot pm::mapbuild pm::config)
+install(TARGETS pm_localize_node RUNTIME DESTINATION lib/pm_localize COMPONENT ros)
+# roslaunch finds a package's executables in PREFIX/lib/PACKAGE of /usr and of the catkin
+# workspaces on CMAKE_PREFIX_PATH, which it recognises by their .catkin marker file; a prefix
+# other than /usr gets an empty one (docs/ros.md).
+install(CODE "if(NOT \"\${CMAKE_INSTALL_PREFIX}\" STREQUAL \"/usr\")
+  file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/.catkin\" \"\")
+endif()" COMPONENT ros)
 # The ROS package (ros/): package.xml and the launch file where rospack and roslaunch look
 # for them (PREFIX/share/pm_localize), in the install component `ros` that the Debian
 # packages of cmake/PmInstall.cmake do not carry.

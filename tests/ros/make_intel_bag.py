@@ -2,7 +2,9 @@
 """Writes the Intel CARMEN log as a ROS 1 bag with Debian's own rosbag Python API (the
 writer ROS itself uses), for the tests that play it through a real master:
 
-    make_intel_bag.py RADISH_DIR/intel.clf.bz2 OUT.bag
+    make_intel_bag.py RADISH_DIR/intel.clf.bz2 OUT.bag [SCANS]
+
+(SCANS: only the first SCANS lines, for the node's tests against pm-localize.)
 
 The values are those of scripts/make-test-bags.py (the rosbags-written test bags), so
 pm-localize reads the same scans and odometry from both: one FLASER line gives a /tf
@@ -114,6 +116,8 @@ def scan(stamp, laser):
 def main():
     src, out = sys.argv[1], sys.argv[2]
     lasers = sorted(read_flaser(src), key=lambda l: split_time(l['logger']))
+    if len(sys.argv) > 3:
+        lasers = lasers[:int(sys.argv[3])]
     mounts = {between(l['robot'], l['laser']) for l in lasers}
     if len(mounts) != 1:
         raise SystemExit(f'{src}: the mounting varies between lines; expected one (Intel)')

@@ -68,6 +68,7 @@ void RobotCore::startIfNeeded() {
   started_ = true;
   if (start_.kind == StartPose::Kind::kPose) {
     trackFrom(start_.pose, start_.covariance);
+    fit_check_pending_ = start_.check_fit;
   } else {
     localizer_->startGlobal({}, use_compass_);
   }
@@ -105,6 +106,7 @@ void RobotCore::noteCommand(const std::string& reason) {
 void RobotCore::setPose(const Pose2D& pose, const std::optional<Eigen::Matrix3d>& covariance) {
   checkPose(pose, covariance);
   started_ = true;
+  fit_check_pending_ = false;  // a pose given now is believed, not checked
   trackFrom(pose, covariance);
   noteCommand("pose set by command");
 }
@@ -112,6 +114,7 @@ void RobotCore::setPose(const Pose2D& pose, const std::optional<Eigen::Matrix3d>
 void RobotCore::relocalise(std::optional<Pose2D> seed) {
   if (seed) checkPose(*seed, std::nullopt);
   started_ = true;
+  fit_check_pending_ = false;
   localizer_->startGlobal(seed, use_compass_);
   noteCommand(seed ? "global localisation by command, seeded" : "global localisation by command");
 }
@@ -125,6 +128,7 @@ void RobotCore::switchMap(const field::DistanceField& field,
   if (odom_latest_ && last_odom_t_) next->addOdometry(*last_odom_t_, *odom_latest_);
   localizer_ = std::move(next);
   started_ = true;
+  fit_check_pending_ = false;
   if (pose) {
     trackFrom(*pose, covariance);
   } else {
@@ -147,8 +151,29 @@ PoseMessage RobotCore::addPoints(double t, const PointCloud& points) {
   PoseMessage m = fromStep(st, points);
   m.stamp_s = t;
   m.pose_t_s = t;
+  if (fit_check_pending_ && st.tracking) checkRestoredFit(m);
   last_step_msg_ = m;
   return m;
+}
+
+// StartPose::check_fit: the first tracking step from a restored pose decides whether it is
+// believed. A poor fit restarts Initial Position Computation around the restored pose
+// (the Localizer's seed), and this step publishes no pose.
+void RobotCore::checkRestoredFit(PoseMessage& m) {
+  fit_check_pending_ = false;
+  const double f = localizer_->lastFit();
+  const double limit = params_.localizer.lost.min_inlier_fraction;
+  char buf[160];
+  if (f >= limit) return;
+  std::snprintf(buf, sizeof buf,
+                "the restored pose fits the scan poorly (%.2f of the scan on the map, below %.2f): "
+                "global localisation seeded with it",
+                f, limit);
+  localizer_->startGlobal(start_.pose, use_compass_);
+  m.state = RobotState::kInitialising;
+  m.pose_valid = false;
+  m.predicted = false;
+  m.reason = buf;
 }
 
 PoseMessage RobotCore::fromStep(const localize::LocalizerStep& st, const PointCloud& points) const {

@@ -100,11 +100,13 @@ void RobotLoop::Impl::openMap() {
 
 void RobotLoop::Impl::chooseStart() {
   if (opt.init) {
-    start = {StartPose::Kind::kPose, *opt.init, "the command line", opt.init_covariance};
+    start = {StartPose::Kind::kPose, *opt.init,
+             opt.init_restored ? "the pose restored" : "the command line", opt.init_covariance,
+             opt.init_restored};
   } else if (!opt.global && !cfg.last_pose.file.empty()) {
     if (const auto saved = loadLastPose(cfg.last_pose.file)) {
       start = {StartPose::Kind::kPose, saved->pose, "the last pose saved in " + cfg.last_pose.file,
-               std::nullopt};
+               std::nullopt, true};
     }
   }
   if (start.kind == StartPose::Kind::kGlobal) start.origin = "global localisation";

@@ -33,7 +33,7 @@ CoreParams params() {
 TEST(RobotCore, TracksThenPredictsThenLosesASilentLaser) {
   const auto& path = test::path();
   RobotCore core(test::rooms().field, test::rooms().occ, params(),
-                 {StartPose::Kind::kPose, path[0].truth, "test"}, false);
+                 {StartPose::Kind::kPose, path[0].truth, "test", std::nullopt}, false);
   EXPECT_EQ(core.status(0.0).state, RobotState::kInitialising);
   EXPECT_EQ(core.status(0.0).reason, "waiting for the first laser scan");
   std::size_t k = 0;
@@ -78,7 +78,7 @@ TEST(RobotCore, ExplorationCommandWhileInitialisingWithoutCompass) {
   for (const bool enabled : {true, false}) {
     CoreParams p = params();
     p.exploration.enabled = enabled;
-    RobotCore core(test::rooms().field, test::rooms().occ, p, {StartPose::Kind::kGlobal, {}, "test"}, false);
+    RobotCore core(test::rooms().field, test::rooms().occ, p, {StartPose::Kind::kGlobal, {}, "test", std::nullopt}, false);
     const PoseMessage turn = core.addPoints(0.0, scanAt(at_wall, 0.0, 1));
     EXPECT_EQ(turn.state, RobotState::kInitialising);
     EXPECT_EQ(turn.command_valid, enabled);
@@ -95,16 +95,50 @@ TEST(RobotCore, ExplorationCommandWhileInitialisingWithoutCompass) {
   }
   // With a compass there is no exploration (METHOD §4: the compass narrows the headings).
   RobotCore with_compass(test::rooms().field, test::rooms().occ, params(),
-                         {StartPose::Kind::kGlobal, {}, "test"}, true);
+                         {StartPose::Kind::kGlobal, {}, "test", std::nullopt}, true);
   with_compass.addCompass(0.0, 0.0);
   EXPECT_FALSE(with_compass.addPoints(0.0, scanAt(open, 0.0, 3)).command_valid);
   // A compass configured but silent: global localisation waits [global] compass_wait_s,
   // then runs without it, and the robot explores.
   CoreParams p = params();
-  RobotCore silent(test::rooms().field, test::rooms().occ, p, {StartPose::Kind::kGlobal, {}, "test"}, true);
+  RobotCore silent(test::rooms().field, test::rooms().occ, p, {StartPose::Kind::kGlobal, {}, "test", std::nullopt}, true);
   EXPECT_FALSE(silent.addPoints(0.0, scanAt(open, 0.0, 4)).command_valid);
   const double after_wait = p.localizer.global.compass_wait_s + 0.1;
   EXPECT_TRUE(silent.addPoints(after_wait, scanAt(open, after_wait, 5)).command_valid);
+}
+
+// Resuming that checks itself (StartPose::check_fit): a restored pose the first scan fits
+// is tracked from as any start pose; one the robot was moved away from (2 m and 90 degrees
+// off: the scan fits it poorly) starts Initial Position Computation seeded with it, and
+// that step publishes no pose.
+TEST(RobotCore, RestoredPoseThatFitsIsTracked) {
+  const auto& path = test::path();
+  StartPose start{StartPose::Kind::kPose, path[0].truth, "restored", std::nullopt, true};
+  RobotCore core(test::rooms().field, test::rooms().occ, params(), start, false);
+  core.addOdometry(path[0].t, path[0].odometry);
+  const PoseMessage m = core.addPoints(path[0].t, scanAt(path[0].truth, path[0].t, 11));
+  EXPECT_EQ(m.state, RobotState::kTracking) << m.reason;
+  ASSERT_TRUE(m.pose_valid);
+  EXPECT_LT(test::positionError(m.pose, path[0].truth), 0.1);
+  EXPECT_EQ(core.localizer().state(), localize::LocalizerState::kTracking);
+}
+
+TEST(RobotCore, RestoredPoseAfterTheRobotWasMovedStartsGlobalLocalisationSeeded) {
+  const auto& path = test::path();
+  const Pose2D moved = compose(path[0].truth, Pose2D{2.0, 0.0, 1.5707963});
+  StartPose start{StartPose::Kind::kPose, moved, "restored", std::nullopt, true};
+  RobotCore core(test::rooms().field, test::rooms().occ, params(), start, false);
+  core.addOdometry(path[0].t, path[0].odometry);
+  const PoseMessage m = core.addPoints(path[0].t, scanAt(path[0].truth, path[0].t, 11));
+  EXPECT_EQ(m.state, RobotState::kInitialising);
+  EXPECT_FALSE(m.pose_valid);
+  EXPECT_NE(m.reason.find("the restored pose fits the scan poorly"), std::string::npos) << m.reason;
+  EXPECT_EQ(core.localizer().state(), localize::LocalizerState::kInitialising);
+  // The same start without the check tracks from the wrong pose: the check is what differs.
+  start.check_fit = false;
+  RobotCore unchecked(test::rooms().field, test::rooms().occ, params(), start, false);
+  unchecked.addOdometry(path[0].t, path[0].odometry);
+  EXPECT_TRUE(unchecked.addPoints(path[0].t, scanAt(path[0].truth, path[0].t, 11)).pose_valid);
 }
 
 }  // namespace

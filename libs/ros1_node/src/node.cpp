@@ -82,7 +82,8 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
       scans_(tf_buffer_, ScanTfParams{params_.odom_frame_id, params_.base_frame_id,
                                       params_.transform_tolerance}) {
   params_.validate();
-  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 2, true);
+  // A queue of 100 (AMCL's is 2): a consumer busy for a moment still gets every pose.
+  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 100, true);
   cloud_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particlecloud", 2, true);
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   scan_sub_ = nh_.subscribe("scan", 100, &Node::onScan, this);
@@ -126,7 +127,14 @@ void Node::step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransform
     return;
   }
   robot::ShellScan s{toLaserScan(*msg, tf.mount, scan_sub_.getTopic()), tf.odometry};
-  const robot::PoseMessage m = port_.addScan(s);
+  robot::PoseMessage m;
+  try {
+    m = port_.addScan(s);
+  } catch (const std::exception& e) {  // a reading the sensor stage cannot use
+    ROS_WARN_THROTTLE(1.0, "pm_localize_node: scan at %.6f dropped: %s", msg->header.stamp.toSec(),
+                      e.what());
+    return;
+  }
   publish(m, msg->header.stamp, tf.odometry);
 }
 

@@ -71,3 +71,18 @@ add_test(NAME ros1_package_installs_and_the_launch_file_resolves
                  ${PM_ROS1_PYTHON})
 set_tests_properties(ros1_package_installs_and_the_launch_file_resolves PROPERTIES
   LABELS ros TIMEOUT 120)
+
+# The real node (the shell over pm-robot's loop object) through a real master on the first
+# 600 Intel scans, against pm-localize on the same bag; the map is pm-map-build's from the
+# SLAM-corrected log, as the dataset tests build it.
+set(PM_ROS1_MAPS ${PROJECT_BINARY_DIR}/ros1-maps)
+file(MAKE_DIRECTORY ${PM_ROS1_MAPS})
+add_test(NAME ros1_make_intel_map
+         COMMAND pm-map-build ${PM_SHARED_DATASETS}/radish/intel-corrected.log.gz
+                 --out ${PM_ROS1_MAPS}/intel.pmmap --quiet)
+set_tests_properties(ros1_make_intel_map PROPERTIES
+  FIXTURES_SETUP ros1_intel_map LABELS "dataset;ros" TIMEOUT 300)
+pm_ros_python_tests(loop_node_ros_test LoopNodeThroughRos ${CMAKE_CURRENT_SOURCE_DIR}
+  CASES test_intel_bag_every_scan_gives_pm_localizes_pose_within_1mm
+  ENV "PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_INTEL_BAG600=${PM_ROS1_BAGS}/intel-600.bag;PM_INTEL_MAP=${PM_ROS1_MAPS}/intel.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/radish.ini"
+  FIXTURES ros1_intel_bag ros1_intel_map)

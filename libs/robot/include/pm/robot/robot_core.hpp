@@ -44,6 +44,12 @@ struct StartPose {
   std::string origin;  // "command line", "last pose FILE", "global" (for the messages)
   // kPose: the start covariance (x, y, theta); none = [tracking] init_sigma_*.
   std::optional<Eigen::Matrix3d> covariance;
+  // kPose restored from a previous run (pm-robot's saved pose, the ROS node's
+  // initial_pose_*): matched first. When the first step's scan fits it poorly (the fraction
+  // of the scan on the map, Localizer::lastFit, below [lost] min_inlier_fraction: the robot
+  // was moved while off), Initial Position Computation starts seeded with it instead of
+  // tracking from a wrong place (issue 24).
+  bool check_fit = false;
 };
 
 class RobotCore {
@@ -88,6 +94,7 @@ class RobotCore {
   void startIfNeeded();
   void trackFrom(const Pose2D& pose, const std::optional<Eigen::Matrix3d>& covariance);
   void noteCommand(const std::string& reason);
+  void checkRestoredFit(PoseMessage& m);
 
   CoreParams params_;
   StartPose start_;
@@ -95,6 +102,7 @@ class RobotCore {
   // Re-made by switchMap (the Localizer holds its map by reference).
   std::unique_ptr<localize::Localizer> localizer_;
   bool started_ = false;
+  bool fit_check_pending_ = false;  // the restored start pose's first step is still to come
   std::size_t steps_ = 0;
   std::optional<double> last_scan_t_;
   std::optional<double> last_odom_t_;

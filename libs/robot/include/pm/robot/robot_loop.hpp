@@ -52,6 +52,9 @@ struct OpenOptions {
   // global localisation; `global` ignores a saved pose.
   std::optional<Pose2D> init;
   std::optional<Eigen::Matrix3d> init_covariance;  // with init; none = [tracking] init_sigma_*
+  // `init` is a pose restored from a previous run (the ROS node's initial_pose_*): matched
+  // first, as the [last_pose] file's always is (StartPose::check_fit).
+  bool init_restored = false;
   bool global = false;
   // Set from outside (a test, a shell, the signal handler) to stop: checked between the
   // stages of opening (map, log, devices, outputs) and between the steps of a cycle.
