@@ -11,6 +11,7 @@ it with SIGINT as roslaunch does, reading a recorder's file.
 
 import os
 import shutil
+import sys
 import signal
 import socket
 import subprocess
@@ -156,3 +157,68 @@ class RosMaster:
     def services(self):
         code, _, state = xmlrpc.client.ServerProxy(self.uri).getSystemState('/pm_harness')
         return {name for name, _ in state[2]} if code == 1 else set()
+
+
+def _system_state(master):
+    code, _, state = xmlrpc.client.ServerProxy(master.uri).getSystemState('/pm_harness')
+    return state if code == 1 else [[], [], []]
+
+
+def _inbound_counts(master, node):
+    """{topic: connected inbound connections} of a node, from its own getBusInfo."""
+    code, _, uri = xmlrpc.client.ServerProxy(master.uri).lookupNode('/pm_harness', node)
+    if code != 1:
+        return {}
+    try:
+        code, _, info = xmlrpc.client.ServerProxy(uri).getBusInfo('/pm_harness')
+    except (OSError, xmlrpc.client.Error):
+        return {}
+    counts = {}
+    for c in info if code == 1 else []:
+        if len(c) >= 6 and c[2] == 'i' and c[5]:
+            counts[c[4]] = counts.get(c[4], 0) + 1
+    return counts
+
+
+def all_connected(master, topics):
+    """Every subscriber of each topic has a connection from every publisher of it (the
+    master knows registrations only; the nodes know their connections)."""
+    pubs, subs, _ = _system_state(master)
+    pubs, subs = dict(pubs), dict(subs)
+    for t in topics:
+        for node in subs.get(t, []):
+            if _inbound_counts(master, node).get(t, 0) < len(pubs.get(t, [])):
+                return False
+    return True
+
+
+def play_bag(master, bag, *args, timeout=120.0):
+    """`rosbag play --clock` started paused, resumed once every subscriber of the bag's topics
+    is connected to it (a message published before a subscriber's connection is up never
+    reaches it, and -d only guesses how long that takes), then waited for."""
+    p = master.start(['rosbag', 'play', '--clock', '-q', '--pause', *args, bag], 'play.log')
+    try:
+        master.wait_for(lambda: any(t == '/clock' for t, _ in _system_state(master)[0]),
+                        timeout=30, what='rosbag play to advertise')
+        player = dict(_system_state(master)[0])['/clock'][0]
+        topics = [t for t, nodes in _system_state(master)[0] if player in nodes]
+        master.wait_for(lambda: all_connected(master, topics), timeout=30,
+                        what=f'every subscriber of {topics} to connect')
+        r = master.run([sys.executable, '-c', RESUME.format(service=player + '/pause_playback')],
+                       timeout=30)
+        if r.returncode != 0:
+            raise RuntimeError(f'could not resume rosbag play: {r.stderr}')
+        rc = p.wait(timeout=timeout)
+        if rc != 0:
+            raise RuntimeError(f'rosbag play exited with {rc}: ' + open(
+                os.path.join(master.home, 'play.log')).read()[-2000:])
+    finally:
+        stop_process(p)
+
+
+RESUME = '''
+import rospy
+from std_srvs.srv import SetBool
+rospy.wait_for_service('{service}', timeout=20)
+assert rospy.ServiceProxy('{service}', SetBool)(False).success
+'''

@@ -16,7 +16,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.environ['PM_ROS_HARNESS'])
-from pm_ros_harness import RosMaster, stop_process  # noqa: E402
+from pm_ros_harness import RosMaster, play_bag, stop_process  # noqa: E402
 
 NODE = os.environ['PM_NODE']
 PM_LOCALIZE = os.environ['PM_LOCALIZE']
@@ -29,6 +29,29 @@ SCANS = 600
 START = ['_initial_pose_x:=0.0', '_initial_pose_y:=0.0', '_initial_pose_a:=0.0',
          '_initial_cov_xx:=0.04', '_initial_cov_yy:=0.04',
          f'_initial_cov_aa:={math.radians(5.0) ** 2!r}']
+
+
+def compose(a, b):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1],
+            math.remainder(a[2] + b[2], 2 * math.pi))
+
+
+def inverse(a):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
+def interpolate(samples, t):
+    """tf2's value at t between the two samples (stamp, x, y, yaw) around it: translation
+    linear, rotation slerped (linear in the yaw for a planar one)."""
+    ordered = sorted(samples)
+    for a, b in zip(ordered, ordered[1:]):
+        if a[0] <= t <= b[0]:
+            r = (t - a[0]) / (b[0] - a[0]) if b[0] > a[0] else 0.0
+            return (a[1] + r * (b[1] - a[1]), a[2] + r * (b[2] - a[2]),
+                    a[3] + r * math.remainder(b[3] - a[3], 2 * math.pi))
+    raise AssertionError(f'no map -> odom samples around {t}')
 
 
 def tum(path):
@@ -63,19 +86,18 @@ class LoopNodeThroughRos(unittest.TestCase):
         self.assertIsNone(p.poll(), self.log(log))
         return p
 
-    def start_recorder(self, out):
-        rec = self.master.start([sys.executable, os.path.join(os.environ['PM_ROS_HARNESS'],
-                                                              'record_pose.py'), out], 'rec.log')
+    def start_client(self, script, out, log):
+        rec = self.master.start([sys.executable, os.path.join(os.environ['PM_ROS_HARNESS'], script),
+                                 out], log)
         self.procs.append(rec)
-        self.master.wait_for(lambda: 'ready' in self.log('rec.log'), what='the recorder')
+        self.master.wait_for(lambda: 'ready' in self.log(log), what=script)
         return rec
 
+    def start_recorder(self, out):
+        return self.start_client('record_pose.py', out, 'rec.log')
+
     def play(self, *args):
-        # Every topic connected before the first message (a scan published before the node's
-        # subscription is connected never arrives), then -d 2 for the other subscribers.
-        r = self.master.run(['rosbag', 'play', '--clock', '-q', '--wait-for-subscribers', '-d', '2',
-                             *args, BAG], timeout=120)
-        self.assertEqual(r.returncode, 0, r.stderr)
+        play_bag(self.master, BAG, *args)
 
     def pm_localize(self, out, *args):
         r = subprocess.run([PM_LOCALIZE, '--map', MAP, '--log', BAG, '--config', CONFIG,
@@ -93,10 +115,14 @@ class LoopNodeThroughRos(unittest.TestCase):
         node = self.start_node(f'_map_file:={MAP}', *START)
         out = os.path.join(self.master.home, 'recorded.txt')
         rec = self.start_recorder(out)
+        consumed = os.path.join(self.master.home, 'consumer.txt')
+        consumer = self.start_client('tf_consumer.py', consumed, 'consumer.log')
         self.play('-r', '10')
         time.sleep(2.0)  # the node's queue drains
-        stop_process(rec)
-        stop_process(node)
+        self.master.wait_for(lambda: f'scans {SCANS}\n' in self.log('consumer.log'), timeout=60,
+                             what='the consumer to look up every scan')
+        for p in (consumer, rec, node):
+            stop_process(p)
         poses, tfs = self.recorded(out)
         ref = self.pm_localize(os.path.join(self.master.home, 'ref.tum'), '--init', '0,0,0')
         self.assertEqual(len(ref), SCANS)
@@ -111,6 +137,34 @@ class LoopNodeThroughRos(unittest.TestCase):
         self.assertIn(f'localizer steps {SCANS},', self.log('node.log'))
         print(f'node vs pm-localize, {SCANS} Intel scans at 10x: max difference {worst:.3g} m')
         self.assertIn('starting from the pose restored', self.log('node.log'))
+        # A consumer of map -> base_link at each scan's stamp: no extrapolation error from the
+        # first scan at or after the first map -> odom on (the transform is future-dated by
+        # transform_tolerance, as AMCL's: nothing is known in the map before it).
+        looked = [l.split(maxsplit=2) if l.startswith('fail') else l.split()
+                  for l in open(consumed).read().splitlines()]
+        self.assertEqual(len(looked), SCANS)
+        before_first_tf = [l for l in looked if float(l[1]) < tfs[0][0] - 1e-9]
+        self.assertLessEqual(len(before_first_tf), 3)  # 0.1 s of Intel's scans
+        for l in before_first_tf:
+            self.assertRegex(l[2], 'extrapolation .*into the past')
+        after = looked[len(before_first_tf):]
+        self.assertEqual([l for l in after if l[0] != 'ok'], [])
+        # What it gets is tf's interpolation of map -> odom between the samples around the
+        # stamp (the previous scans' stamp + 0.1 s and this one's) composed with odom ->
+        # base_link at the stamp (published pose = map -> odom (+) odometry): computed here
+        # from the recorded transforms, to 1e-6.
+        gap = 0.0
+        for l, p in zip(after, poses[len(before_first_tf):]):
+            self.assertAlmostEqual(float(l[1]), p[0], places=6)
+            own = next(t for t in tfs if abs(t[0] - (p[0] + 0.1)) < 1e-6)
+            odom = compose(inverse(own[1:]), p[1:])
+            want = compose(interpolate(tfs, p[0]), odom)
+            for got, w in zip(l[2:5], want):
+                self.assertAlmostEqual(float(got), w, places=6)
+            gap = max(gap, math.hypot(float(l[2]) - p[1], float(l[3]) - p[2]))
+        print(f'consumer: map -> base_link at {len(after)} scan stamps, '
+              f'{len(before_first_tf)} before the first map -> odom; '
+              f'largest gap to amcl_pose {gap:.3g} m (tf interpolating across a correction)')
 
 
 if __name__ == '__main__':
