@@ -6,6 +6,7 @@ every GLOBAL -> ODOM transform seen on /tf to OUT_FILE, one line each, until SIG
 
     pose STAMP X Y YAW COV_XX COV_YY COV_YAWYAW     (amcl_pose, the stamp as sec.nsec)
     tf STAMP X Y YAW                                (the transform, stamped as published)
+    diag STAMP LEVEL STATE REASON                   (/diagnostics, REASON to the line's end)
 
 The file is written atomically when the recorder stops ("ready" is printed once it has
 subscribed, so a test knows when to start the bag)."""
@@ -17,6 +18,7 @@ import sys
 import threading
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from tf2_msgs.msg import TFMessage
 
@@ -54,7 +56,14 @@ def main():
                     lines.append(f'tf {stamp(t.header.stamp)} {v.x!r} {v.y!r} '
                                  f'{yaw(t.transform.rotation)!r}')
 
+    def on_diag(m):
+        for st in m.status:
+            reason = next((kv.value for kv in st.values if kv.key == 'reason'), '')
+            with lock:
+                lines.append(f'diag {stamp(m.header.stamp)} {st.level} {st.message} {reason}')
+
     rospy.init_node('pm_pose_recorder', anonymous=True)
+    rospy.Subscriber('/diagnostics', DiagnosticArray, on_diag, queue_size=1000)
     rospy.Subscriber(args.topic, PoseWithCovarianceStamped, on_pose, queue_size=10000)
     rospy.Subscriber('/tf', TFMessage, on_tf, queue_size=10000)
     print('ready', flush=True)

@@ -84,5 +84,6 @@ set_tests_properties(ros1_make_intel_map PROPERTIES
   FIXTURES_SETUP ros1_intel_map LABELS "dataset;ros" TIMEOUT 300)
 pm_ros_python_tests(loop_node_ros_test LoopNodeThroughRos ${CMAKE_CURRENT_SOURCE_DIR}
   CASES test_intel_bag_every_scan_gives_pm_localizes_pose_within_1mm
+        test_restart_resumes_from_the_saved_pose_and_checks_it_after_the_robot_was_moved
   ENV "PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_INTEL_BAG600=${PM_ROS1_BAGS}/intel-600.bag;PM_INTEL_MAP=${PM_ROS1_MAPS}/intel.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/radish.ini"
   FIXTURES ros1_intel_bag ros1_intel_map)

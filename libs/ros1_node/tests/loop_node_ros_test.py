@@ -94,6 +94,8 @@ class LoopNodeThroughRos(unittest.TestCase):
         return rec
 
     def start_recorder(self, out):
+        if os.path.exists(os.path.join(self.master.home, 'rec.log')):
+            os.remove(os.path.join(self.master.home, 'rec.log'))
         return self.start_client('record_pose.py', out, 'rec.log')
 
     def play(self, *args):
@@ -110,6 +112,29 @@ class LoopNodeThroughRos(unittest.TestCase):
         rows = [l.split() for l in open(out).read().splitlines()]
         return ([(float(r[1]), *map(float, r[2:5])) for r in rows if r[0] == 'pose'],
                 [(float(r[1]), *map(float, r[2:5])) for r in rows if r[0] == 'tf'])
+
+    def diagnostics(self, out):
+        return [l.split(maxsplit=4)[1:] for l in open(out).read().splitlines()
+                if l.startswith('diag')]
+
+    def run_node(self, name, play_args, *node_args):
+        """The node under the master for one stretch of the bag: (poses, diagnostics, log)."""
+        node = self.start_node(*node_args, log=f'{name}.log')
+        out = os.path.join(self.master.home, f'{name}.txt')
+        rec = self.start_recorder(out)
+        self.play(*play_args)
+        time.sleep(1.5)  # the node's queue drains
+        stop_process(rec)
+        stop_process(node)
+        return self.recorded(out)[0], self.diagnostics(out), self.log(f'{name}.log')
+
+    def reference(self):
+        ref = self.pm_localize(os.path.join(self.master.home, 'ref.tum'), '--init', '0,0,0')
+        self.assertEqual(len(ref), SCANS)
+        return ref
+
+    def near(self, ref, t):
+        return min(ref, key=lambda r: abs(r[0] - t))
 
     def test_intel_bag_every_scan_gives_pm_localizes_pose_within_1mm(self):
         node = self.start_node(f'_map_file:={MAP}', *START)
@@ -165,6 +190,39 @@ class LoopNodeThroughRos(unittest.TestCase):
         print(f'consumer: map -> base_link at {len(after)} scan stamps, '
               f'{len(before_first_tf)} before the first map -> odom; '
               f'largest gap to amcl_pose {gap:.3g} m (tf interpolating across a correction)')
+
+    def test_restart_resumes_from_the_saved_pose_and_checks_it_after_the_robot_was_moved(self):
+        ref = self.reference()
+        first, _, _ = self.run_node('first', ['-r', '10', '-u', '40'], f'_map_file:={MAP}', *START)
+        self.assertGreater(len(first), 150)
+        saved = float(self.master.run(['rosparam', 'get', '/pm_localize/initial_pose_x']).stdout)
+        self.assertAlmostEqual(saved, first[-1][1], places=9)  # written back on shutdown
+        # Restarted under the same master without a start pose: the one written back is the
+        # start, matched first, and fits (the bag goes on where it stopped).
+        again, _, log = self.run_node('again', ['-r', '10', '-s', '40', '-u', '20'],
+                                      f'_map_file:={MAP}')
+        self.assertIn('starting from the pose restored', log)
+        r = self.near(ref, again[0][0])
+        self.assertAlmostEqual(r[0], again[0][0], places=5)
+        self.assertLess(math.hypot(again[0][1] - r[1], again[0][2] - r[2]), 0.1)
+        # Restarted after the robot was moved while off: the bag goes on 40 s later, several
+        # metres away. The first scan fits the restored pose poorly: no pose for it,
+        # INITIALISING with the reason, Initial Position Computation seeded with it.
+        restored = float(self.master.run(['rosparam', 'get', '/pm_localize/initial_pose_x']).stdout)
+        moved, diag, log = self.run_node('moved', ['-r', '10', '-s', '100', '-u', '18'],
+                                         f'_map_file:={MAP}')
+        r = self.near(ref, float(diag[0][0]))
+        self.assertGreater(abs(restored - r[1]), 1.0)  # moved, by the reference
+        last = moved[-1]
+        r_last = self.near(ref, last[0])
+        err = math.hypot(last[1] - r_last[1], last[2] - r_last[2])
+        print(f'moved: restored x {restored:.2f}, the robot at x {r[1]:.2f}; {len(moved)} poses '
+              f'after Initial Position Computation, the last {err:.3f} m from pm-localize\'s')
+        self.assertTrue(diag, log)
+        self.assertEqual(diag[0][1:3], ['1', 'INITIALISING'])  # WARN
+        self.assertIn('the restored pose fits the scan poorly', diag[0][3])
+        self.assertLess(float(diag[0][0]), moved[0][0])  # no pose for the first scan
+        self.assertLess(err, 0.3)  # found again: the tracking targets' maximum error
 
 
 if __name__ == '__main__':
