@@ -198,8 +198,10 @@ def play_bag(master, bag, *args, timeout=120.0):
     reaches it, and -d only guesses how long that takes), then waited for."""
     p = master.start(['rosbag', 'play', '--clock', '-q', '--pause', *args, bag], 'play.log')
     try:
-        master.wait_for(lambda: any(t == '/clock' for t, _ in _system_state(master)[0]),
-                        timeout=30, what='rosbag play to advertise')
+        # Paused once it has advertised every topic of the bag (it says so on stdout).
+        log = os.path.join(master.home, 'play.log')
+        master.wait_for(lambda: 'toggle paused' in open(log).read(), timeout=30,
+                        what='rosbag play to advertise its topics and pause')
         player = dict(_system_state(master)[0])['/clock'][0]
         topics = [t for t, nodes in _system_state(master)[0] if player in nodes]
         master.wait_for(lambda: all_connected(master, topics), timeout=30,

@@ -47,6 +47,16 @@ std::uint8_t diagnosticLevel(robot::RobotState s) {
   }
 }
 
+// roscpp's throttled log macros time on the ROS clock, which under `rosbag play --clock`
+// starts near 0 and may stand still: the first line would be held back for a whole period.
+// These lines are throttled on the wall clock, the first one always shown.
+bool wallThrottle(double& last_s, double period_s) {
+  const double now = ros::WallTime::now().toSec();
+  if (last_s > 0 && now - last_s < period_s) return false;
+  last_s = now;
+  return true;
+}
+
 diagnostic_msgs::KeyValue keyValue(const std::string& k, const std::string& v) {
   diagnostic_msgs::KeyValue kv;
   kv.key = k;
@@ -114,16 +124,20 @@ void Node::drainScans() {
   scans_.drain(
       {ros::Time::now().toSec(), ros::WallTime::now().toSec()},
       [this](sensor_msgs::LaserScan::ConstPtr&& msg, const ScanTransforms& tf) { step(msg, tf); },
-      [](sensor_msgs::LaserScan::ConstPtr&& msg, const std::string& why) {
-        ROS_WARN_THROTTLE(1.0, "pm_localize_node: scan at %.6f dropped: %s",
-                          msg->header.stamp.toSec(), why.c_str());
+      [this](sensor_msgs::LaserScan::ConstPtr&& msg, const std::string& why) {
+        if (wallThrottle(last_drop_log_, 1.0)) {
+          ROS_WARN("pm_localize_node: scan at %.6f dropped: %s", msg->header.stamp.toSec(),
+                   why.c_str());
+        }
       });
 }
 
 void Node::step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransforms& tf) {
   if (!port_.hasMap()) {
-    ROS_WARN_THROTTLE(5.0, "pm_localize_node: no map yet (waiting for %s), scan dropped",
-                      params_.use_map_topic ? "the map topic" : "map_file");
+    if (wallThrottle(last_drop_log_, 5.0)) {
+      ROS_WARN("pm_localize_node: no map yet (waiting for %s), scan dropped",
+               params_.use_map_topic ? "the map topic" : "map_file");
+    }
     return;
   }
   robot::ShellScan s{toLaserScan(*msg, tf.mount, scan_sub_.getTopic()), tf.odometry};
@@ -131,8 +145,9 @@ void Node::step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransform
   try {
     m = port_.addScan(s);
   } catch (const std::exception& e) {  // a reading the sensor stage cannot use
-    ROS_WARN_THROTTLE(1.0, "pm_localize_node: scan at %.6f dropped: %s", msg->header.stamp.toSec(),
-                      e.what());
+    if (wallThrottle(last_drop_log_, 1.0)) {
+      ROS_WARN("pm_localize_node: scan at %.6f dropped: %s", msg->header.stamp.toSec(), e.what());
+    }
     return;
   }
   publish(m, msg->header.stamp, tf.odometry);

@@ -23,6 +23,8 @@ PM_LOCALIZE = os.environ['PM_LOCALIZE']
 BAG = os.environ['PM_INTEL_BAG600']
 MAP = os.environ['PM_INTEL_MAP']
 CONFIG = os.environ['PM_CONFIG']
+MAP_BUILD = os.environ['PM_MAP_BUILD']
+HARNESS = os.environ['PM_ROS_HARNESS']
 SCANS = 600
 # pm-localize --init 0,0,0 starts with radish.ini's [tracking] init_sigma_xy_m = 0.2 and
 # init_sigma_theta_deg = 5; the node is given the same start as AMCL's initial_pose_*.
@@ -223,6 +225,55 @@ class LoopNodeThroughRos(unittest.TestCase):
         self.assertIn('the restored pose fits the scan poorly', diag[0][3])
         self.assertLess(float(diag[0][0]), moved[0][0])  # no pose for the first scan
         self.assertLess(err, 0.3)  # found again: the tracking targets' maximum error
+
+    def test_map_arriving_after_the_node_then_set_map_to_a_second_map(self):
+        ref = self.reference()
+        yaml = os.path.join(self.master.home, 'intel.yaml')
+        r = subprocess.run([MAP_BUILD, MAP, '--ros-yaml', yaml], capture_output=True, text=True,
+                           timeout=60)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        node = self.start_node('_use_map_topic:=true', *START)
+        out = os.path.join(self.master.home, 'recorded.txt')
+        rec = self.start_recorder(out)
+        self.play('-r', '10', '-u', '1')  # before any map: the scans are dropped
+        self.master.wait_for(lambda: 'no map yet' in self.log('node.log'), what='the drop line')
+        server = self.start_client('publish_map.py', yaml, 'map_server.log')
+        self.master.wait_for(lambda: 'planar laser stage' in self.log('node.log'), timeout=60,
+                             what='the node to open the loop on the received map')
+        self.play('-r', '10', '-s', '1', '-u', '25')
+        # A second map of the site, its origin 10 m further in x, with the pose on it.
+        time.sleep(1.5)
+        last = self.recorded_so_far(rec, out)[-1]
+        r = self.master.run([sys.executable, os.path.join(HARNESS, 'publish_map.py'), yaml,
+                             '--shift', '10,0', '--set-map', f'{last[1] + 10},{last[2]},{last[3]}'],
+                            timeout=120)
+        self.assertIn('set_map accepted', r.stdout, r.stderr)
+        rec = self.start_recorder(out + '.2')
+        self.play('-r', '10', '-s', '26', '-u', '20')
+        time.sleep(1.5)
+        for p in (rec, server, node):
+            stop_process(p)
+        first, _ = self.recorded(out)
+        second, _ = self.recorded(out + '.2')
+        second = [p for p in second if p[0] > last[0]]  # not amcl_pose's latched last one
+        self.assertIn('tracking from the pose given', self.log('node.log'))
+        self.assertGreater(len(first), 100)
+        self.assertGreater(len(second), 80)
+        self.assertGreater(first[0][0], ref[4][0])  # nothing for the scans before the map
+        worst = max(math.hypot(p[1] - self.near(ref, p[0])[1], p[2] - self.near(ref, p[0])[2])
+                    for p in first)
+        shifted = max(math.hypot(p[1] - 10 - self.near(ref, p[0])[1],
+                                 p[2] - self.near(ref, p[0])[2]) for p in second)
+        print(f'map from the topic: {len(first)} poses, {worst:.3f} m from pm-localize on the '
+              f'.pmmap; after set_map (+10 m): {len(second)} poses, {shifted:.3f} m')
+        # The received map is the .pmmap's grid exported and read back (the same cells, a
+        # field built from them), not the .pmmap itself: the same track within 5 cm.
+        self.assertLess(worst, 0.05)
+        self.assertLess(shifted, 0.05)
+
+    def recorded_so_far(self, rec, out):
+        stop_process(rec)
+        return self.recorded(out)[0]
 
 
 if __name__ == '__main__':

@@ -74,6 +74,7 @@ class Node {
   bool map_received_ = false;
   std::optional<robot::RobotState> last_state_;
   ros::Time last_diagnostics_;
+  double last_drop_log_ = 0.0;  // wall clock of the last "scan dropped" line
 };
 
 // The node's main(): ros::init (without roscpp's SIGINT handler), the private parameters
