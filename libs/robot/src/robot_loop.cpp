@@ -8,6 +8,7 @@
 #include "pm/devices/udp.hpp"
 #include "pm/devices/usb.hpp"
 #include "pm/io/error.hpp"
+#include "pm/io/text.hpp"
 #include "pm/robot/cycle_stats.hpp"
 #include "pm/robot/last_pose.hpp"
 #include "pm/robot/replay_source.hpp"
@@ -264,9 +265,15 @@ void RobotLoop::publish(PoseMessage msg) {
 
 void RobotLoop::setPose(const Pose2D& pose, const std::optional<Eigen::Matrix3d>& covariance) {
   impl_->core->setPose(pose, covariance);
+  impl_->err << "pm-robot: pose set by command to " << io::formatNumber("%.3f", pose.x) << ", "
+             << io::formatNumber("%.3f", pose.y) << ", " << io::formatNumber("%.4f", pose.theta)
+             << "\n";
 }
 
-void RobotLoop::relocalise(std::optional<Pose2D> seed) { impl_->core->relocalise(seed); }
+void RobotLoop::relocalise(std::optional<Pose2D> seed) {
+  impl_->core->relocalise(seed);
+  impl_->err << "pm-robot: global localisation by command" << (seed ? ", seeded" : "") << "\n";
+}
 
 void RobotLoop::switchMap(const std::string& pmmap, std::optional<Pose2D> pose) {
   io::requireFile(pmmap);

@@ -56,6 +56,33 @@ def interpolate(samples, t):
     raise AssertionError(f'no map -> odom samples around {t}')
 
 
+INITIALPOSE = r'''
+import math, sys, rospy
+from geometry_msgs.msg import PoseWithCovarianceStamped
+rospy.init_node('pm_test_initialpose', anonymous=True)
+pub = rospy.Publisher('initialpose', PoseWithCovarianceStamped, queue_size=1)
+while pub.get_num_connections() == 0:
+    rospy.rostime.wallsleep(0.05)
+x, y, yaw = (float(v) for v in sys.argv[1:4])
+m = PoseWithCovarianceStamped()
+m.header.frame_id = 'map'
+m.pose.pose.position.x, m.pose.pose.position.y = x, y
+m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+m.pose.covariance[0] = m.pose.covariance[7] = 0.01
+m.pose.covariance[35] = 0.003
+pub.publish(m)
+rospy.rostime.wallsleep(1.0)
+'''
+
+LAST_POSE = r'''
+import rospy
+from geometry_msgs.msg import PoseWithCovarianceStamped
+rospy.init_node('pm_test_last_pose', anonymous=True)
+m = rospy.wait_for_message('amcl_pose', PoseWithCovarianceStamped, timeout=20)
+print(f'{m.header.stamp.secs}.{m.header.stamp.nsecs:09d}')
+'''
+
+
 def tum(path):
     out = []
     for line in open(path):
@@ -270,6 +297,61 @@ class LoopNodeThroughRos(unittest.TestCase):
         # field built from them), not the .pmmap itself: the same track within 5 cm.
         self.assertLess(worst, 0.05)
         self.assertLess(shifted, 0.05)
+
+    def test_global_localization_from_a_wrong_start_and_initialpose_after_a_kidnap(self):
+        ref = self.reference()
+        node = self.start_node(f'_map_file:={MAP}', *START)
+        out = os.path.join(self.master.home, 'recorded.txt')
+        rec = self.start_recorder(out)
+        self.play('-r', '10', '-u', '20')
+
+        def ref_now():  # pm-localize's pose at the node's last scan
+            r = self.master.run([sys.executable, '-c', LAST_POSE], timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            return self.near(ref, float(r.stdout))
+
+        def set_pose(x, y, yaw):
+            r = self.master.run([sys.executable, '-c', INITIALPOSE, str(x), str(y), str(yaw)],
+                                timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.master.wait_for(lambda: self.log('node.log').count('pose set by command') >= set_pose.n + 1,
+                                 what='the node to take the pose')
+            set_pose.n += 1
+        set_pose.n = 0
+        # A wrong start (5 m off and turned), then global_localization: found again.
+        r = ref_now()
+        set_pose(r[1] + 5.0, r[2] - 3.0, r[3] + 2.0)
+        self.assertEqual(self.master.run(['rosservice', 'call', '/global_localization']).returncode, 0)
+        t_global = r[0]
+        self.play('-r', '10', '-s', '20', '-u', '30')
+        # A kidnap (the belief carried 4 m away), then the robot put back with initialpose.
+        r = ref_now()
+        t_found = r[0]
+        set_pose(r[1] - 4.0, r[2] + 1.0, r[3])
+        self.play('-r', '10', '-s', '50', '-u', '3')
+        r = ref_now()
+        t_back = r[0]
+        set_pose(r[1], r[2], r[3])
+        self.play('-r', '10', '-s', '53', '-u', '10')
+        time.sleep(1.5)
+        stop_process(rec)
+        stop_process(node)
+        poses, _ = self.recorded(out)
+        err = [(p[0], math.hypot(p[1] - self.near(ref, p[0])[1], p[2] - self.near(ref, p[0])[2]))
+               for p in poses]
+        during = [e for t, e in err if t_found < t <= t_back]
+        back = [e for t, e in err if t > t_back]
+        found = [e for t, e in err if t_global < t <= t_found]
+        self.assertTrue(found)
+        print(f'global_localization: {len(found)} poses after it, {t_found - t_global:.0f} s later '
+              f'{found[-1]:.3f} m from pm-localize; kidnapped: '
+              f'{len(during)} poses, up to {max(during, default=0):.2f} m off; put back: '
+              f'{len(back)} poses, the largest error {max(back, default=0):.3f} m')
+        self.assertIn('global localisation by command', self.log('node.log'))
+        self.assertLess(found[-1], 0.3)  # found again: the tracking targets' maximum error
+        self.assertGreater(max(during), 1.0)  # the kidnap was one
+        self.assertGreater(len(back), 40)
+        self.assertLess(max(back), 0.05)
 
     def recorded_so_far(self, rec, out):
         stop_process(rec)
