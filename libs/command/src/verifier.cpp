@@ -176,7 +176,7 @@ bool isLoopbackAddress(const std::string& a) {
 }
 
 void CommandInputParams::validate() const {
-  checkRange("port", port, 1, 65535);
+  checkRange("port", port, 0, 65535);  // 0: any free port (tests)
   checkThat(!address.empty(), "address", "an IPv4 or IPv6 address to listen on");
   checkThat(isLoopbackAddress(address) || !key_file.empty(), "key_file",
             "a key file: the command input listens beyond loopback (address = " + address +

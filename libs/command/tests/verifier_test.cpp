@@ -189,7 +189,9 @@ TEST(CommandInput, KeyRequiredBeyondLoopback) {
   }
   p.key_file = "robot.key";
   EXPECT_NO_THROW(p.validate());
-  p.port = 0;
+  p.port = 0;  // any free port, as [odometry_in]'s
+  EXPECT_NO_THROW(p.validate());
+  p.port = 65536;
   EXPECT_THROW(p.validate(), ParamError);
   EXPECT_TRUE(isLoopbackAddress("127.0.0.1"));
   EXPECT_TRUE(isLoopbackAddress("127.1.2.3"));

@@ -70,23 +70,7 @@ std::optional<Pose2D> poseOf(const std::optional<command::PoseWithCovariance>& p
 
 CommandOutcome LoopPort::apply(const command::Command& c) {
   if (!loop_) return {false, "no map yet"};
-  try {
-    if (const auto* sp = std::get_if<command::SetPose>(&c)) {
-      loop_->setPose(sp->pose.pose, sp->pose.covariance);
-    } else if (const auto* r = std::get_if<command::Relocalise>(&c)) {
-      loop_->relocalise(poseOf(r->seed));
-    } else {
-      const auto& sm = std::get<command::SwitchMap>(c);
-      if (sm.by == command::SwitchMap::By::kName) {
-        return {false, "map '" + sm.map + "' by name: the node has no site map list (give a path)"};
-      }
-      loop_->switchMap(sm.map, poseOf(sm.pose));
-      if (sm.pose) loop_->setPose(sm.pose->pose, sm.pose->covariance);
-    }
-  } catch (const std::exception& e) {  // a bad map file, a pose the core refuses
-    return {false, e.what()};
-  }
-  return {true, ""};
+  return loop_->apply(c);  // recorded in the loop's outputs as pm-robot's commands are
 }
 
 CommandOutcome LoopPort::setMap(ShellMap map, std::optional<command::PoseWithCovariance> pose) {

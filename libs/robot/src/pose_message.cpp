@@ -142,6 +142,10 @@ std::optional<PoseMessage> decodeBinary(const std::string& b, std::string* why) 
   return m;
 }
 
+std::string encodeCommandJson(double t_s, const std::string& datagram_body) {
+  return R"({"v":1,"command":)" + jsonString(datagram_body) + ",\"t\":" + num(t_s) + "}";
+}
+
 std::string encodeJson(const PoseMessage& m) {
   const Eigen::Matrix3d& P = m.covariance;
   std::string o = R"({"v":1,"seq":)" + std::to_string(m.sequence) + ",\"stamp\":" + num(m.stamp_s) +

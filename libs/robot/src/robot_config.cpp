@@ -70,6 +70,16 @@ void readInputsAndOutputs(io::ConfigReader& r, RobotConfig& c) {
   r.validate("last_pose", [&] { c.last_pose.validate(); });
   getPath(r, "output", "jsonl", c.output.jsonl);
   getPath(r, "output", "session_rawlog", c.output.session_rawlog);
+  command::CommandInputParams& k = c.command_in;
+  r.get("command_in", "enabled", k.enabled);
+  r.get("command_in", "address", k.address);
+  r.get("command_in", "port", k.port);
+  getPath(r, "command_in", "key_file", k.key_file);
+  r.validate("command_in", [&] { k.validate(); });
+  // Every key of [maps] is a map's name.
+  if (const io::IniDocument::Section* maps = r.document().section("maps")) {
+    for (const std::string& name : maps->keys) getPath(r, "maps", name, c.site_maps[name]);
+  }
 }
 
 void readDevices(io::ConfigReader& r, RobotConfig& c) {
@@ -154,6 +164,7 @@ void RobotConfig::validate() const {
   inSection("last_pose", [&] { last_pose.validate(); });
   inSection("health", [&] { health.validate(); });
   inSection("exploration", [&] { exploration.validate(); });
+  inSection("command_in", [&] { command_in.validate(); });
   if (loop.source != "live") return;
   // A live run without its main sensor would run quietly with no step at all.
   if (!localize.vision && laser_source.section.empty()) {

@@ -3,7 +3,9 @@
 #include <fstream>
 #include <ostream>
 
+#include "command_input.hpp"
 #include "loop_sources.hpp"
+#include "pm/command/datagram.hpp"
 #include "pm/devices/camera.hpp"
 #include "pm/devices/udp.hpp"
 #include "pm/devices/usb.hpp"
@@ -35,6 +37,7 @@ struct RobotLoop::Impl {
   void chooseStart();
   void openReplay();
   void openInputs();
+  void openCommands();
   void openOutputs();
   void openCore();
 
@@ -67,6 +70,7 @@ struct RobotLoop::Impl {
   std::unique_ptr<devices::Camera> camera;
   std::size_t camera_frames = 0;
   std::unique_ptr<devices::UsbWatcher> usb;
+  std::unique_ptr<CommandInput> commands;
   // Outputs.
   std::unique_ptr<devices::UdpSender> pose_out;
   std::unique_ptr<SessionRawlog> rawlog;
@@ -151,6 +155,17 @@ void RobotLoop::Impl::openInputs() {
   }
 }
 
+// Also with an external feed: the command datagram is pm-robot's own input, whatever feeds
+// the sensors.
+void RobotLoop::Impl::openCommands() {
+  if (!cfg.command_in.enabled) return;
+  commands = std::make_unique<CommandInput>(cfg.command_in);
+  err << "pm-robot: command input on UDP " << cfg.command_in.address << ":" << commands->port()
+      << (commands->keyed() ? " (HMAC-SHA256 key " + cfg.command_in.key_file + ")"
+                            : " (no key: loopback only)")
+      << "\n";
+}
+
 void RobotLoop::Impl::openOutputs() {
   if (!opt.external_feed) {
     pose_out = std::make_unique<devices::UdpSender>(cfg.udp_out.address,
@@ -186,6 +201,7 @@ RobotLoop::RobotLoop(const RobotConfig& config, const OpenOptions& options, std:
   if (m.replay) m.openReplay();
   m.checkStop();
   if (!options.external_feed) m.openInputs();
+  m.openCommands();
   m.checkStop();
   m.openOutputs();
   m.openCore();
@@ -291,6 +307,46 @@ void RobotLoop::switchMap(std::shared_ptr<const mapfile::MapData> map, const std
         << "\n";
 }
 
+namespace {
+std::optional<Pose2D> poseOf(const std::optional<command::PoseWithCovariance>& p) {
+  return p ? std::optional<Pose2D>(p->pose) : std::nullopt;
+}
+}  // namespace
+
+CommandOutcome RobotLoop::apply(const command::Command& c, std::uint64_t counter) {
+  Impl& m = *impl_;
+  try {
+    if (const auto* sp = std::get_if<command::SetPose>(&c)) {
+      setPose(sp->pose.pose, sp->pose.covariance);
+    } else if (const auto* r = std::get_if<command::Relocalise>(&c)) {
+      relocalise(poseOf(r->seed));
+    } else {
+      const auto& sm = std::get<command::SwitchMap>(c);
+      std::string path = sm.map;
+      if (sm.by == command::SwitchMap::By::kName) {
+        const auto it = m.cfg.site_maps.find(sm.map);
+        if (it == m.cfg.site_maps.end()) return {false, "no map '" + sm.map + "' in [maps] of " + m.cfg.file};
+        path = it->second;
+      }
+      switchMap(path, poseOf(sm.pose));
+      if (sm.pose) m.core->setPose(sm.pose->pose, sm.pose->covariance);  // with its covariance
+    }
+  } catch (const std::exception& e) {  // a map that cannot be used, a pose the core refuses
+    return {false, e.what()};
+  }
+  const double t = m.core->lastOdometryTime().value_or(sourceTime(Clock::now()));
+  const std::string body = command::encodeDatagram({counter, c});
+  if (m.rawlog) m.rawlog->addCommand(t, body);
+  if (m.jsonl.is_open()) m.jsonl << encodeCommandJson(t, body) << "\n";
+  return {true, ""};
+}
+
+std::uint16_t RobotLoop::commandPort() const { return impl_->commands ? impl_->commands->port() : 0; }
+
+const command::CommandCounters* RobotLoop::commandCounters() const {
+  return impl_->commands ? &impl_->commands->counters() : nullptr;
+}
+
 const RobotCore& RobotLoop::core() const { return *impl_->core; }
 const mapfile::MapData& RobotLoop::map() const { return *impl_->map; }
 const std::string& RobotLoop::mapName() const { return impl_->map_name; }
@@ -313,6 +369,12 @@ bool RobotLoop::poll(Clock::time_point now) {
   m.pollUsb();
   if (m.odom_udp) drainUdp(*m.odom_udp, m.udp_filter, kMaxDatagramsPerCycle, sink, m.drops);
   if (m.serial) m.serial->poll(now, sink, m.drops, m.err);
+  if (m.commands) {
+    m.commands->poll(kMaxDatagramsPerCycle, [this, &m](const command::Datagram& d) {
+      const CommandOutcome o = apply(d.command, d.counter);
+      if (!o.accepted) m.err << "pm-robot: " << command::verbOf(d.command) << " refused: " << o.why << "\n";
+    }, m.err);
+  }
   bool stepped = pollReplay(now);
   if (m.servo) m.servo->poll(now_s, m.err);
   stepped = pollLaser(now) || stepped;
@@ -439,6 +501,7 @@ void RobotLoop::report() const {
   if (m.odom_udp) m.err << "pm-robot: UDP odometry/compass input: " << countersText(m.udp_filter.counters()) << "\n";
   if (m.serial) m.err << "pm-robot: serial odometry/compass input: " << countersText(m.serial->counters()) << "\n";
   if (m.camera) m.err << "pm-robot: camera frames " << m.camera_frames << "\n";
+  if (m.commands) m.err << "pm-robot: command input: " << commandCountersText(m.commands->counters()) << "\n";
   if (m.servo && m.cfg.localize.tilting) {
     m.err << "pm-robot: tilting-laser scans without a servo reading " << m.untilted_scans << "\n";
   }

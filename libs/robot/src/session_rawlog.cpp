@@ -2,6 +2,7 @@
 
 #include <mrpt/math/CMatrixFixed.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationComment.h>
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationOdometry.h>
 #include <mrpt/poses/CPose3D.h>
@@ -32,6 +33,15 @@ void SessionRawlog::addOdometry(double t, const Pose2D& odometry) {
   o->timestamp = mrpt::Clock::fromDouble(t);
   o->sensorLabel = "ODOMETRY";
   o->odometry = mrpt::poses::CPose2D(odometry.x, odometry.y, odometry.theta);
+  impl_->arch << *o;
+  ++written_;
+}
+
+void SessionRawlog::addCommand(double t, const std::string& datagram_body) {
+  auto o = mrpt::obs::CObservationComment::Create();
+  o->timestamp = mrpt::Clock::fromDouble(t);
+  o->sensorLabel = "COMMAND";
+  o->text = datagram_body;
   impl_->arch << *o;
   ++written_;
 }

@@ -9,6 +9,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pm/command/datagram.hpp"
+#include "pm/command/verifier.hpp"
+#include "pm/devices/udp.hpp"
 #include "pm/io/error.hpp"
 #include "pm/mapfile/pmmap.hpp"
 #include "pm/robot/robot_loop.hpp"
@@ -204,6 +207,134 @@ TEST_F(RobotLoopShell, AStopRequestedBeforeOpeningStopsIt) {
   o.map = roomsMap();
   o.stop = &stop;
   EXPECT_THROW(RobotLoop(cfg_, o, log_), OpenInterrupted);
+}
+
+// pm-robot's command input ([command_in]) over loopback: the three commands as datagrams,
+// each applied at once and written to the JSON-lines log and the session rawlog; on a keyed
+// input a wrong key, a missing tag, a replayed counter and a flipped byte are counted and
+// dropped, the belief left as it was.
+std::size_t occurrences(const std::string& hay, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t at = hay.find(needle); at != std::string::npos; at = hay.find(needle, at + 1)) ++n;
+  return n;
+}
+
+class RobotCommandInput : public RobotLoopShell {
+ protected:
+  std::unique_ptr<RobotLoop> openWithCommands(const std::string& key_hex = "") {
+    cfg_.command_in.enabled = true;
+    cfg_.command_in.port = 0;  // the kernel's choice: RobotLoop::commandPort()
+    cfg_.output.session_rawlog = dir_ + "/session.rawlog";
+    if (!key_hex.empty()) {
+      cfg_.command_in.key_file = dir_ + "/command.key";
+      test::writeFile(cfg_.command_in.key_file, key_hex + "\n");
+    }
+    auto loop = open(test::path()[0].truth);
+    sender_ = std::make_unique<devices::UdpSender>("127.0.0.1", loop->commandPort());
+    return loop;
+  }
+  // One datagram, then one cycle of the loop (loopback delivers it before send returns).
+  void send(RobotLoop& loop, const std::string& bytes) {
+    ASSERT_TRUE(sender_->send(bytes));
+    loop.poll(RobotLoop::Clock::now());
+  }
+  static command::PoseWithCovariance pwc(const Pose2D& p, double var_xy, double var_th) {
+    command::PoseWithCovariance out;
+    out.pose = p;
+    out.covariance = Eigen::Vector3d(var_xy, var_xy, var_th).asDiagonal();
+    return out;
+  }
+  std::unique_ptr<devices::UdpSender> sender_;
+};
+
+TEST_F(RobotCommandInput, SetPoseRelocaliseAndSwitchMapByNameOverLoopbackAreAppliedAndLogged) {
+  mapfile::writePmMap(dir_ + "/floor2.pmmap", *roomsMap(10.0, 0.0));
+  cfg_.site_maps["floor2"] = dir_ + "/floor2.pmmap";
+  auto loop = openWithCommands();
+  drive(*loop, 0, 50);
+  const Pose2D there = test::path()[49].truth;
+  const Pose2D wrong{there.x + 0.5, there.y - 0.3, there.theta + 0.2};
+  const std::string set = command::encodeDatagram({1, command::SetPose{pwc(wrong, 0.04, 0.01)}});
+  send(*loop, set + "\n");
+  const track::EkfState& s = loop->core().localizer().tracker().state();
+  EXPECT_NEAR(s.pose.x, wrong.x, 1e-12);
+  EXPECT_NEAR(s.covariance(0, 0), 0.04, 1e-12);
+  send(*loop, command::encodeDatagram({2, command::Relocalise{pwc(there, 0.25, 0.1)}}));
+  EXPECT_EQ(loop->core().localizer().state(), localize::LocalizerState::kInitialising);
+  command::SwitchMap sw{command::SwitchMap::By::kName, "floor2", pwc(shifted(there, 10.0, 0.0), 0.01, 0.003)};
+  send(*loop, command::encodeDatagram({3, sw}));
+  EXPECT_EQ(loop->mapName(), dir_ + "/floor2.pmmap");
+  EXPECT_NEAR(loop->core().localizer().tracker().state().pose.x, there.x + 10.0, 1e-12);
+  drive(*loop, 50, 80, 10.0, 0.0);  // tracking in the new map's frame
+  // An unknown name is refused by the loop (the datagram itself was valid).
+  sw.map = "floor9";
+  send(*loop, command::encodeDatagram({4, sw}));
+  EXPECT_EQ(loop->mapName(), dir_ + "/floor2.pmmap");
+  EXPECT_NE(log_.str().find("SWITCH_MAP refused: no map 'floor9' in [maps]"), std::string::npos) << log_.str();
+  ASSERT_NE(loop->commandCounters(), nullptr);
+  EXPECT_EQ(loop->commandCounters()->accepted, 4u);
+  loop->close();
+  // Each accepted command once in the JSON-lines log and in the session rawlog, as sent.
+  const std::string jsonl = test::readFile(dir_ + "/poses.jsonl");
+  const std::string rawlog = test::readFile(dir_ + "/session.rawlog");
+  EXPECT_NE(jsonl.find(R"({"v":1,"command":")" + set + "\",\"t\":"), std::string::npos);
+  for (const std::string verb : {" SET_POSE ", " RELOCALISE ", " SWITCH_MAP NAME floor2 "}) {
+    EXPECT_EQ(occurrences(jsonl, verb), 1u) << verb;
+    EXPECT_EQ(occurrences(rawlog, verb), 1u) << verb;
+  }
+  EXPECT_EQ(occurrences(jsonl, "floor9"), 0u);
+  EXPECT_NE(log_.str().find("command input on UDP 127.0.0.1:"), std::string::npos);
+}
+
+TEST_F(RobotCommandInput, KeyedInputDropsWrongKeyMissingTagReplayedCounterAndFlippedByte) {
+  std::vector<std::uint8_t> key, other;  // 00 01 .. 1f, and 01 02 .. 20
+  for (int i = 0; i < 32; ++i) {
+    key.push_back(static_cast<std::uint8_t>(i));
+    other.push_back(static_cast<std::uint8_t>(i + 1));
+  }
+  auto loop = openWithCommands("000102030405060708090a0b0c0d0e0f101112131415161718191a1b1c1d1e1f");
+  drive(*loop, 0, 20);
+  const Pose2D before = loop->core().localizer().tracker().state().pose;
+  const auto body = [](std::uint64_t n) {
+    return command::encodeDatagram({n, command::Relocalise{}});
+  };
+  send(*loop, command::signDatagram(body(5), other));  // another key
+  send(*loop, body(5));                                // no tag
+  std::string flipped = command::signDatagram(body(6), key);
+  flipped[flipped.find("RELOCALISE") + 1] ^= 0x01;     // one bit of the body
+  send(*loop, flipped);
+  const command::CommandCounters& c = *loop->commandCounters();
+  EXPECT_EQ(c.bad_tag, 2u);
+  EXPECT_EQ(c.missing_tag, 1u);
+  EXPECT_EQ(c.accepted, 0u);
+  EXPECT_EQ(loop->core().localizer().state(), localize::LocalizerState::kTracking);
+  EXPECT_EQ(loop->core().localizer().tracker().state().pose.x, before.x);
+  send(*loop, command::signDatagram(body(7), key));    // the right key
+  EXPECT_EQ(c.accepted, 1u);
+  EXPECT_EQ(loop->core().localizer().state(), localize::LocalizerState::kInitialising);
+  send(*loop, command::signDatagram(body(7), key));    // the same datagram again
+  send(*loop, command::signDatagram(body(3), key));    // an older counter
+  EXPECT_EQ(c.replayed, 2u);
+  EXPECT_EQ(c.accepted, 1u);
+  EXPECT_EQ(c.dropped(), 5u);
+  loop->close();
+  EXPECT_NE(log_.str().find("command input: received 6, accepted 1, dropped 5"), std::string::npos)
+      << log_.str();
+}
+
+TEST(RobotCommandConfig, AnInputBeyondLoopbackWithoutAKeyIsRefused) {
+  const std::string dir = test::makeTempDir("robot_cmd_cfg");
+  test::writeFile(dir + "/r.ini", "[robot]\nmap = m.pmmap\n[replay]\nlog = l.clf\n"
+                                  "[command_in]\nenabled = true\naddress = 0.0.0.0\n");
+  const std::string e = test::thrownMessage<io::ConfigError>([&] { loadRobotConfig(dir + "/r.ini"); });
+  EXPECT_NE(e.find("key_file"), std::string::npos) << e;
+  EXPECT_NE(e.find("beyond loopback"), std::string::npos) << e;
+  test::writeFile(dir + "/r.ini", "[robot]\nmap = m.pmmap\n[replay]\nlog = l.clf\n"
+                                  "[command_in]\nenabled = true\naddress = 0.0.0.0\nkey_file = k.key\n"
+                                  "[maps]\nfloor2 = maps/f2.pmmap\n");
+  const RobotConfig c = loadRobotConfig(dir + "/r.ini");
+  EXPECT_EQ(c.command_in.key_file, dir + "/k.key");
+  EXPECT_EQ(c.site_maps.at("floor2"), dir + "/maps/f2.pmmap");
 }
 
 }  // namespace

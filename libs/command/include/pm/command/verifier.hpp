@@ -74,7 +74,7 @@ class CommandVerifier {
 struct CommandInputParams {
   bool enabled = false;
   std::string address = "127.0.0.1";  // listen only here; 0.0.0.0 = every interface
-  int port = 5602;
+  int port = 5602;        // 0: any free port
   std::string key_file;  // hex key (parseKeyHex); empty = no key (loopback only)
 
   void validate() const;  // ParamError (pm/common/params.hpp)

@@ -48,5 +48,9 @@ std::optional<PoseMessage> decodeBinary(const std::string& bytes, std::string* w
 // One line of JSON without a newline: {"v":1,"seq":..,...} (keys in docs/robot.md).
 // Numbers with 17 significant digits, so a JSON reader gets the same doubles back.
 std::string encodeJson(const PoseMessage& m);
+// An accepted runtime command for the JSON-lines log, beside the messages:
+//   {"v":1,"command":"PMCMD1 7 SET_POSE ...","t":976052860.1}
+// (the datagram's body without its tag; t: the source time it took effect).
+std::string encodeCommandJson(double t_s, const std::string& datagram_body);
 
 }  // namespace pm::robot

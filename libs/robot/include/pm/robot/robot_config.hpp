@@ -6,7 +6,10 @@
 // (rawlog-grabber's keys, read by the driver).
 
 #include <cstdint>
+#include <map>
 #include <string>
+
+#include "pm/command/verifier.hpp"
 
 #include "pm/config/config.hpp"
 #include "pm/robot/exploration.hpp"
@@ -112,6 +115,12 @@ struct RobotConfig {
   OutputParams output;
   HealthParams health;
   ExplorationParams exploration;
+  // [command_in]: the command datagram (docs/robot.md, "Runtime commands"); a key is
+  // required when it listens beyond loopback.
+  command::CommandInputParams command_in;
+  // [maps]: the site's maps by name (NAME = FILE.pmmap, relative to the config file), for
+  // a SWITCH_MAP NAME command.
+  std::map<std::string, std::string> site_maps;
 
   // Every section's validate() (a ParamError names the section), then what the sections
   // must say together: a live source needs its main sensor (a [laser_source] section, or

@@ -88,6 +88,8 @@ class RobotCore {
   // The last valid estimate (for the saved pose), if any.
   const std::optional<track::EkfState>& lastEstimate() const { return last_estimate_; }
   double lastEstimateTime() const { return last_estimate_t_; }
+  // The time of the last odometry received (when a command takes effect), if any.
+  std::optional<double> lastOdometryTime() const { return last_odom_t_; }
 
  private:
   PoseMessage fromStep(const localize::LocalizerStep& st, const PointCloud& points) const;

@@ -38,7 +38,9 @@
 #include <opencv2/core.hpp>
 
 #include "pm/common/pose.hpp"
+#include "pm/command/verifier.hpp"
 #include "pm/mapfile/pmmap.hpp"
+#include "pm/robot/localiser_port.hpp"
 #include "pm/robot/periodic.hpp"
 #include "pm/robot/pose_message.hpp"
 #include "pm/robot/robot_config.hpp"
@@ -137,6 +139,15 @@ class RobotLoop {
   void switchMap(const std::string& pmmap, std::optional<Pose2D> pose = {});
   void switchMap(std::shared_ptr<const mapfile::MapData> map, const std::string& name,
                  std::optional<Pose2D> pose = {});
+  // One command as the command datagram carries it (pm/command; pm-robot's [command_in],
+  // the ROS node's services): applied at once and, when accepted, written to the session
+  // rawlog and the JSON-lines log (encodeDatagram with `counter`), so a replay sees it. A
+  // SWITCH_MAP by name takes the path from [maps]. Refused, with why, for an unknown map
+  // name, a map that cannot be used (the current one stays), a pose the core refuses.
+  CommandOutcome apply(const command::Command& c, std::uint64_t counter = 0);
+  // The command input's port ([command_in] port 0: the kernel's choice); 0 without one.
+  std::uint16_t commandPort() const;
+  const command::CommandCounters* commandCounters() const;  // null without [command_in]
 
   const RobotCore& core() const;
   const mapfile::MapData& map() const;

@@ -1,7 +1,8 @@
 #pragma once
-// The session record: everything pm-robot received (odometry, compass, laser scans), as
-// an MRPT rawlog (a stream of observations: CObservationOdometry, CObservationIMU with
-// the yaw, CObservation2DRangeScan), so a field problem is replayed with pm-localize or
+// The session record: everything pm-robot received (odometry, compass, laser scans, the
+// accepted commands), as an MRPT rawlog (a stream of observations: CObservationOdometry,
+// CObservationIMU with the yaw, CObservation2DRangeScan, CObservationComment), so a field
+// problem is replayed with pm-localize or
 // MRPT's own tools. Written as it comes and flushed every cycle: after a crash the file
 // holds every whole observation before it; closed cleanly on exit.
 
@@ -27,6 +28,10 @@ class SessionRawlog {
   // an asymmetric scan (CARMEN's -90..+89 degrees) is written with the sensor pose turned
   // by the offset.
   void addScan(const sensors::LaserScan& scan);
+  // An accepted runtime command (the datagram's body, without its tag) as an MRPT
+  // CObservationComment labelled COMMAND at the source time it took effect; readers that do
+  // not know commands skip it.
+  void addCommand(double t, const std::string& datagram_body);
   void flush();
   void close();
   std::size_t written() const { return written_; }
