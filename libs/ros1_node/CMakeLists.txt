@@ -9,7 +9,7 @@ endif()
 # Not pm_add_library: the shell is linked into the node, never installed or exported (the
 # installed CMake package stays free of ROS).
 add_library(pm_ros1_node STATIC
-  src/convert.cpp src/scan_tf.cpp src/node_params.cpp src/node.cpp)
+  src/convert.cpp src/scan_tf.cpp src/node_params.cpp src/node.cpp src/smooth.cpp)
 add_library(pm::ros1_node ALIAS pm_ros1_node)
 target_include_directories(pm_ros1_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

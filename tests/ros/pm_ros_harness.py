@@ -193,19 +193,22 @@ def all_connected(master, topics):
 
 
 def play_bag(master, bag, *args, timeout=120.0):
-    """`rosbag play --clock` started paused, resumed once every subscriber of the bag's topics
-    is connected to it (a message published before a subscriber's connection is up never
-    reaches it, and -d only guesses how long that takes), then waited for."""
+    """`rosbag play --clock` started paused, resumed once every subscriber of every topic (the
+    bag's, and the node's that a recorder listens to) is connected to every publisher of it
+    (a message published before a subscriber's connection is up never reaches it, and -d
+    only guesses how long that takes), then waited for."""
     p = master.start(['rosbag', 'play', '--clock', '-q', '--pause', *args, bag], 'play.log')
     try:
         # Paused once it has advertised every topic of the bag (it says so on stdout).
         log = os.path.join(master.home, 'play.log')
         master.wait_for(lambda: 'toggle paused' in open(log).read(), timeout=30,
                         what='rosbag play to advertise its topics and pause')
-        player = dict(_system_state(master)[0])['/clock'][0]
-        topics = [t for t, nodes in _system_state(master)[0] if player in nodes]
+        # The bag's topics, and the others (a recorder of the node's amcl_pose and /tf):
+        # every subscriber connected to every publisher.
+        topics = [t for t, _ in _system_state(master)[0] if t not in ('/rosout', '/rosout_agg')]
         master.wait_for(lambda: all_connected(master, topics), timeout=30,
                         what=f'every subscriber of {topics} to connect')
+        player = dict(_system_state(master)[0])['/clock'][0]
         r = master.run([sys.executable, '-c', RESUME.format(service=player + '/pause_playback')],
                        timeout=30)
         if r.returncode != 0:

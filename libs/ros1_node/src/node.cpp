@@ -90,7 +90,8 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_, nh_),
       scans_(tf_buffer_, ScanTfParams{params_.odom_frame_id, params_.base_frame_id,
-                                      params_.transform_tolerance}) {
+                                      params_.transform_tolerance}),
+      smoother_(params_.smooth_corrections_s) {
   params_.validate();
   // A queue of 100 (AMCL's is 2): a consumer busy for a moment still gets every pose.
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 100, true);
@@ -154,6 +155,7 @@ void Node::step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransform
 }
 
 void Node::publish(const robot::PoseMessage& m, const ros::Time& stamp, const Pose2D& odometry) {
+  if (!m.pose_valid) smoother_.reset();  // the first pose after INITIALISING or LOST: as it is
   if (m.pose_valid) {
     geometry_msgs::PoseWithCovarianceStamped p;
     p.header.stamp = stamp;
@@ -166,7 +168,7 @@ void Node::publish(const robot::PoseMessage& m, const ros::Time& stamp, const Po
       t.header.stamp = stamp + ros::Duration(params_.transform_tolerance);
       t.header.frame_id = params_.global_frame_id;
       t.child_frame_id = params_.odom_frame_id;
-      t.transform = toTransform(globalToOdom(m.pose, odometry));
+      t.transform = toTransform(smoother_.update(stamp.toSec(), globalToOdom(m.pose, odometry)));
       tf_broadcaster_.sendTransform(t);
     }
   }
@@ -222,6 +224,7 @@ void Node::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPt
   const auto p = checkedPose(*msg, "initialpose");
   if (!p) return;
   const robot::CommandOutcome o = port_.apply(command::SetPose{*p});
+  smoother_.reset();  // a pose an operator gave is broadcast as it is
   if (!o.accepted)
     ROS_WARN("pm_localize_node: initialpose refused: %s", o.why.c_str());
   else
@@ -256,6 +259,7 @@ bool Node::onSetMap(nav_msgs::SetMap::Request& req, nav_msgs::SetMap::Response& 
     mapbuild::SourceGrid g = fromOccupancyGrid(req.map, mapbuild::BuildParams{}, "set_map");
     const robot::CommandOutcome o =
         port_.setMap(robot::ShellMap{std::move(g.occupancy), g.description}, *pose);
+    smoother_.reset();
     if (!o.accepted) ROS_ERROR("pm_localize_node: set_map refused: %s", o.why.c_str());
     res.success = o.accepted;
   } catch (const std::exception& e) {

@@ -61,6 +61,8 @@ const std::map<std::string, Setter>& setters() {
       {"save_pose_rate",
        [](auto& k, auto& v, NodeParams& p) { p.save_pose_rate = asDouble(k, v); }},
       {"use_imu", [](auto& k, auto& v, NodeParams& p) { p.use_imu = asBool(k, v); }},
+      {"smooth_corrections_s",
+       [](auto& k, auto& v, NodeParams& p) { p.smooth_corrections_s = asDouble(k, v); }},
   };
   return s;
 }
@@ -134,6 +136,7 @@ void NodeParams::validate() const {
   checkRange("transform_tolerance", transform_tolerance, 0.0, 2.0);  // AMCL's reconfigure range
   checkThat(save_pose_rate == -1.0 || (save_pose_rate > 0.0 && save_pose_rate <= 10.0),
             "save_pose_rate", "-1 (never) or a rate in (0, 10] Hz");
+  checkRange("smooth_corrections_s", smooth_corrections_s, 0.0, 10.0);
   checkThat(!config.empty(), "config", "the pm INI file (e.g. configs/radish.ini)");
   checkThat(use_map_topic || !map_file.empty(), "map_file",
             "a .pmmap file, or use_map_topic = true");

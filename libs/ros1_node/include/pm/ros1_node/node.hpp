@@ -28,6 +28,7 @@
 #include "pm/robot/localiser_port.hpp"
 #include "pm/ros1_node/node_params.hpp"
 #include "pm/ros1_node/scan_tf.hpp"
+#include "pm/ros1_node/smooth.hpp"
 
 namespace pm::ros1_node {
 
@@ -74,7 +75,8 @@ class Node {
   bool map_received_ = false;
   std::optional<robot::RobotState> last_state_;
   ros::Time last_diagnostics_;
-  double last_drop_log_ = 0.0;  // wall clock of the last "scan dropped" line
+  double last_drop_log_ = 0.0;
+  CorrectionSmoother smoother_;  // smooth_corrections_s  // wall clock of the last "scan dropped" line
 };
 
 // The node's main(): ros::init (without roscpp's SIGINT handler), the private parameters

@@ -32,6 +32,9 @@ struct NodeParams {
   bool first_map_only = false;  // with use_map_topic: later maps on `map` are ignored
   double save_pose_rate = 0.5;  // Hz the last pose is written to ~initial_pose_*; -1 = never
   bool use_imu = false;         // pm's: the `imu` topic's yaw as the compass
+  // pm's: the broadcast map -> odom follows the filter's with this time constant (s), so a
+  // correction is spread over it (pm/ros1_node/smooth.hpp); 0 = off. amcl_pose is not.
+  double smooth_corrections_s = 0.0;
 
   void validate() const;  // ParamError naming the parameter
 };
