@@ -87,5 +87,6 @@ pm_ros_python_tests(loop_node_ros_test LoopNodeThroughRos ${CMAKE_CURRENT_SOURCE
         test_restart_resumes_from_the_saved_pose_and_checks_it_after_the_robot_was_moved
         test_map_arriving_after_the_node_then_set_map_to_a_second_map
         test_global_localization_from_a_wrong_start_and_initialpose_after_a_kidnap
-  ENV "PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_MAP_BUILD=$<TARGET_FILE:pm-map-build>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_INTEL_BAG600=${PM_ROS1_BAGS}/intel-600.bag;PM_INTEL_MAP=${PM_ROS1_MAPS}/intel.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/radish.ini"
+        test_the_installed_launch_file_starts_the_node
+  ENV "PM_BUILD_DIR=${PROJECT_BINARY_DIR};PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_MAP_BUILD=$<TARGET_FILE:pm-map-build>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_INTEL_BAG600=${PM_ROS1_BAGS}/intel-600.bag;PM_INTEL_MAP=${PM_ROS1_MAPS}/intel.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/radish.ini"
   FIXTURES ros1_intel_bag ros1_intel_map)

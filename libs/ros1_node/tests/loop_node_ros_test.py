@@ -10,6 +10,7 @@ PM_LOCALIZE (the pm-localize executable), PM_INTEL_BAG600, PM_INTEL_MAP, PM_CONF
 
 import math
 import os
+import re
 import subprocess
 import sys
 import time
@@ -352,6 +353,31 @@ class LoopNodeThroughRos(unittest.TestCase):
         self.assertGreater(max(during), 1.0)  # the kidnap was one
         self.assertGreater(len(back), 40)
         self.assertLess(max(back), 0.05)
+
+    def test_the_installed_launch_file_starts_the_node(self):
+        prefix = os.path.join(self.master.home, 'prefix')
+        r = subprocess.run(['cmake', '--install', os.environ['PM_BUILD_DIR'], '--prefix', prefix,
+                            '--component', 'ros'], capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        env = dict(self.master.env, ROS_PACKAGE_PATH=os.path.join(prefix, 'share'),
+                   CMAKE_PREFIX_PATH=prefix)
+        out = open(os.path.join(self.master.home, 'launch.log'), 'w')
+        launch = subprocess.Popen(['roslaunch', 'pm_localize', 'pm_localize.launch',
+                                   f'map_file:={MAP}', f'config:={CONFIG}', 'scan:=/base_scan'],
+                                  env=env, stdout=out, stderr=subprocess.STDOUT,
+                                  stdin=subprocess.DEVNULL, start_new_session=True)
+        self.procs.append(launch)
+        self.master.wait_for(lambda: '/global_localization' in self.master.services()
+                             or launch.poll() is not None, timeout=60,
+                             what='the launched node to advertise its services')
+        self.assertIsNone(launch.poll(), self.log('launch.log'))
+        self.master.wait_for(lambda: 'planar laser stage' in self.log('launch.log'),
+                             what='the loop to open')
+        # The process roslaunch started is the installed executable.
+        pid = re.search(r'process\[pm_localize-1\]: started with pid \[(\d+)\]',
+                        self.log('launch.log')).group(1)
+        self.assertEqual(os.readlink(f'/proc/{pid}/exe'),
+                         os.path.join(prefix, 'lib', 'pm_localize', 'pm_localize_node'))
 
     def recorded_so_far(self, rec, out):
         stop_process(rec)
