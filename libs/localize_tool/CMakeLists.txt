@@ -7,7 +7,7 @@ pm_add_library(localize_tool
   SOURCES src/options.cpp src/summary.cpp src/inputs.cpp src/tool.cpp src/report.cpp
   PUBLIC_DEPS pm::cli pm::evaluation pm::global pm::common
   PRIVATE_DEPS pm::sensor_stage pm::config pm::replay pm::localize pm::plot pm::mapfile pm::sensors pm::msl pm::io
-               pm::rosbag opencv_imgcodecs)
+               pm::rosbag pm::command opencv_imgcodecs)
 if(PM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -13,6 +13,7 @@
 #include "pm/evaluation/evaluate.hpp"
 #include "pm/evaluation/relations.hpp"
 #include "pm/io/atomic_file.hpp"
+#include "pm/command/datagram.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/progress.hpp"
 #include "pm/io/tum.hpp"
@@ -189,6 +190,7 @@ class Replay {
 
  private:
   bool feed(const ReplayEvent& e, bool before_start);
+  void applyCommand(const ReplayEvent& e);
   void start(const ReplayEvent& e);
   void step(const ReplayEvent& e, std::size_t this_scan);
   void noteSymmetry(localize::LocalizerStep& st, const PointCloud& pts);
@@ -244,8 +246,35 @@ bool Replay::feed(const ReplayEvent& e, bool before_start) {
     if (in_.use_compass && !before_start) localizer_.addCompass(e.t, e.compass_heading_rad);
     return false;
   }
+  if (e.type == ReplayEvent::Type::kCommand) {
+    if (!before_start) applyCommand(e);
+    return false;
+  }
   // With a camera its frames are the steps, without one the laser scans.
   return in_.stage->isStep(e);
+}
+
+// A runtime command pm-robot accepted (its session rawlog, docs/robot.md): the Localizer
+// told what pm-robot's RobotCore was told, at the same point of the log. A command before
+// the first step replaces the start, as on the robot. A map switch needs the other map,
+// which the log does not name in a way pm-localize can load: refused, as a bad command is.
+void Replay::applyCommand(const ReplayEvent& e) {
+  const command::ParseResult r = command::parseBody(e.command);
+  if (r.outcome != command::ParseOutcome::kOk) {
+    throw io::InputError(o_.log, e.where, "a command that does not parse: " + r.why);
+  }
+  if (!started_) start(e);
+  const command::Command& c = r.datagram.command;
+  if (const auto* sp = std::get_if<command::SetPose>(&c)) {
+    localizer_.startTracking(sp->pose.pose, sp->pose.covariance, in_.use_compass);
+  } else if (const auto* rl = std::get_if<command::Relocalise>(&c)) {
+    localizer_.startGlobal(rl->seed ? std::optional<Pose2D>(rl->seed->pose) : std::nullopt,
+                           in_.use_compass);
+  } else {
+    throw io::InputError(o_.log, e.where,
+                         "a SWITCH_MAP command: pm-localize replays one map (the session's "
+                         "part on each map is replayed with that map, split at the switch)");
+  }
 }
 
 void Replay::start(const ReplayEvent& e) {

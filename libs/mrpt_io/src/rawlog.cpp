@@ -5,6 +5,7 @@
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationComment.h>
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationImage.h>
 #include <mrpt/obs/CObservationOdometry.h>
@@ -279,6 +280,12 @@ class Converter {
                    OdometrySource::kObservation);
     } else if (const auto* cam = dynamic_cast<const mrpt::obs::CObservationImage*>(&obs)) {
       onImage(*cam, index);
+    } else if (const auto* c = dynamic_cast<const mrpt::obs::CObservationComment*>(&obs)) {
+      // pm-robot's session rawlog: an accepted runtime command, the body of its command
+      // datagram (MRPT does not store a comment's sensor label; other comments are notes).
+      if (c->text.rfind("PMCMD1 ", 0) != 0) return;
+      const double t = mrpt::Clock::toDouble(c->timestamp);
+      push(ReplayEvent::commandAt(t, c->text, entry(index)), "COMMAND");
     } else if (const auto* imu = dynamic_cast<const CObservationIMU*>(&obs)) {
       if (!imu->has(mrpt::obs::IMU_YAW) || !std::isfinite(imu->get(mrpt::obs::IMU_YAW))) return;
       const double t = mrpt::Clock::toDouble(imu->timestamp);
@@ -368,6 +375,8 @@ void note(RawlogSurvey& s, const Tagged& t) {
     case ReplayEvent::Type::kImage:
       addLabel(s.image_labels, t.label);
       break;
+    case ReplayEvent::Type::kCommand:
+      break;
   }
 }
 
@@ -454,6 +463,8 @@ class Selection {
         return opts_.read_images && chosen(opts_.image_label);
       case ReplayEvent::Type::kScan:
         return chosen(opts_.sensor_label);
+      case ReplayEvent::Type::kCommand:
+        return true;
     }
     return false;
   }

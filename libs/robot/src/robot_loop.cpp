@@ -397,6 +397,7 @@ bool RobotLoop::pollReplay(Clock::time_point now) {
     switch (e.type) {
       case ReplayEvent::Type::kOdometry: odometry(e.t, e.odometry); break;
       case ReplayEvent::Type::kCompass: compass(e.t, e.compass_heading_rad); break;
+      case ReplayEvent::Type::kCommand: replayCommand(e); break;
       case ReplayEvent::Type::kScan:
         if (m.rawlog) m.rawlog->addScan(e.scan);
         [[fallthrough]];
@@ -408,6 +409,15 @@ bool RobotLoop::pollReplay(Clock::time_point now) {
     }
   }
   return stepped;
+}
+
+// A command recorded in a replayed session rawlog: applied again where it was.
+void RobotLoop::replayCommand(const ReplayEvent& e) {
+  const command::ParseResult r = command::parseBody(e.command);
+  const CommandOutcome o = r.outcome == command::ParseOutcome::kOk
+                               ? apply(r.datagram.command, r.datagram.counter)
+                               : CommandOutcome{false, r.why};
+  if (!o.accepted) impl_->err << "pm-robot: replayed command at " << e.where << " refused: " << o.why << "\n";
 }
 
 bool RobotLoop::pollLaser(Clock::time_point now) {

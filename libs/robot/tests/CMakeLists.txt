@@ -1,13 +1,14 @@
 # The pure pieces of pm-robot: datagram and input codecs (with fuzz-like inputs), cycle
 # statistics against a brute-force percentile, the exploration rule, the saved pose, the
 # example configs; RobotCore in the simulated rooms world (tracking, health, exploration)
-# and the replay source's pacing and fault injection on hand-made events.
+# and the replay source's pacing and fault injection on hand-made events; the loop object
+# as a shell drives it, its command input, and a commanded session replayed by pm-localize.
 pm_add_test(robot_unit_test
   SOURCES pose_message_test.cpp input_message_test.cpp cycle_stats_test.cpp
           exploration_test.cpp last_pose_test.cpp robot_config_test.cpp robot_core_test.cpp
           replay_source_test.cpp robot_bad_input_test.cpp robot_loop_test.cpp
-          loop_sources_test.cpp
-  DEPS pm::robot pm::devices pm::sim pm::field pm::mapfile pm::io
+          loop_sources_test.cpp robot_command_replay_test.cpp
+  DEPS pm::robot pm::devices pm::sim pm::field pm::mapfile pm::io pm::localize_tool
   LABELS unit)
 # loop_sources_test checks a private piece of the loop (the bounded UDP drain).
 target_include_directories(robot_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)

@@ -161,6 +161,7 @@ class RobotLoop {
  private:
   bool pollReplay(Clock::time_point now);
   bool pollLaser(Clock::time_point now);
+  void replayCommand(const replay::ReplayEvent& e);
   bool pollCamera(double now_s);
   bool stopRequested() const;
 

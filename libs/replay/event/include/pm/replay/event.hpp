@@ -17,7 +17,7 @@
 namespace pm::replay {
 
 struct ReplayEvent {
-  enum class Type { kOdometry, kScan, kCompass, kImage };
+  enum class Type { kOdometry, kScan, kCompass, kImage, kCommand };
   Type type = Type::kOdometry;
   double t = 0.0;         // the timestamp outputs use (CARMEN: ipc_ts; bag: header stamp)
   double t_logger = 0.0;  // CARMEN logger_ts / bag receive time (the logs' shared clock); else = t
@@ -25,6 +25,9 @@ struct ReplayEvent {
   sensors::LaserScan scan;           // kScan
   sensors::CameraImage image;        // kImage: the camera frame (file or pixels)
   double compass_heading_rad = 0.0;  // kCompass: heading in the compass's frame
+  // kCommand: a runtime command pm-robot accepted, as the body of its command datagram
+  // (pm/command/datagram.hpp; in pm-robot's session rawlog), applied at t.
+  std::string command;
   std::string where;                 // "line 123" / "entry 45" / "message 6 (/scan)", for messages
 
   // The readers make their events through these, so each field is set in one place.
@@ -41,6 +44,11 @@ struct ReplayEvent {
   static ReplayEvent compassAt(double t, double t_logger, double heading_rad, std::string where) {
     ReplayEvent e = at(Type::kCompass, t, t_logger, std::move(where));
     e.compass_heading_rad = heading_rad;
+    return e;
+  }
+  static ReplayEvent commandAt(double t, std::string datagram_body, std::string where) {
+    ReplayEvent e = at(Type::kCommand, t, t, std::move(where));
+    e.command = std::move(datagram_body);
     return e;
   }
   static ReplayEvent imageAt(double t, sensors::CameraImage image, std::string where) {
