@@ -122,7 +122,11 @@ const std::vector<std::string>& amclParamsWithoutEquivalent() {
                                                  "odom_alpha3",
                                                  "odom_alpha4",
                                                  "odom_alpha5",
-                                                 "restore_defaults"};
+                                                 "restore_defaults",
+                                                 // AMCL 1.17.3: a filter update forced after
+                                                 // initialpose / set_map
+                                                 "force_update_after_initialpose",
+                                                 "force_update_after_set_map"};
   return names;
 }
 

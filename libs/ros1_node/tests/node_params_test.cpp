@@ -78,9 +78,11 @@ TEST(NodeParams, AmclParametersWithoutEquivalentAreListed) {
   m["min_particles"] = 500;
   m["laser_model_type"] = std::string("likelihood_field");
   m["odom_alpha1"] = 0.2;
+  m["force_update_after_initialpose"] = true;  // AMCL 1.17.3's
   const ReadParams r = readNodeParams(m);
-  EXPECT_EQ(r.ignored,
-            (std::vector<std::string>{"laser_model_type", "min_particles", "odom_alpha1"}));
+  EXPECT_EQ(r.ignored, (std::vector<std::string>{"force_update_after_initialpose",
+                                                 "laser_model_type", "min_particles",
+                                                 "odom_alpha1"}));
 }
 
 TEST(NodeParams, RefusesWhatItCannotUse) {
