@@ -5,6 +5,7 @@
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationComment.h>
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationImage.h>
 #include <mrpt/obs/CObservationOdometry.h>
@@ -285,6 +286,12 @@ class Converter {
       pushSweep(toPointSweep(*pc), index);
     } else if (const auto* vel = dynamic_cast<const mrpt::obs::CObservationVelodyneScan*>(&obs)) {
       pushSweep(toPointSweep(*vel), index);
+    } else if (const auto* c = dynamic_cast<const mrpt::obs::CObservationComment*>(&obs)) {
+      // pm-robot's session rawlog: an accepted runtime command, the body of its command
+      // datagram (MRPT does not store a comment's sensor label; other comments are notes).
+      if (c->text.rfind("PMCMD1 ", 0) != 0) return;
+      const double t = mrpt::Clock::toDouble(c->timestamp);
+      push(ReplayEvent::commandAt(t, c->text, entry(index)), "COMMAND");
     } else if (const auto* imu = dynamic_cast<const CObservationIMU*>(&obs)) {
       if (!imu->has(mrpt::obs::IMU_YAW) || !std::isfinite(imu->get(mrpt::obs::IMU_YAW))) return;
       const double t = mrpt::Clock::toDouble(imu->timestamp);
@@ -383,6 +390,8 @@ void note(RawlogSurvey& s, const Tagged& t) {
     case ReplayEvent::Type::kPoints:
       addLabel(s.lidar_labels, t.label);
       break;
+    case ReplayEvent::Type::kCommand:
+      break;
   }
 }
 
@@ -473,6 +482,8 @@ class Selection {
         return chosen(opts_.sensor_label);
       case ReplayEvent::Type::kPoints:
         return chosen(opts_.lidar_label);
+      case ReplayEvent::Type::kCommand:
+        return true;
     }
     return false;
   }

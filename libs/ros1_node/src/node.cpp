@@ -47,6 +47,16 @@ std::uint8_t diagnosticLevel(robot::RobotState s) {
   }
 }
 
+// roscpp's throttled log macros time on the ROS clock, which under `rosbag play --clock`
+// starts near 0 and may stand still: the first line would be held back for a whole period.
+// These lines are throttled on the wall clock, the first one always shown.
+bool wallThrottle(double& last_s, double period_s) {
+  const double now = ros::WallTime::now().toSec();
+  if (last_s > 0 && now - last_s < period_s) return false;
+  last_s = now;
+  return true;
+}
+
 diagnostic_msgs::KeyValue keyValue(const std::string& k, const std::string& v) {
   diagnostic_msgs::KeyValue kv;
   kv.key = k;
@@ -80,9 +90,11 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_, nh_),
       scans_(tf_buffer_, ScanTfParams{params_.odom_frame_id, params_.base_frame_id,
-                                      params_.transform_tolerance}) {
+                                      params_.transform_tolerance}),
+      smoother_(params_.smooth_corrections_s) {
   params_.validate();
-  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 2, true);
+  // A queue of 100 (AMCL's is 2): a consumer busy for a moment still gets every pose.
+  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 100, true);
   cloud_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particlecloud", 2, true);
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   scan_sub_ = nh_.subscribe("scan", 100, &Node::onScan, this);
@@ -113,24 +125,37 @@ void Node::drainScans() {
   scans_.drain(
       {ros::Time::now().toSec(), ros::WallTime::now().toSec()},
       [this](sensor_msgs::LaserScan::ConstPtr&& msg, const ScanTransforms& tf) { step(msg, tf); },
-      [](sensor_msgs::LaserScan::ConstPtr&& msg, const std::string& why) {
-        ROS_WARN_THROTTLE(1.0, "pm_localize_node: scan at %.6f dropped: %s",
-                          msg->header.stamp.toSec(), why.c_str());
+      [this](sensor_msgs::LaserScan::ConstPtr&& msg, const std::string& why) {
+        if (wallThrottle(last_drop_log_, 1.0)) {
+          ROS_WARN("pm_localize_node: scan at %.6f dropped: %s", msg->header.stamp.toSec(),
+                   why.c_str());
+        }
       });
 }
 
 void Node::step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransforms& tf) {
   if (!port_.hasMap()) {
-    ROS_WARN_THROTTLE(5.0, "pm_localize_node: no map yet (waiting for %s), scan dropped",
-                      params_.use_map_topic ? "the map topic" : "map_file");
+    if (wallThrottle(last_drop_log_, 5.0)) {
+      ROS_WARN("pm_localize_node: no map yet (waiting for %s), scan dropped",
+               params_.use_map_topic ? "the map topic" : "map_file");
+    }
     return;
   }
   robot::ShellScan s{toLaserScan(*msg, tf.mount, scan_sub_.getTopic()), tf.odometry};
-  const robot::PoseMessage m = port_.addScan(s);
+  robot::PoseMessage m;
+  try {
+    m = port_.addScan(s);
+  } catch (const std::exception& e) {  // a reading the sensor stage cannot use
+    if (wallThrottle(last_drop_log_, 1.0)) {
+      ROS_WARN("pm_localize_node: scan at %.6f dropped: %s", msg->header.stamp.toSec(), e.what());
+    }
+    return;
+  }
   publish(m, msg->header.stamp, tf.odometry);
 }
 
 void Node::publish(const robot::PoseMessage& m, const ros::Time& stamp, const Pose2D& odometry) {
+  if (!m.pose_valid) smoother_.reset();  // the first pose after INITIALISING or LOST: as it is
   if (m.pose_valid) {
     geometry_msgs::PoseWithCovarianceStamped p;
     p.header.stamp = stamp;
@@ -143,7 +168,7 @@ void Node::publish(const robot::PoseMessage& m, const ros::Time& stamp, const Po
       t.header.stamp = stamp + ros::Duration(params_.transform_tolerance);
       t.header.frame_id = params_.global_frame_id;
       t.child_frame_id = params_.odom_frame_id;
-      t.transform = toTransform(globalToOdom(m.pose, odometry));
+      t.transform = toTransform(smoother_.update(stamp.toSec(), globalToOdom(m.pose, odometry)));
       tf_broadcaster_.sendTransform(t);
     }
   }
@@ -199,6 +224,7 @@ void Node::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPt
   const auto p = checkedPose(*msg, "initialpose");
   if (!p) return;
   const robot::CommandOutcome o = port_.apply(command::SetPose{*p});
+  smoother_.reset();  // a pose an operator gave is broadcast as it is
   if (!o.accepted)
     ROS_WARN("pm_localize_node: initialpose refused: %s", o.why.c_str());
   else
@@ -233,6 +259,7 @@ bool Node::onSetMap(nav_msgs::SetMap::Request& req, nav_msgs::SetMap::Response& 
     mapbuild::SourceGrid g = fromOccupancyGrid(req.map, mapbuild::BuildParams{}, "set_map");
     const robot::CommandOutcome o =
         port_.setMap(robot::ShellMap{std::move(g.occupancy), g.description}, *pose);
+    smoother_.reset();
     if (!o.accepted) ROS_ERROR("pm_localize_node: set_map refused: %s", o.why.c_str());
     res.success = o.accepted;
   } catch (const std::exception& e) {

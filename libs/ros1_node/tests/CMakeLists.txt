@@ -2,7 +2,7 @@
 # written by hand, a received map against pm-map-build on its yaml, tf at the scan's
 # stamp from a hand-filled tf2 buffer, the parameters.
 pm_add_test(ros1_node_unit_test
-  SOURCES convert_test.cpp scan_tf_test.cpp node_params_test.cpp
+  SOURCES convert_test.cpp scan_tf_test.cpp node_params_test.cpp smooth_test.cpp
   DEPS pm::ros1_node pm::mapbuild pm::io
   LABELS unit)
 
@@ -71,3 +71,22 @@ add_test(NAME ros1_package_installs_and_the_launch_file_resolves
                  ${PM_ROS1_PYTHON})
 set_tests_properties(ros1_package_installs_and_the_launch_file_resolves PROPERTIES
   LABELS ros TIMEOUT 120)
+
+# The real node (the shell over pm-robot's loop object) through a real master on the first
+# 600 Intel scans, against pm-localize on the same bag; the map is pm-map-build's from the
+# SLAM-corrected log, as the dataset tests build it.
+set(PM_ROS1_MAPS ${PROJECT_BINARY_DIR}/ros1-maps)
+file(MAKE_DIRECTORY ${PM_ROS1_MAPS})
+add_test(NAME ros1_make_intel_map
+         COMMAND pm-map-build ${PM_SHARED_DATASETS}/radish/intel-corrected.log.gz
+                 --out ${PM_ROS1_MAPS}/intel.pmmap --quiet)
+set_tests_properties(ros1_make_intel_map PROPERTIES
+  FIXTURES_SETUP ros1_intel_map LABELS "dataset;ros" TIMEOUT 300)
+pm_ros_python_tests(loop_node_ros_test LoopNodeThroughRos ${CMAKE_CURRENT_SOURCE_DIR}
+  CASES test_intel_bag_every_scan_gives_pm_localizes_pose_within_1mm
+        test_restart_resumes_from_the_saved_pose_and_checks_it_after_the_robot_was_moved
+        test_map_arriving_after_the_node_then_set_map_to_a_second_map
+        test_global_localization_from_a_wrong_start_and_initialpose_after_a_kidnap
+        test_the_installed_launch_file_starts_the_node
+  ENV "PM_BUILD_DIR=${PROJECT_BINARY_DIR};PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_MAP_BUILD=$<TARGET_FILE:pm-map-build>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_INTEL_BAG600=${PM_ROS1_BAGS}/intel-600.bag;PM_INTEL_MAP=${PM_ROS1_MAPS}/intel.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/radish.ini"
+  FIXTURES ros1_intel_bag ros1_intel_map)

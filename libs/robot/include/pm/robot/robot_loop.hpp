@@ -38,7 +38,9 @@
 #include <opencv2/core.hpp>
 
 #include "pm/common/pose.hpp"
+#include "pm/command/verifier.hpp"
 #include "pm/mapfile/pmmap.hpp"
+#include "pm/robot/localiser_port.hpp"
 #include "pm/robot/periodic.hpp"
 #include "pm/robot/pose_message.hpp"
 #include "pm/robot/robot_config.hpp"
@@ -52,6 +54,9 @@ struct OpenOptions {
   // global localisation; `global` ignores a saved pose.
   std::optional<Pose2D> init;
   std::optional<Eigen::Matrix3d> init_covariance;  // with init; none = [tracking] init_sigma_*
+  // `init` is a pose restored from a previous run (the ROS node's initial_pose_*): matched
+  // first, as the [last_pose] file's always is (StartPose::check_fit).
+  bool init_restored = false;
   bool global = false;
   // Set from outside (a test, a shell, the signal handler) to stop: checked between the
   // stages of opening (map, log, devices, outputs) and between the steps of a cycle.
@@ -134,6 +139,15 @@ class RobotLoop {
   void switchMap(const std::string& pmmap, std::optional<Pose2D> pose = {});
   void switchMap(std::shared_ptr<const mapfile::MapData> map, const std::string& name,
                  std::optional<Pose2D> pose = {});
+  // One command as the command datagram carries it (pm/command; pm-robot's [command_in],
+  // the ROS node's services): applied at once and, when accepted, written to the session
+  // rawlog and the JSON-lines log (encodeDatagram with `counter`), so a replay sees it. A
+  // SWITCH_MAP by name takes the path from [maps]. Refused, with why, for an unknown map
+  // name, a map that cannot be used (the current one stays), a pose the core refuses.
+  CommandOutcome apply(const command::Command& c, std::uint64_t counter = 0);
+  // The command input's port ([command_in] port 0: the kernel's choice); 0 without one.
+  std::uint16_t commandPort() const;
+  const command::CommandCounters* commandCounters() const;  // null without [command_in]
 
   const RobotCore& core() const;
   const mapfile::MapData& map() const;
@@ -147,6 +161,7 @@ class RobotLoop {
  private:
   bool pollReplay(Clock::time_point now);
   bool pollLaser(Clock::time_point now);
+  void replayCommand(const replay::ReplayEvent& e);
   bool pollCamera(double now_s);
   bool stopRequested() const;
 
