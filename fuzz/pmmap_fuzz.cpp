@@ -17,7 +17,7 @@ void decode(const std::string& bytes) {
     const auto& g = map.field.geometry();
     float sum = 0.0f;
     for (int iy = 0; iy < g.height; ++iy) {
-      for (int ix = 0; ix < g.width; ++ix) sum += map.field.cells()[g.index(ix, iy)].d;
+      for (int ix = 0; ix < g.width; ++ix) sum += map.field.cell(ix, iy).d;
     }
     (void)sum;
     (void)pm::mapfile::describeMap(map);

@@ -20,7 +20,7 @@ pm::mapbuild::BuildParams intelParams() {
 void BM_BuildIntelMap(benchmark::State& state) {
   for (auto _ : state) {
     pm::mapfile::MapData m = pm::mapbuild::buildMap(kIntel, intelParams());
-    benchmark::DoNotOptimize(m.field.cells().data());
+    benchmark::DoNotOptimize(m);
   }
 }
 BENCHMARK(BM_BuildIntelMap)->Unit(benchmark::kMillisecond);
@@ -31,7 +31,7 @@ void BM_LoadIntelMap(benchmark::State& state) {
   pm::mapfile::writePmMap(path, pm::mapbuild::buildMap(kIntel, intelParams()));
   for (auto _ : state) {
     pm::mapfile::MapData m = pm::mapfile::readPmMap(path);
-    benchmark::DoNotOptimize(m.field.cells().data());
+    benchmark::DoNotOptimize(m);
   }
   state.SetBytesProcessed(state.iterations() *
                           std::int64_t(std::filesystem::file_size(path)));

@@ -113,6 +113,59 @@ pm::PointCloud scan(const pm::sim::World& w, const pm::Pose2D& pose, int beams, 
   return pm::sim::simulateScan(w, pose, p);
 }
 
+// --- the field's layout -------------------------------------------------------------------
+
+// One batch lookup of a 361-point scan and one match, on the 50 m building's field in each
+// layout (arg 0: 0 = dense16, 1 = blocks4) and kernel (arg 1: 0 = auto, 1 = scalar).
+const pm::field::GridField2D& layoutField(int layout) {
+  static const pm::field::GridField2D dense =
+      buildingField(50.0).withLayout(pm::field::FieldLayout::kDense16);
+  static const pm::field::GridField2D blocks = dense.withLayout(pm::field::FieldLayout::kBlocks4);
+  return layout ? blocks : dense;
+}
+
+void BM_FieldLookupLayout(benchmark::State& state) {
+  const pm::field::GridField2D& f = layoutField(static_cast<int>(state.range(0)));
+  const auto kernel = state.range(1) ? pm::field::Kernel::kScalar : pm::field::Kernel::kAuto;
+  const pm::PointCloud pts = scan(building(50.0).world, {12.3, 17.1, 0.4}, 361, 270.0);
+  const std::size_t n = static_cast<std::size_t>(pts.cols());
+  const Eigen::Vector2d o = f.localOrigin();
+  std::vector<float> x(n), y(n), d(n), gx(n), gy(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = static_cast<float>(pts(0, Eigen::Index(i)) - o.x());
+    y[i] = static_cast<float>(pts(1, Eigen::Index(i)) - o.y());
+  }
+  const pm::field::SampleBatch b{x.data(), y.data(), nullptr, n, d.data(), gx.data(), gy.data()};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.sampleLocalBatch(b, kernel));
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(std::string(pm::field::toString(f.layout())) + " " +
+                 pm::field::toString(pm::field::resolveKernel(kernel)));
+  state.counters["field_MB"] = static_cast<double>(f.memoryBytes()) / (1 << 20);
+  state.counters["ns_per_lookup"] =
+      benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FieldLookupLayout)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1});
+
+void BM_MatchLayout(benchmark::State& state) {
+  const pm::field::GridField2D& f = layoutField(static_cast<int>(state.range(0)));
+  const pm::Pose2D truth{12.3, 17.1, 0.4};
+  const pm::PointCloud pts = scan(building(50.0).world, truth, 361, 270.0);
+  pm::match::PerfectMatcher matcher;
+  const pm::Pose2D start{truth.x + 0.1, truth.y - 0.1, truth.theta + pm::deg2rad(3.0)};
+  int iterations = 0;
+  for (auto _ : state) {
+    auto r = matcher.match(f, pts, start);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetLabel(pm::field::toString(f.layout()));
+  state.counters["rprop_iterations"] = iterations;
+}
+BENCHMARK(BM_MatchLayout)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // --- points per scan --------------------------------------------------------------------
 
 void BM_MatchPoints(benchmark::State& state) {
@@ -166,7 +219,7 @@ void BM_FieldBuildMapSize(benchmark::State& state) {
     const bool rss = resetPeakRss();
     state.ResumeTiming();
     auto f = pm::field::GridField2D::build(occ, {2.0});
-    benchmark::DoNotOptimize(f.cells().data());
+    benchmark::DoNotOptimize(f);
     state.PauseTiming();
     if (rss) peak = std::max(peak, peakRssMb());
     state.ResumeTiming();
@@ -200,7 +253,7 @@ void BM_MapLoadMapSize(benchmark::State& state) {
   const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(path));
   for (auto _ : state) {
     pm::mapfile::MapData m = pm::mapfile::readPmMap(path);
-    benchmark::DoNotOptimize(m.field.cells().data());
+    benchmark::DoNotOptimize(m);
   }
   std::remove(path.c_str());
   mapCounters(state, building(side).occupancy);

@@ -21,6 +21,16 @@ struct Grid2DView {
 // Whole lanes only; the point coordinates are relative to the grid's corner.
 std::size_t sample2DAvx2(const Grid2DView& g, const SampleBatch& b);
 
+// A 2D grid of kBlocks4 blocks (grid2d.hpp: FieldBlocks): `index` the block numbers
+// (blocks_x per row), `cells` the blocks' 4-byte records {u16 d, i8 gx, i8 gy} as words.
+struct Blocks2DView {
+  const std::uint32_t* index = nullptr;
+  const std::uint32_t* cells = nullptr;
+  int w = 0, h = 0, blocks_x = 0;
+  float inv_res = 1.0f, d_max = 2.0f, d_scale = 1.0f, g_scale = 1.0f;
+};
+std::size_t sampleBlocks2DAvx2(const Blocks2DView& g, const SampleBatch& b);
+
 // A 3D grid of 4-byte records {u16 d, i8 gx, i8 gy}; w, h, depth >= 2. Points' x and y
 // are relative to the grid's corner (as in 2D), z is the world's: oz is the grid's bottom.
 struct Grid3DView {

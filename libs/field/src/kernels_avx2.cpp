@@ -91,6 +91,74 @@ PM_AVX2 std::size_t sample2DAvx2(const Grid2DView& g, const SampleBatch& b) {
   return inside;
 }
 
+namespace {
+// One kBlocks4 record per lane at cell (x, y): the block number from the index, then the
+// record inside the block (FieldBlocks: 32 x 32 cells, x fastest).
+PM_AVX2 inline __m256i blockWord(const Blocks2DView& g, __m256i x, __m256i y) {
+  const __m256i bx = _mm256_set1_epi32(g.blocks_x), low = _mm256_set1_epi32(31);
+  const __m256i block = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(y, 5), bx),
+                                         _mm256_srli_epi32(x, 5));
+  const __m256i id = _mm256_i32gather_epi32(reinterpret_cast<const int*>(g.index), block, 4);
+  const __m256i off = _mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(y, low), 5),
+                                      _mm256_and_si256(x, low));
+  return _mm256_i32gather_epi32(reinterpret_cast<const int*>(g.cells),
+                                _mm256_or_si256(_mm256_slli_epi32(id, 10), off), 4);
+}
+
+// The three channels of a record as floats: u16 d, then the two signed bytes.
+struct Channels {
+  __m256 d, gx, gy;
+};
+PM_AVX2 inline Channels decode(__m256i v) {
+  return {_mm256_cvtepi32_ps(_mm256_and_si256(v, _mm256_set1_epi32(0xffff))),
+          _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(v, 8), 24)),
+          _mm256_cvtepi32_ps(_mm256_srai_epi32(v, 24))};
+}
+}  // namespace
+
+PM_AVX2 std::size_t sampleBlocks2DAvx2(const Blocks2DView& g, const SampleBatch& b) {
+  const std::size_t n8 = b.n - b.n % 8;
+  const __m256 inv_res = _mm256_set1_ps(g.inv_res), half = _mm256_set1_ps(0.5f);
+  const __m256 lo = _mm256_set1_ps(-0.5f), zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  const __m256 hi_x = _mm256_set1_ps(g.w - 0.5f), hi_y = _mm256_set1_ps(g.h - 0.5f);
+  const __m256 max_x = _mm256_set1_ps(static_cast<float>(g.w - 1));
+  const __m256 max_y = _mm256_set1_ps(static_cast<float>(g.h - 1));
+  const __m256i x0_max = _mm256_set1_epi32(g.w > 2 ? g.w - 2 : 0);
+  const __m256i y0_max = _mm256_set1_epi32(g.h > 2 ? g.h - 2 : 0);
+  const __m256i dx = _mm256_set1_epi32(g.w > 1 ? 1 : 0), dy = _mm256_set1_epi32(g.h > 1 ? 1 : 0);
+  const __m256 dmax = _mm256_set1_ps(g.d_max), dscale = _mm256_set1_ps(g.d_scale),
+               gscale = _mm256_set1_ps(g.g_scale);
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < n8; i += 8) {
+    __m256 fx = _mm256_sub_ps(_mm256_mul_ps(_mm256_loadu_ps(b.x + i), inv_res), half);
+    __m256 fy = _mm256_sub_ps(_mm256_mul_ps(_mm256_loadu_ps(b.y + i), inv_res), half);
+    // Ordered comparisons: a NaN lane is outside, as in the scalar test.
+    const __m256 in = _mm256_and_ps(
+        _mm256_and_ps(_mm256_cmp_ps(fx, lo, _CMP_GE_OQ), _mm256_cmp_ps(fy, lo, _CMP_GE_OQ)),
+        _mm256_and_ps(_mm256_cmp_ps(fx, hi_x, _CMP_LT_OQ), _mm256_cmp_ps(fy, hi_y, _CMP_LT_OQ)));
+    inside += popcount8(in);
+    // Clamp (max returns its second operand for a NaN lane: 0, a valid cell to read).
+    fx = _mm256_min_ps(_mm256_max_ps(fx, zero), max_x);
+    fy = _mm256_min_ps(_mm256_max_ps(fy, zero), max_y);
+    const __m256i x0 = _mm256_min_epi32(_mm256_cvttps_epi32(fx), x0_max);
+    const __m256i y0 = _mm256_min_epi32(_mm256_cvttps_epi32(fy), y0_max);
+    const __m256i x1 = _mm256_add_epi32(x0, dx), y1 = _mm256_add_epi32(y0, dy);
+    const __m256 ax = _mm256_sub_ps(fx, _mm256_cvtepi32_ps(x0));
+    const __m256 ay = _mm256_sub_ps(fy, _mm256_cvtepi32_ps(y0));
+    const __m256 bx = _mm256_sub_ps(one, ax), by = _mm256_sub_ps(one, ay);
+    const Channels c00 = decode(blockWord(g, x0, y0)), c10 = decode(blockWord(g, x1, y0));
+    const Channels c01 = decode(blockWord(g, x0, y1)), c11 = decode(blockWord(g, x1, y1));
+    // The scalar order: (1-ay)((1-ax) v00 + ax v10) + ay((1-ax) v01 + ax v11), then scale.
+    const __m256 d = lerp(ay, by, lerp(ax, bx, c00.d, c10.d), lerp(ax, bx, c01.d, c11.d));
+    const __m256 gx = lerp(ay, by, lerp(ax, bx, c00.gx, c10.gx), lerp(ax, bx, c01.gx, c11.gx));
+    const __m256 gy = lerp(ay, by, lerp(ax, bx, c00.gy, c10.gy), lerp(ax, bx, c01.gy, c11.gy));
+    _mm256_storeu_ps(b.d + i, _mm256_blendv_ps(dmax, _mm256_mul_ps(d, dscale), in));
+    _mm256_storeu_ps(b.gx + i, _mm256_and_ps(_mm256_mul_ps(gx, gscale), in));
+    _mm256_storeu_ps(b.gy + i, _mm256_and_ps(_mm256_mul_ps(gy, gscale), in));
+  }
+  return inside;
+}
+
 PM_AVX2 std::size_t sample3DAvx2(const Grid3DView& g, const SampleBatch& b) {
   const std::size_t n8 = b.n - b.n % 8;
   const __m256 inv_res = _mm256_set1_ps(g.inv_res), half = _mm256_set1_ps(0.5f);
@@ -163,6 +231,7 @@ PM_AVX2 std::size_t sample3DAvx2(const Grid3DView& g, const SampleBatch& b) {
 #else  // no AVX2 kernels on this compiler/architecture: resolveKernel() never asks for them
 
 std::size_t sample2DAvx2(const Grid2DView&, const SampleBatch&) { return 0; }
+std::size_t sampleBlocks2DAvx2(const Blocks2DView&, const SampleBatch&) { return 0; }
 std::size_t sample3DAvx2(const Grid3DView&, const SampleBatch&) { return 0; }
 
 #endif

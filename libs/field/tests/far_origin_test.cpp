@@ -138,9 +138,9 @@ TEST(FarOrigin3D, WorldLookupInDoubleIsExactFarFromZero) {
 
 TEST(FarOrigin3D, SliceIsTheSameFarFromZero) {
   const pm::field::GridField2D a = nearField().sliceAt(2.2), b = farField().sliceAt(2.2);
-  ASSERT_EQ(a.cells().size(), b.cells().size());
-  for (std::size_t i = 0; i < a.cells().size(); ++i) {
-    ASSERT_EQ(a.cells()[i].d, b.cells()[i].d) << "cell " << i;
+  ASSERT_EQ(a.geometry().cells(), b.geometry().cells());
+  for (std::size_t i = 0; i < a.geometry().cells(); ++i) {
+    ASSERT_EQ(a.cellAt(i).d, b.cellAt(i).d) << "cell " << i;
   }
 }
 

@@ -14,17 +14,25 @@ using pm::field::GridField2D;
 using pm::field::GridGeometry2D;
 using pm::field::Sample;
 
-GridField2D randomField(std::mt19937& rng, GridGeometry2D g) {
+GridField2D randomField(std::mt19937& rng, GridGeometry2D g,
+                        pm::field::FieldLayout layout = pm::field::FieldLayout::kDense16) {
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   std::vector<FieldCell> cells(g.cells());
   for (auto& c : cells) c = {u(rng), u(rng) - 0.5f, u(rng) - 0.5f, 0.0f};
-  return GridField2D(g, 2.0f, std::move(cells));
+  return GridField2D(g, 2.0f, std::move(cells), layout);
 }
 
-TEST(Field, BilinearLookupMatchesTheFormulaAtRandomPoints) {
+class FieldLayouts : public ::testing::TestWithParam<pm::field::FieldLayout> {};
+INSTANTIATE_TEST_SUITE_P(Field, FieldLayouts,
+                         ::testing::Values(pm::field::FieldLayout::kDense16,
+                                           pm::field::FieldLayout::kBlocks4));
+
+// Both layouts: the lookup is the bilinear formula over the cells as cell() gives them
+// (kBlocks4's dequantised values). 40 x 35 cells span two blocks on each axis.
+TEST_P(FieldLayouts, BilinearLookupMatchesTheFormulaAtRandomPoints) {
   std::mt19937 rng(3);
-  const GridGeometry2D g{17, 11, 0.1, -0.3, 0.7};
-  const GridField2D f = randomField(rng, g);
+  const GridGeometry2D g{40, 35, 0.1, -0.3, 0.7};
+  const GridField2D f = randomField(rng, g, GetParam());
   std::uniform_real_distribution<double> ux(g.cellCenterX(0), g.cellCenterX(g.width - 1));
   std::uniform_real_distribution<double> uy(g.cellCenterY(0), g.cellCenterY(g.height - 1));
   for (int k = 0; k < 1000; ++k) {

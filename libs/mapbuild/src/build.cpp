@@ -295,12 +295,14 @@ pm::mapfile::MapData buildMapFromGrid(SourceGrid grid, const BuildParams& p,
                      "(wrong thresholds, negate, or an empty log?)");
   }
   pm::mapfile::MapData map;
-  map.field = pm::field::GridField2D::build(grid.occupancy, pm::field::FieldParams{p.d_max_m});
+  map.field = pm::field::GridField2D::build(grid.occupancy,
+                                            pm::field::FieldParams{p.d_max_m, p.field_layout});
   map.occupancy = std::move(grid.occupancy);
   map.meta.source = std::move(grid.description);
   map.meta.parameters = {{"input", fileName(path)},
                          {"resolution_m", num(map.occupancy.geometry.resolution)},
                          {"d_max_m", num(p.d_max_m)},
+                         {"field_layout", pm::field::toString(p.field_layout)},
                          {"builder", "pm-map-build"}};
   for (auto& kv : grid.parameters) map.meta.parameters.push_back(std::move(kv));
   return map;

@@ -37,7 +37,7 @@ struct Options {
 
 std::string usage() {
   return "usage: pm-map-build INPUT --out MAP.pmmap [--resolution R] [--origin X,Y]\n"
-         "                    [--d-max M] [--max-memory-mb N] [--preview OUT.png]\n"
+         "                    [--d-max M] [--field-layout L] [--max-memory-mb N] [--preview OUT.png]\n"
          "                    [--ros-yaml MAP.yaml] [--quiet]\n"
          "       pm-map-build MAP.bt|MAP.ot --out MAP.pmmap [--z-min 1.8] [--z-max Z]\n"
          "                    [--resolution R] [--max-memory-mb N] [--preview OUT.png\n"
@@ -57,6 +57,9 @@ std::string help() {
          "  --resolution R       cell size in metres (> 0); grid sources are resampled\n"
          "  --origin X,Y         plain images: world position of the lower-left corner (m)\n"
          "  --d-max M            cap of the distance field in metres (default 2)\n"
+         "  --field-layout L     2D field cells: blocks4 (4-byte cells in sparse 32 x 32\n"
+         "                       blocks, .pmmap version 3) or dense16 (16 bytes a cell,\n"
+         "                       version 2); default dense16\n"
          "  --max-memory-mb N    refuse maps whose build would need more (default 2048)\n"
          "  --preview OUT.png    also write a picture of the field with a metre scale\n"
          "  --ros-yaml MAP.yaml  also write the occupancy grid as a ROS map_server map\n"
@@ -142,6 +145,11 @@ cli::CommandLine commandLine(Options& o) {
               }))
       .option("--d-max", build([&o](const std::string& v) {
                 o.params.d_max_m = parseInRange("--d-max", v, 1e-3, 100.0);
+              }))
+      .option("--field-layout", build([&o](const std::string& v) {
+                if (!pm::field::parseFieldLayout(v, &o.params.field_layout)) {
+                  throw UsageError("--field-layout must be blocks4 or dense16, got \"" + v + "\"");
+                }
               }))
       .option("--max-memory-mb", build([&o](const std::string& v) {
                 o.params.max_memory_mb = parseInRange("--max-memory-mb", v, 1.0, 1e7);

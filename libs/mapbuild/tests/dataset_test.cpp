@@ -250,7 +250,7 @@ TEST(RadishMaps, IntelMapRoundTripsThroughTheFile) {
   pm::mapfile::writePmMap(dir + "/intel.pmmap", m);
   const pm::mapfile::MapData back = pm::mapfile::readPmMap(dir + "/intel.pmmap");
   EXPECT_EQ(back.occupancy.state, m.occupancy.state);
-  EXPECT_EQ(back.field.cells().size(), m.field.cells().size());
+  EXPECT_EQ(back.field.geometry().cells(), m.field.geometry().cells());
   // The building is about 40 x 40 m (radish's Intel lab).
   const auto& g = m.field.geometry();
   EXPECT_GT(g.width * g.resolution, 35.0);

@@ -16,67 +16,12 @@
 #include "pm/io/atomic_file.hpp"
 #include "pm/io/error.hpp"
 #include "pm/io/number.hpp"
+#include "pmmap_bytes.hpp"
+#include "pmmap_v3.hpp"
 
 namespace pm::mapfile {
+using namespace detail;  // NOLINT(google-build-using-namespace): the file's own pieces
 namespace {
-
-// "PMMAP" then CR LF SUB, like PNG: a text-mode transfer or a `type` on Windows shows up
-// as a wrong magic, not as a checksum error deep in the file.
-constexpr char kMagic[8] = {'P', 'M', 'M', 'A', 'P', '\r', '\n', '\x1a'};
-constexpr std::uint32_t kCellRecordBytes = 16;   // FieldCell: d, gx, gy, pad (float32 LE)
-constexpr std::uint32_t kCellRecordBytes3D = 4;  // FieldCell3D: u16 d, i8 gx, i8 gy (LE)
-constexpr std::size_t kChecksumBytes = 4;
-
-// Header field offsets (docs/pmmap-format.md).
-enum Offset : std::size_t {
-  kOffMagic = 0,
-  kOffVersion = 8,
-  kOffDimensions = 12,
-  kOffWidth = 16,
-  kOffHeight = 20,
-  kOffDepth = 24,
-  kOffCellBytes = 28,
-  kOffResolution = 32,
-  kOffOriginX = 40,
-  kOffOriginY = 48,
-  kOffOriginZ = 56,
-  kOffZMin = 64,
-  kOffDMax = 72,
-  kOffFlags = 76,
-  kOffTextBytes = 80,
-  kOffCellCount = 88,
-};
-static_assert(kOffCellCount + 8 == kHeaderBytes);
-static_assert(sizeof(pm::field::FieldCell) == kCellRecordBytes);
-static_assert(sizeof(pm::field::FieldCell3D) == kCellRecordBytes3D);
-
-bool hostIsLittleEndian() {
-  const std::uint32_t one = 1;
-  unsigned char b;
-  std::memcpy(&b, &one, 1);
-  return b == 1;
-}
-
-template <typename T>
-void put(std::string& buf, std::size_t off, T v) {
-  static_assert(std::is_trivially_copyable_v<T>);
-  unsigned char raw[sizeof(T)];
-  std::memcpy(raw, &v, sizeof(T));
-  for (std::size_t i = 0; i < sizeof(T); ++i) {
-    buf[off + i] = static_cast<char>(raw[hostIsLittleEndian() ? i : sizeof(T) - 1 - i]);
-  }
-}
-
-template <typename T>
-T get(const char* buf, std::size_t off) {
-  unsigned char raw[sizeof(T)];
-  for (std::size_t i = 0; i < sizeof(T); ++i) {
-    raw[hostIsLittleEndian() ? i : sizeof(T) - 1 - i] = static_cast<unsigned char>(buf[off + i]);
-  }
-  T v;
-  std::memcpy(&v, raw, sizeof(T));
-  return v;
-}
 
 // The file's bytes in memory, placed so that the cell array (at `cells_off`) starts on a
 // cache line: the fields read their cells from here without a copy.
@@ -96,54 +41,10 @@ struct FileBuffer {
 // decodeBuffer checks it.
 std::size_t cellsOffsetOf(const char* header, std::size_t header_bytes) {
   if (header_bytes < kHeaderBytes) return 0;
+  // Version 3 places its own sections (from 0, so the buffer's start is what is aligned).
+  if (get<std::uint32_t>(header, kOffVersion) == 3) return 0;
   return kHeaderBytes + static_cast<std::size_t>(get<std::uint64_t>(header, kOffTextBytes) % 64);
 }
-
-std::uint32_t crc32Of(const char* data, std::size_t n) {
-  uLong crc = crc32(0L, Z_NULL, 0);
-  while (n > 0) {  // zlib takes uInt lengths
-    const uInt chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
-    crc = crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
-    data += chunk;
-    n -= chunk;
-  }
-  return static_cast<std::uint32_t>(crc);
-}
-
-std::string oneLine(std::string s) {
-  for (char& c : s) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return s;
-}
-
-std::string encodeText(const MapMetadata& meta) {
-  std::string text = "source=" + oneLine(meta.source) + "\n";
-  for (const auto& [key, value] : meta.parameters) {
-    text += oneLine(key) + "=" + oneLine(value) + "\n";
-  }
-  return text;
-}
-
-void decodeText(const std::string& text, MapMetadata& meta, const std::string& name) {
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    const std::size_t eq = line.find('=');
-    if (eq == std::string::npos) {
-      throw pm::io::InputError(name, "byte " + std::to_string(kHeaderBytes),
-                               "text block line without '=': \"" + line + "\"");
-    }
-    std::string key = line.substr(0, eq), value = line.substr(eq + 1);
-    if (key == "source") {
-      meta.source = value;
-    } else {
-      meta.parameters.emplace_back(std::move(key), std::move(value));
-    }
-  }
-}
-
-std::string at(std::size_t off) { return "byte " + std::to_string(off); }
 
 }  // namespace
 
@@ -156,9 +57,10 @@ std::string MapMetadata::parameter(const std::string& key) const {
 
 std::string encodePmMap(const MapData& map, bool with_cells) {
   const bool is3d = map.is3D();
+  if (!is3d && map.field.layout() == pm::field::FieldLayout::kBlocks4) return encodeV3(map);
   const pm::field::GridGeometry2D g =
       is3d ? map.field3d.geometry().planar() : map.field.geometry();
-  const std::size_t n_cells = is3d ? map.field3d.cells().size() : map.field.cells().size();
+  const std::size_t n_cells = is3d ? map.field3d.cells().size() : map.field.denseCells().size();
   const std::size_t n_expected = is3d ? map.field3d.geometry().cells() : g.cells();
   if (!(map.occupancy.geometry == g) || map.occupancy.state.size() != g.cells() ||
       n_cells != n_expected) {
@@ -175,7 +77,7 @@ std::string encodePmMap(const MapData& map, bool with_cells) {
   std::string buf(crc_off + kChecksumBytes, '\0');
 
   std::memcpy(&buf[kOffMagic], kMagic, sizeof(kMagic));
-  put<std::uint32_t>(buf, kOffVersion, kFormatVersion);
+  put<std::uint32_t>(buf, kOffVersion, kDenseFormatVersion);
   put<std::uint32_t>(buf, kOffDimensions, is3d ? 3 : 2);
   put<std::uint32_t>(buf, kOffWidth, static_cast<std::uint32_t>(g.width));
   put<std::uint32_t>(buf, kOffHeight, static_cast<std::uint32_t>(g.height));
@@ -196,7 +98,7 @@ std::string encodePmMap(const MapData& map, bool with_cells) {
     // header, text and occupancy only
   } else if (hostIsLittleEndian()) {
     const void* src = is3d ? static_cast<const void*>(map.field3d.cells().data())
-                           : static_cast<const void*>(map.field.cells().data());
+                           : static_cast<const void*>(map.field.denseCells().data());
     std::memcpy(&buf[cells_off], src, n_cells * record);
   } else if (is3d) {
     for (std::size_t i = 0; i < n_cells; ++i) {
@@ -208,7 +110,7 @@ std::string encodePmMap(const MapData& map, bool with_cells) {
     }
   } else {
     for (std::size_t i = 0; i < n_cells; ++i) {
-      const pm::field::FieldCell& c = map.field.cells()[i];
+      const pm::field::FieldCell& c = map.field.denseCells()[i];
       const std::size_t o = cells_off + i * record;
       put<float>(buf, o, c.d);
       put<float>(buf, o + 4, c.gx);
@@ -400,9 +302,11 @@ void decodeField3D(const Header& h, const std::shared_ptr<const FileBuffer>& fil
 }
 
 // Checks the bytes and builds the map.
-MapData decodeBuffer(const std::shared_ptr<const FileBuffer>& file, const std::string& name) {
+MapData decodeBuffer(const std::shared_ptr<const FileBuffer>& file, const std::string& name,
+                     const ReadOptions& options = {}) {
   const char* bytes = file->data;
   Header h = readHeader(bytes, file->size, name);
+  if (h.version == 3) return decodeV3(bytes, file->size, file, name, options);
   checkSizes(h, file->size, name);
   checkContents(h, bytes, name);
   MapData map;
@@ -434,6 +338,10 @@ MapData decodePmMap(const std::string& bytes, const std::string& name) {
 }
 
 void writePmMap(const std::string& path, const MapData& map) {
+  if (!map.is3D() && map.field.layout() == pm::field::FieldLayout::kBlocks4) {
+    writeV3(path, map);
+    return;
+  }
   if (!hostIsLittleEndian()) {
     pm::io::writeFileAtomically(path, encodePmMap(map));
     return;
@@ -445,9 +353,9 @@ void writePmMap(const std::string& path, const MapData& map) {
   const std::uint64_t text_bytes = get<std::uint64_t>(all_but_cells.data(), kOffTextBytes);
   const std::size_t prefix = kHeaderBytes + text_bytes;
   const char* cells = map.is3D() ? reinterpret_cast<const char*>(map.field3d.cells().data())
-                                 : reinterpret_cast<const char*>(map.field.cells().data());
+                                 : reinterpret_cast<const char*>(map.field.denseCells().data());
   const std::size_t cell_bytes = map.is3D() ? map.field3d.memoryBytes()
-                                            : map.field.cells().size() * kCellRecordBytes;
+                                            : map.field.denseCells().size() * kCellRecordBytes;
   const char* occ = reinterpret_cast<const char*>(map.occupancy.state.data());
   const std::size_t occ_bytes = map.occupancy.state.size();
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -470,7 +378,7 @@ void writePmMap(const std::string& path, const MapData& map) {
   file.commit();
 }
 
-MapData readPmMap(const std::string& path) {
+MapData readPmMap(const std::string& path, const ReadOptions& options) {
   pm::io::requireFile(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw pm::io::InputError(path, "", "cannot open the file for reading");
@@ -482,6 +390,10 @@ MapData readPmMap(const std::string& path) {
   in.seekg(0);
   in.read(header, std::min<std::streamoff>(size, kHeaderBytes));
   in.clear();
+  if (in.gcount() >= static_cast<std::streamsize>(kHeaderBytes) &&
+      std::memcmp(header, kMagic, sizeof(kMagic)) == 0 && get<std::uint32_t>(header, kOffVersion) == 3) {
+    return mapV3(path, options);
+  }
   auto file = std::make_shared<FileBuffer>(static_cast<std::size_t>(size),
                                            cellsOffsetOf(header, static_cast<std::size_t>(
                                                                      in.gcount())));
@@ -501,7 +413,7 @@ MapData planarView(const MapData& map, double z) {
   v.occupancy = map.occupancy;
   const float half_cell = static_cast<float>(0.5 * map.field3d.resolution());
   for (std::size_t i = 0; i < v.occupancy.state.size(); ++i) {
-    if (v.field.cells()[i].d < half_cell) {
+    if (v.field.cellAt(i).d < half_cell) {
       v.occupancy.state[i] = pm::field::kOccupied;
     } else if (v.occupancy.state[i] == pm::field::kOccupied) {
       v.occupancy.state[i] = pm::field::kFree;  // an obstacle below the band, not at z
@@ -515,7 +427,8 @@ std::string describeMap(const MapData& map) {
   std::ostringstream out;
   out.setf(std::ios::fixed);
   out.precision(3);
-  out << "format: pmmap version " << kFormatVersion << "\n";
+  const bool blocks = !map.is3D() && map.field.layout() == pm::field::FieldLayout::kBlocks4;
+  out << "format: pmmap version " << (blocks ? kFormatVersion : kDenseFormatVersion) << "\n";
   if (map.is3D()) {
     const pm::field::GridGeometry3D& g3 = map.field3d.geometry();
     out << "dimensions: 3\n"
@@ -542,7 +455,7 @@ std::string describeMap(const MapData& map) {
       << map.occupancy.count(pm::field::kUnknown) << (map.is3D() ? " (planar grid)" : "")
       << "\n";
   const double bytes = map.is3D() ? double(map.field3d.memoryBytes()) + g.cells()
-                                  : double(g.cells()) * (kCellRecordBytes + 1);
+                                  : double(map.field.memoryBytes()) + g.cells();
   out.precision(1);
   out << "memory: " << bytes / (1 << 20) << " MB\n";
   out << "source: " << map.meta.source << "\n";

@@ -37,7 +37,7 @@ MapData sample2D() {
   pm::field::OccupancyGrid2D occ(g, pm::field::kFree);
   occ.state[5] = pm::field::kOccupied;
   MapData m;
-  m.field = pm::field::GridField2D::build(occ, {1.0});
+  m.field = pm::field::GridField2D::build(occ, {1.0, pm::field::FieldLayout::kDense16});
   m.occupancy = occ;
   m.meta.source = "2D test";
   return m;
@@ -92,7 +92,7 @@ TEST(PmMap3D, RoundTripKeepsCellsGridBandAndMetadata) {
     m2.meta.source = source;
     writePmMap(path + "2", m2);
     const MapData c = readPmMap(path + "2");
-    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(c.field.cells().data()) % 64, 0u) << source;
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(c.field.denseCells().data()) % 64, 0u) << source;
   }
 }
 
@@ -115,9 +115,9 @@ TEST(PmMap3D, Version1TwoDFilesStillLoad) {
   fixChecksum(bytes);
   const MapData b = decodePmMap(bytes, "old.pmmap");
   EXPECT_FALSE(b.is3D());
-  ASSERT_EQ(b.field.cells().size(), a.field.cells().size());
-  for (std::size_t i = 0; i < a.field.cells().size(); ++i) {
-    EXPECT_EQ(b.field.cells()[i].d, a.field.cells()[i].d);
+  ASSERT_EQ(b.field.denseCells().size(), a.field.denseCells().size());
+  for (std::size_t i = 0; i < a.field.denseCells().size(); ++i) {
+    EXPECT_EQ(b.field.denseCells()[i].d, a.field.denseCells()[i].d);
   }
   EXPECT_EQ(b.matchField().dimensions(), 2);
 }

@@ -73,11 +73,11 @@ TEST(PmMap, RoundTripKeepsEveryField) {
   EXPECT_TRUE(b.field.geometry() == a.field.geometry());
   EXPECT_TRUE(b.occupancy.geometry == a.occupancy.geometry);
   EXPECT_EQ(b.field.dMax(), a.field.dMax());
-  ASSERT_EQ(b.field.cells().size(), a.field.cells().size());
-  for (std::size_t i = 0; i < a.field.cells().size(); ++i) {
-    EXPECT_EQ(b.field.cells()[i].d, a.field.cells()[i].d) << i;
-    EXPECT_EQ(b.field.cells()[i].gx, a.field.cells()[i].gx) << i;
-    EXPECT_EQ(b.field.cells()[i].gy, a.field.cells()[i].gy) << i;
+  ASSERT_EQ(b.field.denseCells().size(), a.field.denseCells().size());
+  for (std::size_t i = 0; i < a.field.denseCells().size(); ++i) {
+    EXPECT_EQ(b.field.denseCells()[i].d, a.field.denseCells()[i].d) << i;
+    EXPECT_EQ(b.field.denseCells()[i].gx, a.field.denseCells()[i].gx) << i;
+    EXPECT_EQ(b.field.denseCells()[i].gy, a.field.denseCells()[i].gy) << i;
   }
   EXPECT_EQ(b.occupancy.state, a.occupancy.state);
   EXPECT_EQ(b.meta.source, a.meta.source);
@@ -122,7 +122,7 @@ TEST(PmMap, RejectsUnknownVersion) {
   putU32(bytes, 8, 99);
   const std::string e = errorOf(bytes);
   EXPECT_NE(e.find("unknown format version 99"), std::string::npos) << e;
-  EXPECT_NE(e.find("reads versions 1 to 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("reads versions 1 to 3"), std::string::npos) << e;
 }
 
 TEST(PmMap, RejectsTruncatedFileAtEveryLength) {

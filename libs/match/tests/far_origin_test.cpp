@@ -17,8 +17,10 @@ pm::field::GridField2D shifted(const pm::field::GridField2D& f, double dx, doubl
   pm::field::GridGeometry2D g = f.geometry();
   g.origin_x += dx;
   g.origin_y += dy;
-  return pm::field::GridField2D(
-      g, f.dMax(), std::vector<pm::field::FieldCell>(f.cells().begin(), f.cells().end()));
+  if (f.layout() == pm::field::FieldLayout::kBlocks4) {
+    return pm::field::GridField2D::fromBlocks(g, f.dMax(), f.blocks());
+  }
+  return pm::field::GridField2D::fromBuffer(g, f.dMax(), f.denseCells());
 }
 
 TEST(FarOrigin, MatchAt5e6MetresEqualsMatchAtZero) {

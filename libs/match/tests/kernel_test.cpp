@@ -1,5 +1,6 @@
 // Oracle: the AVX2 field lookups and cost sums against the scalar reference
-// (docs/performance.md "Kernels"), on the 2D grid and the tilting laser's 3D grid, for
+// (docs/performance.md "Kernels"), on the 2D grid (dense 16-byte cells and sparse
+// quantised blocks) and the tilting laser's 3D grid, for
 // clouds of 1..1000 points (odd counts exercise the 8-lane tails) with points outside the
 // map, on its outer boundary, on the border cell centres and between them and the
 // boundary. Both paths do the same float operations in the same order, so per point they
@@ -20,8 +21,15 @@ namespace {
 using pm::field::Kernel;
 
 const pm::field::GridField2D& field2D() {
-  static const auto f =
-      pm::field::GridField2D::build(pm::sim::rasterize(pm::sim::roomsWorld(), 0.05, 0.5), {2.0});
+  static const auto f = pm::field::GridField2D::build(
+      pm::sim::rasterize(pm::sim::roomsWorld(), 0.05, 0.5), {2.0, pm::field::FieldLayout::kDense16});
+  return f;
+}
+
+// The same map in sparse quantised blocks (neither side a whole number of blocks, so
+// lookups cross block edges and read the padded last blocks' neighbours).
+const pm::field::GridField2D& blocks2D() {
+  static const auto f = field2D().withLayout(pm::field::FieldLayout::kBlocks4);
   return f;
 }
 
@@ -141,6 +149,15 @@ TEST(MatchKernels, Avx2AgreesWithScalarOn2DField) {
             g.origin_y + g.height * g.resolution, 0.0, 0.0, 21);
 }
 
+TEST(MatchKernels, Avx2AgreesWithScalarOn2DBlocksField) {
+  const auto& f = blocks2D();
+  ASSERT_EQ(f.layout(), pm::field::FieldLayout::kBlocks4);
+  ASSERT_GT(f.blocks().blockCount(), 2u);
+  const auto& g = f.geometry();
+  compareOn(f, g.origin_x, g.origin_y, g.origin_x + g.width * g.resolution,
+            g.origin_y + g.height * g.resolution, 0.0, 0.0, 24);
+}
+
 TEST(MatchKernels, Avx2AgreesWithScalarOn3DField) {
   const auto& f = field3D();
   const auto& g = f.geometry();
@@ -149,7 +166,8 @@ TEST(MatchKernels, Avx2AgreesWithScalarOn3DField) {
 }
 
 TEST(MatchKernels, WholeMatchesAgree) {
-  // Through RPROP: the same pose, cost and iterations from either kernel.
+  // Through RPROP: the same pose, cost and iterations from either kernel (odd trials on
+  // the blocks layout).
   const pm::sim::World world = pm::sim::roomsWorld();
   pm::match::PerfectMatcher scalar, vector;
   scalar.setKernel(Kernel::kScalar);
@@ -162,8 +180,9 @@ TEST(MatchKernels, WholeMatchesAgree) {
     sp.beams = 181 + 2 * trial * 29;  // 181..1283, odd
     const pm::PointCloud pts = pm::sim::simulateScan(world, truth, sp);
     const pm::Pose2D start{truth.x + off(rng), truth.y + off(rng), truth.theta + 0.5 * off(rng)};
-    const auto a = scalar.match(field2D(), pts, start);
-    const auto b = vector.match(field2D(), pts, start);
+    const auto& field = trial % 2 ? blocks2D() : field2D();
+    const auto a = scalar.match(field, pts, start);
+    const auto b = vector.match(field, pts, start);
     EXPECT_EQ(a.iterations, b.iterations) << "trial " << trial;
     EXPECT_NEAR(a.pose.x, b.pose.x, 1e-6) << "trial " << trial;
     EXPECT_NEAR(a.pose.y, b.pose.y, 1e-6) << "trial " << trial;

@@ -73,8 +73,8 @@ struct PointResidual {
 
 CeresMatcher::CeresMatcher(const field::GridField2D& field, CeresMatchParams params)
     : geometry_(field.geometry()), d_max_(field.dMax()), params_(params) {
-  d_.resize(field.cells().size());
-  for (std::size_t i = 0; i < d_.size(); ++i) d_[i] = field.cells()[i].d;
+  d_.resize(field.geometry().cells());
+  for (std::size_t i = 0; i < d_.size(); ++i) d_[i] = field.cellAt(i).d;
 }
 
 CeresMatchResult CeresMatcher::match(const PointCloud& points, const Pose2D& start) const {

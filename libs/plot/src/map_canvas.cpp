@@ -146,7 +146,7 @@ MapCanvas::MapCanvas(const pm::field::OccupancyGrid2D& occupancy,
                      const pm::field::GridField2D& field, const MapViewParams& params)
     : canvas_(1, 1), params_(params), d_max_(field.dMax()) {
   const pm::field::GridGeometry2D& g = field.geometry();
-  if (occupancy.state.size() != g.cells() || field.cells().size() != g.cells()) {
+  if (occupancy.state.size() != g.cells() || field.geometry().cells() != g.cells()) {
     throw std::invalid_argument("map occupancy and field disagree on the number of cells");
   }
   int cx0 = 0, cx1 = g.width, cy0 = 0, cy1 = g.height;  // the cells shown: [c0, c1)
@@ -182,7 +182,7 @@ MapCanvas::MapCanvas(const pm::field::OccupancyGrid2D& occupancy,
     for (int c = 0; c < cw / sub; ++c) {
       const int ix = cx0 + c * sub, iy = cy1 - 1 - r * sub;
       const std::size_t i = g.index(ix, iy);
-      const double t = std::clamp(field.cells()[i].d / d_max_, 0.0f, 1.0f);
+      const double t = std::clamp(field.cellAt(i).d / d_max_, 0.0f, 1.0f);
       const double v = 30.0 + 225.0 * std::sqrt(t);  // sqrt: detail near the walls
       cv::Vec3b px(cv::saturate_cast<uchar>(v), cv::saturate_cast<uchar>(v),
                    cv::saturate_cast<uchar>(v));

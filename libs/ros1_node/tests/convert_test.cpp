@@ -221,8 +221,8 @@ TEST(RosConvert, ReceivedMapIsTheFieldPmMapBuildMakesFromItsYaml) {
     const field::GridField2D& b = map_msg.field;
     ASSERT_EQ(a.geometry().cells(), b.geometry().cells());
     for (std::size_t i = 0; i < a.geometry().cells(); ++i) {
-      ASSERT_EQ(a.cells()[i].d, b.cells()[i].d) << "cell " << i;
-      ASSERT_EQ(a.cells()[i].gx, b.cells()[i].gx) << "cell " << i;
+      ASSERT_EQ(a.cellAt(i).d, b.cellAt(i).d) << "cell " << i;
+      ASSERT_EQ(a.cellAt(i).gx, b.cellAt(i).gx) << "cell " << i;
     }
   }
 }

@@ -2,6 +2,7 @@
 // A 2D occupancy grid and the 2D distance/gradient field built from it (METHOD §1).
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "pm/field/cell_buffer.hpp"
@@ -46,8 +47,21 @@ struct OccupancyGrid2D {
   std::size_t count(CellState s) const;
 };
 
+// How a 2D field keeps its cells (docs/performance.md "Scaling", docs/pmmap-format.md).
+// kBlocks4: 4-byte quantised cells (the 3D field's record: u16 D over [0, d_max], i8 gx
+// and gy over [-1, 1] m/m) in blocks of 32 x 32 cells, only where a block holds anything
+// but the constant far-field value (D = d_max, zero gradient); every other block is one
+// shared constant block. Memory grows with the mapped structure, not with the bounding
+// box. kDense16: every cell of the bounding box as four floats (d, gx, gy, pad), the
+// layout of .pmmap versions 1 and 2, kept as the option without quantisation.
+enum class FieldLayout : std::uint8_t { kDense16 = 0, kBlocks4 = 1 };
+const char* toString(FieldLayout layout);
+// "dense16" or "blocks4"; false for anything else.
+bool parseFieldLayout(const std::string& text, FieldLayout* out);
+
 struct FieldParams {
   double d_max_m = 2.0;  // cap of D (METHOD §1: >= Lc)
+  FieldLayout layout = FieldLayout::kDense16;
 };
 
 // Interleaved per-cell record (16 bytes): one SIMD load per neighbour in the bilinear
@@ -59,16 +73,56 @@ struct alignas(16) FieldCell {
   float pad;
 };
 
+// The quantised record of kBlocks4 (the same as the 3D field's voxel, grid3d.hpp).
+struct alignas(4) QuantCell {
+  std::uint16_t d;
+  std::int8_t gx;
+  std::int8_t gy;
+};
+static_assert(sizeof(QuantCell) == 4);
+constexpr float kGradientQuantum = 1.0f / 127.0f;  // m/m per gradient step
+
+// The sparse blocks of a kBlocks4 field. Block (bx, by) holds cells
+// [32 bx, 32 bx + 32) x [32 by, 32 by + 32), row-major inside the block (x fastest);
+// index[by * blocks_x + bx] is its number, cells [1024 n, 1024 n + 1024) its records.
+// Block 0 is the shared constant block (D = d_max, zero gradient); cells of a block past
+// the grid's edge are never read and hold the constant value.
+struct FieldBlocks {
+  static constexpr int kShift = 5;
+  static constexpr int kSide = 1 << kShift;
+  static constexpr std::size_t kCells = std::size_t{1} << (2 * kShift);
+  int blocks_x = 0;
+  int blocks_y = 0;
+  CellBuffer<std::uint32_t> index;
+  CellBuffer<QuantCell> cells;
+  std::size_t blockCount() const { return cells.size() / kCells; }
+  std::size_t memoryBytes() const {
+    return index.size() * sizeof(std::uint32_t) + cells.size() * sizeof(QuantCell);
+  }
+};
+// Blocks needed along a side of n cells.
+inline int blocksAlong(int n) { return (n + FieldBlocks::kSide - 1) >> FieldBlocks::kShift; }
+
 class GridField2D final : public DistanceField {
  public:
   GridField2D() = default;
-  GridField2D(GridGeometry2D geometry, float d_max, std::vector<FieldCell> cells);
+  // `cells` row-major as GridGeometry2D says; quantised into blocks for kBlocks4.
+  GridField2D(GridGeometry2D geometry, float d_max, std::vector<FieldCell> cells,
+              FieldLayout layout = FieldLayout::kDense16);
   // Cells owned elsewhere (a map file's buffer); they must be 16-byte aligned.
   static GridField2D fromBuffer(GridGeometry2D geometry, float d_max,
                                 CellBuffer<FieldCell> cells);
+  // Blocks owned elsewhere or not; checked (sizes, every index below the block count,
+  // block 0 constant) and thrown std::invalid_argument on.
+  static GridField2D fromBlocks(GridGeometry2D geometry, float d_max, FieldBlocks blocks);
 
-  // Exact EDT of the occupied cells, capped at d_max, then Sobel gradients in m/m.
+  // Exact EDT of the occupied cells, capped at d_max, then Sobel gradients in m/m, in
+  // the layout params.layout says (kBlocks4 holds exactly kDense16's cells quantised).
   static GridField2D build(const OccupancyGrid2D& occupancy, const FieldParams& params);
+
+  // The same field in another layout (dense -> blocks quantises; blocks -> dense holds
+  // the quantised values).
+  GridField2D withLayout(FieldLayout layout) const;
 
   int dimensions() const override { return 2; }
   float dMax() const override { return d_max_; }
@@ -94,19 +148,48 @@ class GridField2D final : public DistanceField {
   bool sampleAtWorld(double x, double y, Sample* out) const;
 
   const GridGeometry2D& geometry() const { return geometry_; }
-  const CellBuffer<FieldCell>& cells() const { return cells_; }
-  const FieldCell& cell(int ix, int iy) const { return cells_[geometry_.index(ix, iy)]; }
+  FieldLayout layout() const { return layout_; }
+  // One cell's values (dequantised in kBlocks4), by (ix, iy) or by row-major index.
+  FieldCell cell(int ix, int iy) const;
+  FieldCell cellAt(std::size_t index) const {
+    const auto w = static_cast<std::size_t>(geometry_.width);
+    return cell(static_cast<int>(index % w), static_cast<int>(index / w));
+  }
+  // kDense16's cells (empty in kBlocks4) and kBlocks4's blocks (empty in kDense16).
+  const CellBuffer<FieldCell>& denseCells() const { return cells_; }
+  const FieldBlocks& blocks() const { return blocks_; }
+  // Bytes the cells take (the blocks and their index, or the dense array).
+  std::size_t memoryBytes() const;
   bool empty() const { return geometry_.width <= 0 || geometry_.height <= 0; }
 
  private:
   // (x, y) relative to the grid's corner.
   bool lookup(float x, float y, Sample* out) const;
+  bool lookupBlocks(float x, float y, Sample* out) const;
+  std::size_t sampleAvx2(const SampleBatch& b, std::size_t* inside) const;
+  const QuantCell& quant(int ix, int iy) const {
+    const std::uint32_t b = blocks_.index[static_cast<std::size_t>(iy >> FieldBlocks::kShift) *
+                                              static_cast<std::size_t>(blocks_.blocks_x) +
+                                          static_cast<std::size_t>(ix >> FieldBlocks::kShift)];
+    return blocks_.cells[(static_cast<std::size_t>(b) << (2 * FieldBlocks::kShift)) |
+                         static_cast<std::size_t>(((iy & (FieldBlocks::kSide - 1))
+                                                   << FieldBlocks::kShift) |
+                                                  (ix & (FieldBlocks::kSide - 1)))];
+  }
   void checkCells() const;
+  void setLookupConstants();
   GridGeometry2D geometry_;
   float d_max_ = 2.0f;
+  FieldLayout layout_ = FieldLayout::kDense16;
   CellBuffer<FieldCell> cells_;
+  FieldBlocks blocks_;
   // Lookup constants in float, precomputed once (the hot loop runs in float).
   float ox_ = 0.0f, oy_ = 0.0f, inv_res_ = 1.0f;
+  float d_scale_ = 2.0f / 65535.0f;  // kBlocks4: metres per D step
 };
+
+// Quantises one cell as kBlocks4 and the 3D field do: D over [0, d_max] in 65535 steps,
+// the gradient over [-1, 1] in 127 steps (a Sobel of a distance field stays in [-1, 1]).
+QuantCell quantise(const FieldCell& c, float d_max);
 
 }  // namespace pm::field

@@ -47,14 +47,10 @@ struct GridGeometry3D {
   }
 };
 
-// One voxel's record: quantised D and x/y gradient (see the header comment).
-struct alignas(4) FieldCell3D {
-  std::uint16_t d;
-  std::int8_t gx;
-  std::int8_t gy;
-};
+// One voxel's record: quantised D and x/y gradient (see the header comment); the 2D
+// field's kBlocks4 record (grid2d.hpp).
+using FieldCell3D = QuantCell;
 static_assert(sizeof(FieldCell3D) == 4);
-constexpr float kGradientQuantum = 1.0f / 127.0f;
 
 // Occupied voxels by linear index into a geometry (the band already applied by the
 // caller); 4 bytes a voxel, since a building's ceiling alone is millions of them.

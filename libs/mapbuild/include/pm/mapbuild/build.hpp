@@ -42,6 +42,9 @@ struct BuildParams {
   double origin_x_m = 0.0;
   double origin_y_m = 0.0;
   double d_max_m = 2.0;  // METHOD §1: >= Lc
+  // How a 2D field keeps its cells (pm::field::FieldLayout; docs/performance.md
+  // "Scaling"); an OctoMap's 3D field is always 4-byte voxels.
+  pm::field::FieldLayout field_layout = pm::field::FieldParams{}.layout;
   double max_memory_mb = 2048.0;
   double occupied_thresh = 0.65;  // MRPT grids: occupancy probability thresholds
   double free_thresh = 0.196;

@@ -1,8 +1,10 @@
 #pragma once
-// The .pmmap file: one map, ready for the matcher (METHOD §1), loaded in one read.
-// Byte layout: docs/pmmap-format.md.
+// The .pmmap file: one map, ready for the matcher (METHOD §1). Version 3 (a 2D field in
+// sparse blocks) is mapped into memory, not read; versions 1 and 2 are loaded in one
+// read. Byte layout: docs/pmmap-format.md.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,8 +15,12 @@
 namespace pm::mapfile {
 
 // Version 2 adds 3D maps (4-byte quantised cells, a planar free-space grid beside them);
-// its 2D layout is version 1's, and version-1 files are still read.
-constexpr std::uint32_t kFormatVersion = 2;
+// its 2D layout is version 1's, and version-1 files are still read. Version 3 holds a
+// 2D field in sparse blocks (pm::field::FieldLayout::kBlocks4) laid out for mmap: the
+// blocks page-aligned, their index, a CRC-32 per block. A kBlocks4 map is written as
+// version 3; a dense 2D map and a 3D map are still written as version 2.
+constexpr std::uint32_t kFormatVersion = 3;
+constexpr std::uint32_t kDenseFormatVersion = 2;
 constexpr std::uint32_t kOldestReadableVersion = 1;
 constexpr std::size_t kHeaderBytes = 96;
 
@@ -45,6 +51,16 @@ struct MapData {
     return is3D() ? static_cast<const pm::field::DistanceField&>(field3d) : field;
   }
   float dMax() const { return matchField().dMax(); }
+  // Set by readPmMap with check_blocks = false on a version-3 file: checks the blocks'
+  // CRC-32s then (throws pm::io::InputError naming the first bad block). Empty otherwise.
+  std::function<void()> deferred_block_check;
+};
+
+struct ReadOptions {
+  // Version 3: check every block's CRC-32 while loading (true), or leave it to
+  // MapData::deferred_block_check so that matching starts at once (false). The header,
+  // the text, the block index and the occupancy are always checked before use.
+  bool check_blocks = true;
 };
 
 // The file's bytes (header, text, cells, occupancy, CRC-32). Throws std::invalid_argument
@@ -62,7 +78,7 @@ MapData decodePmMap(const std::string& bytes, const std::string& name);
 // whole file is read once into an aligned buffer that the field's cells then live in
 // (no second copy of the cells).
 void writePmMap(const std::string& path, const MapData& map);
-MapData readPmMap(const std::string& path);
+MapData readPmMap(const std::string& path, const ReadOptions& options = {});
 
 // A 2D map for pictures: the map itself when it is 2D; for a 3D map the field's slice at
 // height z (the paper's Fig. 8 at 1.8 m) with the cells the slice cuts through an
