@@ -5,3 +5,7 @@ pm_add_benchmark(bench_scaling
 pm_add_benchmark(campus_bench
   SOURCES campus_bench.cpp
   DEPS pm::match pm::mapfile pm::sim)
+# The pictures of docs/performance.md "Scaling" from the figures the runs printed.
+add_executable(scaling_plots scaling_plots.cpp)
+target_compile_options(scaling_plots PRIVATE ${PM_WARNINGS})
+target_link_libraries(scaling_plots PRIVATE pm::plot)

@@ -142,6 +142,10 @@ void readGlobal(io::ConfigReader& r, global::GlobalParams& g) {
   const std::string s = "global";
   r.get(s, "grid_spacing_m", g.grid_spacing_m);
   r.get(s, "min_clearance_m", g.min_clearance_m);
+  r.get(s, "prior_x_min_m", g.prior_x_min_m);
+  r.get(s, "prior_x_max_m", g.prior_x_max_m);
+  r.get(s, "prior_y_min_m", g.prior_y_min_m);
+  r.get(s, "prior_y_max_m", g.prior_y_max_m);
   r.get(s, "headings_without_compass", g.headings_without_compass);
   r.getDegrees(s, "alpha_lost_deg", g.alpha_lost_rad);
   r.get(s, "t_lost_s", g.t_lost_s);

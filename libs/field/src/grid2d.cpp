@@ -49,10 +49,11 @@ bool isConstant(const QuantCell& q) {
 }
 
 // The blocks of a w x h grid whose cell (x, y) is cell_of(x, y) (a FieldCell), quantised;
-// a block whose cells are all the constant value is block 0.
+// a block whose 32 x 32 stored cells (its overlap with the next blocks included) are all
+// the constant value is block 0.
 template <class CellOf>
 FieldBlocks packBlocks(int w, int h, float d_max, CellOf cell_of) {
-  constexpr int kSide = FieldBlocks::kSide;
+  constexpr int kSide = FieldBlocks::kSide, kStride = FieldBlocks::kStride;
   FieldBlocks b;
   b.blocks_x = blocksAlong(w);
   b.blocks_y = blocksAlong(h);
@@ -64,7 +65,7 @@ FieldBlocks packBlocks(int w, int h, float d_max, CellOf cell_of) {
       bool constant = true;
       for (int j = 0; j < kSide; ++j) {
         for (int i = 0; i < kSide; ++i) {
-          const int x = bx * kSide + i, y = by * kSide + j;
+          const int x = bx * kStride + i, y = by * kStride + j;
           const QuantCell q = x < w && y < h ? quantise(cell_of(x, y), d_max) : kConstantCell;
           block[static_cast<std::size_t>(j * kSide + i)] = q;
           constant = constant && isConstant(q);
@@ -168,7 +169,7 @@ void GridField2D::checkCells() const {
 
 FieldCell GridField2D::cell(int ix, int iy) const {
   if (layout_ == FieldLayout::kDense16) return cells_[geometry_.index(ix, iy)];
-  const QuantCell& q = quant(ix, iy);
+  const QuantCell& q = *quantAt(ix, iy);
   return {static_cast<float>(q.d) * d_scale_, static_cast<float>(q.gx) * kGradientQuantum,
           static_cast<float>(q.gy) * kGradientQuantum, 0.0f};
 }
@@ -297,8 +298,8 @@ struct Corner {
   return true;
 }
 
-// kBlocks4: the four neighbours through the block index (each may lie in another block),
-// bilinear on the integer steps, then scaled; the AVX2 kernel does the same operations.
+// kBlocks4: the block of the lower-left neighbour holds all four (FieldBlocks), bilinear
+// on the integer steps, then scaled; the AVX2 kernel does the same operations.
 [[gnu::always_inline]] inline bool GridField2D::lookupBlocks(float x, float y,
                                                              Sample* out) const {
   Corner k{};
@@ -306,10 +307,12 @@ struct Corner {
     *out = {d_max_, 0.0f, 0.0f};
     return false;
   }
-  const QuantCell& c00 = quant(k.x0, k.y0);
-  const QuantCell& c10 = quant(k.x0 + k.dx, k.y0);
-  const QuantCell& c01 = quant(k.x0, k.y0 + k.dy);
-  const QuantCell& c11 = quant(k.x0 + k.dx, k.y0 + k.dy);
+  // x0 <= width - 2 (or 0), so x0 % 31 <= 30 and x0 + 1 is in the same block; also in y.
+  const QuantCell* c = quantAt(k.x0, k.y0);
+  const QuantCell& c00 = c[0];
+  const QuantCell& c10 = c[k.dx];
+  const QuantCell& c01 = c[k.dy * FieldBlocks::kSide];
+  const QuantCell& c11 = c[k.dy * FieldBlocks::kSide + k.dx];
   const float ax = k.ax, ay = k.ay, bx = 1.0f - ax, by = 1.0f - ay;
   auto bil = [&](float v00, float v10, float v01, float v11) {
     return by * (bx * v00 + ax * v10) + ay * (bx * v01 + ax * v11);

@@ -21,8 +21,9 @@ struct Grid2DView {
 // Whole lanes only; the point coordinates are relative to the grid's corner.
 std::size_t sample2DAvx2(const Grid2DView& g, const SampleBatch& b);
 
-// A 2D grid of kBlocks4 blocks (grid2d.hpp: FieldBlocks): `index` the block numbers
-// (blocks_x per row), `cells` the blocks' 4-byte records {u16 d, i8 gx, i8 gy} as words.
+// A 2D grid of kBlocks4 blocks (grid2d.hpp: FieldBlocks, 32 x 32 cells every 31):
+// `index` the block numbers (blocks_x per row), `cells` the blocks' 4-byte records
+// {u16 d, i8 gx, i8 gy} as words; w, h below 2^20.
 struct Blocks2DView {
   const std::uint32_t* index = nullptr;
   const std::uint32_t* cells = nullptr;

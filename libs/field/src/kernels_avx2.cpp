@@ -92,17 +92,19 @@ PM_AVX2 std::size_t sample2DAvx2(const Grid2DView& g, const SampleBatch& b) {
 }
 
 namespace {
-// One kBlocks4 record per lane at cell (x, y): the block number from the index, then the
-// record inside the block (FieldBlocks: 32 x 32 cells, x fastest).
-PM_AVX2 inline __m256i blockWord(const Blocks2DView& g, __m256i x, __m256i y) {
-  const __m256i bx = _mm256_set1_epi32(g.blocks_x), low = _mm256_set1_epi32(31);
-  const __m256i block = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(y, 5), bx),
-                                         _mm256_srli_epi32(x, 5));
+// Per lane, the word offset of cell (x, y) in the blocks (FieldBlocks: block (x / 31,
+// y / 31), 32 x 32 cells, x fastest). The division goes through float: (x + 0.5) / 31 is
+// at least 0.5 / 31 from an integer, far beyond float's error below 2^20 cells.
+PM_AVX2 inline __m256i blockBase(const Blocks2DView& g, __m256i x, __m256i y) {
+  const __m256 half = _mm256_set1_ps(0.5f), inv = _mm256_set1_ps(1.0f / 31.0f);
+  const __m256i s = _mm256_set1_epi32(31);
+  const __m256i bxi = _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(x), half), inv));
+  const __m256i byi = _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(y), half), inv));
+  const __m256i block = _mm256_add_epi32(_mm256_mullo_epi32(byi, _mm256_set1_epi32(g.blocks_x)), bxi);
   const __m256i id = _mm256_i32gather_epi32(reinterpret_cast<const int*>(g.index), block, 4);
-  const __m256i off = _mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(y, low), 5),
-                                      _mm256_and_si256(x, low));
-  return _mm256_i32gather_epi32(reinterpret_cast<const int*>(g.cells),
-                                _mm256_or_si256(_mm256_slli_epi32(id, 10), off), 4);
+  const __m256i ox = _mm256_sub_epi32(x, _mm256_mullo_epi32(bxi, s));
+  const __m256i oy = _mm256_sub_epi32(y, _mm256_mullo_epi32(byi, s));
+  return _mm256_add_epi32(_mm256_slli_epi32(id, 10), _mm256_add_epi32(_mm256_slli_epi32(oy, 5), ox));
 }
 
 // The three channels of a record as floats: u16 d, then the two signed bytes.
@@ -125,7 +127,7 @@ PM_AVX2 std::size_t sampleBlocks2DAvx2(const Blocks2DView& g, const SampleBatch&
   const __m256 max_y = _mm256_set1_ps(static_cast<float>(g.h - 1));
   const __m256i x0_max = _mm256_set1_epi32(g.w > 2 ? g.w - 2 : 0);
   const __m256i y0_max = _mm256_set1_epi32(g.h > 2 ? g.h - 2 : 0);
-  const __m256i dx = _mm256_set1_epi32(g.w > 1 ? 1 : 0), dy = _mm256_set1_epi32(g.h > 1 ? 1 : 0);
+  const __m256i dx = _mm256_set1_epi32(g.w > 1 ? 1 : 0), dy = _mm256_set1_epi32(g.h > 1 ? 32 : 0);
   const __m256 dmax = _mm256_set1_ps(g.d_max), dscale = _mm256_set1_ps(g.d_scale),
                gscale = _mm256_set1_ps(g.g_scale);
   std::size_t inside = 0;
@@ -142,12 +144,17 @@ PM_AVX2 std::size_t sampleBlocks2DAvx2(const Blocks2DView& g, const SampleBatch&
     fy = _mm256_min_ps(_mm256_max_ps(fy, zero), max_y);
     const __m256i x0 = _mm256_min_epi32(_mm256_cvttps_epi32(fx), x0_max);
     const __m256i y0 = _mm256_min_epi32(_mm256_cvttps_epi32(fy), y0_max);
-    const __m256i x1 = _mm256_add_epi32(x0, dx), y1 = _mm256_add_epi32(y0, dy);
     const __m256 ax = _mm256_sub_ps(fx, _mm256_cvtepi32_ps(x0));
     const __m256 ay = _mm256_sub_ps(fy, _mm256_cvtepi32_ps(y0));
     const __m256 bx = _mm256_sub_ps(one, ax), by = _mm256_sub_ps(one, ay);
-    const Channels c00 = decode(blockWord(g, x0, y0)), c10 = decode(blockWord(g, x1, y0));
-    const Channels c01 = decode(blockWord(g, x0, y1)), c11 = decode(blockWord(g, x1, y1));
+    // All four neighbours in the lower-left one's block: +1 along x, +32 along y.
+    const __m256i w00 = blockBase(g, x0, y0), w10 = _mm256_add_epi32(w00, dx);
+    const __m256i w01 = _mm256_add_epi32(w00, dy), w11 = _mm256_add_epi32(w01, dx);
+    const int* cells = reinterpret_cast<const int*>(g.cells);
+    const Channels c00 = decode(_mm256_i32gather_epi32(cells, w00, 4));
+    const Channels c10 = decode(_mm256_i32gather_epi32(cells, w10, 4));
+    const Channels c01 = decode(_mm256_i32gather_epi32(cells, w01, 4));
+    const Channels c11 = decode(_mm256_i32gather_epi32(cells, w11, 4));
     // The scalar order: (1-ay)((1-ax) v00 + ax v10) + ay((1-ax) v01 + ax v11), then scale.
     const __m256 d = lerp(ay, by, lerp(ax, bx, c00.d, c10.d), lerp(ax, bx, c01.d, c11.d));
     const __m256 gx = lerp(ay, by, lerp(ax, bx, c00.gx, c10.gx), lerp(ax, bx, c01.gx, c11.gx));

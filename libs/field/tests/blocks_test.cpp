@@ -1,4 +1,5 @@
-// The kBlocks4 layout against the dense 16-byte cells it quantises: every cell within
+// The kBlocks4 layout against the dense 16-byte cells it quantises (blocks of 32 x 32
+// cells that overlap by one, FieldBlocks): every cell within
 // half a quantisation step, lookups within the steps, far space in the one shared
 // constant block, the block count against a brute-force count, bad blocks refused.
 #include <gtest/gtest.h>
@@ -35,8 +36,8 @@ TEST(FieldBlocks, EveryCellIsTheDenseCellWithinHalfAStep) {
   const GridField2D blocks = GridField2D::build(rooms(), {kDMax, FieldLayout::kBlocks4});
   ASSERT_EQ(blocks.layout(), FieldLayout::kBlocks4);
   const GridGeometry2D& g = dense.geometry();
-  ASSERT_NE(g.width % FieldBlocks::kSide, 0);
-  ASSERT_NE(g.height % FieldBlocks::kSide, 0);
+  ASSERT_NE(g.width % FieldBlocks::kStride, 1);
+  ASSERT_NE(g.height % FieldBlocks::kStride, 1);
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const FieldCell a = dense.cell(x, y), b = blocks.cell(x, y);
@@ -80,12 +81,21 @@ TEST(FieldBlocks, FarSpaceIsTheSharedConstantBlock) {
   for (int x = 200; x < 400; ++x) occ.state[g.index(x, 300)] = pm::field::kOccupied;
   const GridField2D dense = GridField2D::build(occ, {kDMax, FieldLayout::kDense16});
   const GridField2D f = dense.withLayout(FieldLayout::kBlocks4);
-  // Brute force: the blocks with a cell that is not (d_max, 0, 0) once quantised.
+  // Brute force: the blocks storing a cell that is not (d_max, 0, 0) once quantised; a
+  // block stores [31 b, 31 b + 32) on each axis, so a cell on a multiple of 31 is in two.
   std::set<std::pair<int, int>> needed;
+  auto owners = [](int v) {
+    std::vector<int> b{v / 31};
+    if (v % 31 == 0 && v > 0) b.push_back(v / 31 - 1);
+    return b;
+  };
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const pm::field::QuantCell q = pm::field::quantise(dense.cell(x, y), kDMax);
-      if (q.d != 65535 || q.gx != 0 || q.gy != 0) needed.insert({x / 32, y / 32});
+      if (q.d == 65535 && q.gx == 0 && q.gy == 0) continue;
+      for (int bx : owners(x)) {
+        for (int by : owners(y)) needed.insert({bx, by});
+      }
     }
   }
   EXPECT_EQ(f.blocks().blockCount(), needed.size() + 1);  // + the constant block
@@ -126,7 +136,7 @@ TEST(FieldBlocks, BadBlocksAreRefused) {
   bad_zero.cells = pm::field::CellBuffer<pm::field::QuantCell>(std::move(cells));
   EXPECT_THROW(GridField2D::fromBlocks(g, kDMax, bad_zero), std::invalid_argument);
   GridGeometry2D wider = g;
-  wider.width += FieldBlocks::kSide;
+  wider.width += FieldBlocks::kStride;
   EXPECT_THROW(GridField2D::fromBlocks(wider, kDMax, f.blocks()), std::invalid_argument);
 }
 

@@ -58,7 +58,8 @@ TEST(Edt, FieldDistancesAreBruteForceTimesResolutionCapped) {
     if (sites[i]) occ.state[i] = pm::field::kOccupied;
   }
   const double d_max = 0.4;
-  const auto field = pm::field::GridField2D::build(occ, {d_max});
+  // The EDT itself: dense float cells (kBlocks4's quantisation is blocks_test.cpp's).
+  const auto field = pm::field::GridField2D::build(occ, {d_max, pm::field::FieldLayout::kDense16});
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const double expect =

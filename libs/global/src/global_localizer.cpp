@@ -62,6 +62,19 @@ std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& 
     throw std::invalid_argument("global: grid_spacing_m must be > 0");
   }
   std::vector<Eigen::Vector2d> out;
+  if (params.hasPriorRegion()) {
+    std::vector<Eigen::Vector2d> inside;
+    for (const Eigen::Vector2d& p : candidates) {
+      // Half-open, like the grid's blocks: a region on block edges cuts no block.
+      if (p.x() >= params.prior_x_min_m && p.x() < params.prior_x_max_m &&
+          p.y() >= params.prior_y_min_m && p.y() < params.prior_y_max_m) {
+        inside.push_back(p);
+      }
+    }
+    GlobalParams whole = params;
+    whole.prior_x_min_m = whole.prior_x_max_m = whole.prior_y_min_m = whole.prior_y_max_m = 0.0;
+    return chooseInBlocks(inside, field, whole);
+  }
   if (candidates.empty()) return out;
   // Clearance of every candidate in one batch lookup.
   // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
@@ -208,6 +221,7 @@ void GlobalLocalizer::start(const field::OccupancyGrid2D& occ, std::optional<Pos
     msg << "global localisation: the map has no free position for a hypothesis (" << n_free
         << " free cells";
     if (n_free > 0) msg << ", none at least " << params_.min_clearance_m << " m from an obstacle";
+    if (params_.hasPriorRegion()) msg << " inside the prior region";
     msg << ")";
     throw std::invalid_argument(msg.str());
   }

@@ -6,6 +6,13 @@ namespace pm::global {
 void GlobalParams::validate() const {
   checkRange("grid_spacing_m", grid_spacing_m, 0.05, 100.0);
   checkRange("min_clearance_m", min_clearance_m, 0.0, 10.0);
+  for (const auto& [key, v] : {std::pair{"prior_x_min_m", prior_x_min_m}, {"prior_x_max_m", prior_x_max_m},
+                               {"prior_y_min_m", prior_y_min_m}, {"prior_y_max_m", prior_y_max_m}}) {
+    checkRange(key, v, -1e9, 1e9);
+  }
+  checkThat(!hasPriorRegion() || (prior_x_min_m < prior_x_max_m && prior_y_min_m < prior_y_max_m),
+            "prior_x_max_m", "a prior region with prior_x_min_m < prior_x_max_m and prior_y_min_m < "
+            "prior_y_max_m (or all four 0: no prior region)");
   checkRange("headings_without_compass", headings_without_compass, 1, 3600);
   checkDegrees("alpha_lost_deg", alpha_lost_rad, 0.0, 180.0);
   checkRange("t_lost_s", t_lost_s, 0.0, 3600.0);

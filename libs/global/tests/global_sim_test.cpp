@@ -64,6 +64,42 @@ TEST(Hypothesis, IsASmallValueThatOwnsNoBuffers) {
   EXPECT_LE(sizeof(Hypothesis), 96u);
 }
 
+// Issue 26: a prior region keeps the positions inside it; blocks wholly inside hold the
+// same positions as without it (the oracle: the whole map's grid, filtered).
+TEST(GridPositions, APriorRegionKeepsOnlyThePositionsInsideIt) {
+  GlobalParams whole;
+  const std::vector<Eigen::Vector2d> all = gridPositions(rooms().occ, rooms().field, whole);
+  GlobalParams p;
+  p.prior_x_min_m = 2.0;
+  p.prior_x_max_m = 8.0;
+  p.prior_y_min_m = 2.0;
+  p.prior_y_max_m = 6.0;
+  const std::vector<Eigen::Vector2d> in = gridPositions(rooms().occ, rooms().field, p);
+  ASSERT_FALSE(in.empty());
+  std::vector<Eigen::Vector2d> expected;
+  for (const Eigen::Vector2d& q : all) {
+    if (q.x() >= 2.0 && q.x() < 8.0 && q.y() >= 2.0 && q.y() < 6.0) expected.push_back(q);
+  }
+  // The rectangle's edges lie on block edges (2 m grid), so no block is cut: 3 x 2 blocks.
+  EXPECT_EQ(expected.size(), 6u);
+  ASSERT_EQ(in.size(), expected.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    EXPECT_EQ(in[i].x(), expected[i].x());
+    EXPECT_EQ(in[i].y(), expected[i].y());
+  }
+  EXPECT_LT(in.size(), all.size());
+  // A region with no free cell is an error that says so.
+  p.prior_x_min_m = 100.0;
+  p.prior_x_max_m = 110.0;
+  GlobalLocalizer g(rooms().field, p);
+  try {
+    g.start(rooms().occ, std::nullopt, false);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("inside the prior region"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GridPositions, OnePerBlockAtTheFreeCellNearestItsCentreWithClearance) {
   GlobalParams p;
   const std::vector<Eigen::Vector2d> pos = gridPositions(rooms().occ, rooms().field, p);

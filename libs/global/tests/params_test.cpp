@@ -30,6 +30,13 @@ TEST(GlobalParams, AValueOutOfRangeThrowsFromTheConstructorWithItsKey) {
   p.alpha_lost_rad = deg2rad(190.0);
   EXPECT_EQ(constructorError(p), "alpha_lost_deg = 190: expected a value in [0, 180] degrees");
   p = {};
+  p.prior_x_min_m = 5.0;  // a prior region needs min < max on both axes
+  p.prior_x_max_m = 1.0;
+  p.prior_y_max_m = 3.0;
+  EXPECT_NE(constructorError(p).find("prior_x_max_m"), std::string::npos) << constructorError(p);
+  p.prior_x_max_m = 6.0;
+  EXPECT_EQ(constructorError(p), "");
+  p = {};
   p.threads = 300;
   EXPECT_EQ(constructorError(p), "threads = 300: expected an integer in [0, 256]");
   // The matcher's and the odometry model's params are checked too.

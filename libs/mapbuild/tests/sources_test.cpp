@@ -188,7 +188,9 @@ TEST(KnownDistances, SinglePixelAndWallInAPlainImage) {
   for (const auto& [ix, iy] : {std::pair{10, 10}, {13, 14}, {0, 0}, {18, 4}, {22, 29}}) {
     const double to_pixel = std::hypot(ix - 10, iy - 10) * 0.05;
     const double to_wall = std::abs(ix - 35) * 0.05;
-    EXPECT_NEAR(m.field.cell(ix, iy).d, std::min({to_pixel, to_wall, 3.0}), 1e-5)
+    // Widened from 1e-5: the default field keeps D in 65535 steps of d_max (half a step
+    // is 2.3e-5 m at 3 m, pm/field/grid2d.hpp QuantCell).
+    EXPECT_NEAR(m.field.cell(ix, iy).d, std::min({to_pixel, to_wall, 3.0}), 2.4e-5)
         << ix << "," << iy;
   }
   // And at world coordinates: the pixel's centre is at origin + (10.5, 10.5) * res.

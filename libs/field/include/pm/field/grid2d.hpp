@@ -61,7 +61,7 @@ bool parseFieldLayout(const std::string& text, FieldLayout* out);
 
 struct FieldParams {
   double d_max_m = 2.0;  // cap of D (METHOD §1: >= Lc)
-  FieldLayout layout = FieldLayout::kDense16;
+  FieldLayout layout = FieldLayout::kBlocks4;  // docs/performance.md "Scaling" decided it
 };
 
 // Interleaved per-cell record (16 bytes): one SIMD load per neighbour in the bilinear
@@ -82,15 +82,18 @@ struct alignas(4) QuantCell {
 static_assert(sizeof(QuantCell) == 4);
 constexpr float kGradientQuantum = 1.0f / 127.0f;  // m/m per gradient step
 
-// The sparse blocks of a kBlocks4 field. Block (bx, by) holds cells
-// [32 bx, 32 bx + 32) x [32 by, 32 by + 32), row-major inside the block (x fastest);
-// index[by * blocks_x + bx] is its number, cells [1024 n, 1024 n + 1024) its records.
-// Block 0 is the shared constant block (D = d_max, zero gradient); cells of a block past
-// the grid's edge are never read and hold the constant value.
+// The sparse blocks of a kBlocks4 field. Blocks overlap by one cell so that a bilinear
+// lookup's four neighbours always lie in one block (one index read, then four cells of one
+// 4 KB block): block (bx, by) stores the 32 x 32 cells [31 bx, 31 bx + 32) x
+// [31 by, 31 by + 32), row-major inside the block (x fastest), and cell (ix, iy) is read
+// from block (ix / 31, iy / 31) at (ix % 31, iy % 31). index[by * blocks_x + bx] is the
+// block's number n, cells [1024 n, 1024 n + 1024) its records. Block 0 is the shared
+// constant block (D = d_max, zero gradient); cells past the grid's edge hold the constant
+// value and are never read.
 struct FieldBlocks {
-  static constexpr int kShift = 5;
-  static constexpr int kSide = 1 << kShift;
-  static constexpr std::size_t kCells = std::size_t{1} << (2 * kShift);
+  static constexpr int kSide = 32;           // cells stored along a block's side
+  static constexpr int kStride = kSide - 1;  // cells from one block's start to the next
+  static constexpr std::size_t kCells = std::size_t{kSide} * kSide;
   int blocks_x = 0;
   int blocks_y = 0;
   CellBuffer<std::uint32_t> index;
@@ -100,8 +103,8 @@ struct FieldBlocks {
     return index.size() * sizeof(std::uint32_t) + cells.size() * sizeof(QuantCell);
   }
 };
-// Blocks needed along a side of n cells.
-inline int blocksAlong(int n) { return (n + FieldBlocks::kSide - 1) >> FieldBlocks::kShift; }
+// Blocks needed along a side of n cells (every cell's own block, ix / 31).
+inline int blocksAlong(int n) { return n <= 0 ? 0 : (n - 1) / FieldBlocks::kStride + 1; }
 
 class GridField2D final : public DistanceField {
  public:
@@ -167,14 +170,15 @@ class GridField2D final : public DistanceField {
   bool lookup(float x, float y, Sample* out) const;
   bool lookupBlocks(float x, float y, Sample* out) const;
   std::size_t sampleAvx2(const SampleBatch& b, std::size_t* inside) const;
-  const QuantCell& quant(int ix, int iy) const {
-    const std::uint32_t b = blocks_.index[static_cast<std::size_t>(iy >> FieldBlocks::kShift) *
+  // The first of the stored cells of the block holding (ix, iy) at its (0, 0) position
+  // plus the offset of (ix, iy) in it: the other neighbours are at +1 and +32.
+  const QuantCell* quantAt(int ix, int iy) const {
+    constexpr int kS = FieldBlocks::kStride;
+    const std::uint32_t b = blocks_.index[static_cast<std::size_t>(iy / kS) *
                                               static_cast<std::size_t>(blocks_.blocks_x) +
-                                          static_cast<std::size_t>(ix >> FieldBlocks::kShift)];
-    return blocks_.cells[(static_cast<std::size_t>(b) << (2 * FieldBlocks::kShift)) |
-                         static_cast<std::size_t>(((iy & (FieldBlocks::kSide - 1))
-                                                   << FieldBlocks::kShift) |
-                                                  (ix & (FieldBlocks::kSide - 1)))];
+                                          static_cast<std::size_t>(ix / kS)];
+    return blocks_.cells.data() + static_cast<std::size_t>(b) * FieldBlocks::kCells +
+           static_cast<std::size_t>((iy % kS) * FieldBlocks::kSide + ix % kS);
   }
   void checkCells() const;
   void setLookupConstants();

@@ -22,6 +22,18 @@ struct GlobalParams {
   // narrower than the spacing is never missed between two grid lines).
   double grid_spacing_m = 2.0;
   double min_clearance_m = 0.2;
+  // Extension (issue 26): an optional prior region, for the operator who knows which part
+  // of a large site the robot is in: only positions inside the rectangle
+  // [prior_x_min_m, prior_x_max_m) x [prior_y_min_m, prior_y_max_m) (map frame) get
+  // hypotheses. All four 0 (the default) = the whole map; otherwise min < max on each axis.
+  double prior_x_min_m = 0.0;
+  double prior_x_max_m = 0.0;
+  double prior_y_min_m = 0.0;
+  double prior_y_max_m = 0.0;
+  bool hasPriorRegion() const {
+    return prior_x_min_m != 0.0 || prior_x_max_m != 0.0 || prior_y_min_m != 0.0 ||
+           prior_y_max_m != 0.0;
+  }
   // Without a compass (METHOD §4, last paragraph): this many headings per grid point,
   // evenly spaced, and no compass kill rule.
   int headings_without_compass = 12;
