@@ -206,7 +206,9 @@ void mapCounters(benchmark::State& state, const pm::field::OccupancyGrid2D& occ)
   const double cells = static_cast<double>(occ.geometry.cells());
   state.counters["side_m"] = static_cast<double>(state.range(0));
   state.counters["cells_M"] = cells / 1e6;
-  state.counters["field_MB"] = cells * sizeof(pm::field::FieldCell) / 1e6;
+  // The field in the default layout (FieldParams), as built for this building.
+  state.counters["field_MB"] =
+      static_cast<double>(buildingField(static_cast<double>(state.range(0))).memoryBytes()) / 1e6;
   state.counters["occupancy_MB"] = cells / 1e6;
 }
 

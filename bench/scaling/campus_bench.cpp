@@ -182,11 +182,23 @@ int run(const pm::sim::World& world, pm::field::FieldLayout layout, const std::s
                 double(std::filesystem::file_size(path)) / (1 << 20));
   }
   std::printf("rss_after_build_freed_MB: %.1f\n", rssMb());
+  {
+    const Timer l;
+    const pm::mapfile::MapData eager = pm::mapfile::readPmMap(path);
+    std::printf("load_wall_s: %.3f\nload_cpu_s: %.3f\n", l.wallS(), l.cpuElapsed());
+  }
   resetPeak();
+  pm::mapfile::ReadOptions deferred;
+  deferred.check_blocks = false;
   const Timer l;
-  const pm::mapfile::MapData m = pm::mapfile::readPmMap(path);
-  std::printf("load_wall_s: %.3f\nload_cpu_s: %.3f\n", l.wallS(), l.cpuElapsed());
+  const pm::mapfile::MapData m = pm::mapfile::readPmMap(path, deferred);
+  std::printf("load_deferred_wall_s: %.3f\nload_deferred_cpu_s: %.3f\n", l.wallS(), l.cpuElapsed());
   std::printf("rss_after_load_MB: %.1f\n", rssMb());
+  if (m.deferred_block_check) {
+    const Timer c;
+    m.deferred_block_check();
+    std::printf("deferred_block_check_wall_s: %.3f\nrss_after_check_MB: %.1f\n", c.wallS(), rssMb());
+  }
   const double per_match = matchTime(world, m.field, from, to, 50);
   std::printf("match_us: %.1f\n", per_match * 1e6);
   std::printf("rss_while_matching_MB: %.1f\npeak_since_load_MB: %.1f\n", rssMb(), peakMb());

@@ -417,7 +417,18 @@ MapData mapV3(const std::string& path, const ReadOptions& options) {
     throw InputError(path, "", std::string("cannot map the file: ") + std::strerror(err));
   }
   const char* bytes = static_cast<const char*>(m->data);
-  return decodeV3(bytes, m->size, m, path, options);
+  MapData map = decodeV3(bytes, m->size, m, path, options);
+  // The checks above read every page (CRCs, the occupancy copied out): let them go from
+  // this process's resident set. The pages stay in the page cache, and a lookup that needs
+  // one maps it back (a minor fault), so memory follows what the robot actually uses.
+  ::madvise(m->data, m->size, MADV_DONTNEED);
+  if (map.deferred_block_check) {  // the same after the deferred check, whenever it runs
+    map.deferred_block_check = [check = std::move(map.deferred_block_check), m] {
+      check();
+      ::madvise(m->data, m->size, MADV_DONTNEED);
+    };
+  }
+  return map;
 }
 
 }  // namespace pm::mapfile::detail
