@@ -89,6 +89,23 @@ TEST(Config, EachSectionLandsInItsStage) {
   EXPECT_DOUBLE_EQ(c.localizer.tracking.odometry_check.gap_factor, 5.0);
 }
 
+// Issue 26: the prior region's four keys are read, and a rectangle with min >= max is an
+// error at its line.
+TEST(Config, ThePriorRegionIsReadAndChecked) {
+  const LocalizeConfig c = fromText(
+      "[global]\nprior_x_min_m = -10\nprior_x_max_m = 25.5\nprior_y_min_m = 3\n"
+      "prior_y_max_m = 40\n");
+  EXPECT_DOUBLE_EQ(c.localizer.global.prior_x_min_m, -10.0);
+  EXPECT_DOUBLE_EQ(c.localizer.global.prior_x_max_m, 25.5);
+  EXPECT_DOUBLE_EQ(c.localizer.global.prior_y_min_m, 3.0);
+  EXPECT_DOUBLE_EQ(c.localizer.global.prior_y_max_m, 40.0);
+  EXPECT_FALSE(fromText("").localizer.global.hasPriorRegion());
+  const std::string msg = test::thrownMessage<io::ConfigError>([] {
+    fromText("[global]\nprior_x_min_m = 5\nprior_x_max_m = 5\nprior_y_max_m = 1\n");
+  });
+  EXPECT_NE(msg.find("prior_x_max_m"), std::string::npos) << msg;
+}
+
 // The reference compass is not the localiser's: readConfig leaves [compass] to its own
 // loader (evaluation), and loadLocalizeConfig lets it be.
 TEST(Config, TheReferenceCompassSectionIsNotTheLocalisersOwn) {
