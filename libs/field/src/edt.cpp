@@ -1,6 +1,7 @@
 #include "pm/field/edt.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace pm::field {
 
@@ -64,6 +65,35 @@ std::vector<double> squaredDistanceTransform2D(const std::vector<std::uint8_t>& 
     double* row = grid.data() + std::size_t(y) * width;
     std::copy(row, row + width, in.begin());
     squaredDistanceTransform1D(in.data(), width, row, scratch);
+  }
+  return grid;
+}
+
+std::vector<float> cappedSquaredDistanceTransform2D(const std::vector<std::uint8_t>& state,
+                                                    std::uint8_t site, int width, int height,
+                                                    double cap) {
+  if (!(cap > 0.0 && cap <= double(1 << 24))) {
+    throw std::invalid_argument("cappedSquaredDistanceTransform2D: cap must be in (0, 2^24]");
+  }
+  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * std::max(height, 0);
+  std::vector<float> grid(n);
+  if (n == 0) return grid;
+  const auto c = static_cast<float>(cap);
+  for (std::size_t i = 0; i < n; ++i) grid[i] = state[i] == site ? 0.0f : c;
+  Edt1DScratch scratch;
+  std::vector<double> in(std::max(width, height)), out(std::max(width, height));
+  auto store = [cap](double v) { return static_cast<float>(std::min(v, cap)); };
+  // Columns (along y) first, then rows (along x), as the double transform.
+  for (int x = 0; x < width; ++x) {
+    for (int y = 0; y < height; ++y) in[y] = grid[std::size_t(y) * width + x];
+    squaredDistanceTransform1D(in.data(), height, out.data(), scratch);
+    for (int y = 0; y < height; ++y) grid[std::size_t(y) * width + x] = store(out[y]);
+  }
+  for (int y = 0; y < height; ++y) {
+    float* row = grid.data() + std::size_t(y) * width;
+    std::copy(row, row + width, in.begin());
+    squaredDistanceTransform1D(in.data(), width, out.data(), scratch);
+    for (int x = 0; x < width; ++x) row[x] = store(out[x]);
   }
   return grid;
 }

@@ -193,10 +193,10 @@ GridField2D GridField2D::withLayout(FieldLayout layout) const {
 
 namespace {
 
-// METHOD §1: 3x3 Sobel of D (row-major doubles), divided by 8*res so the gradient is in
+// METHOD §1: 3x3 Sobel of D (row-major, metres), divided by 8*res so the gradient is in
 // metres per metre. Borders replicate the edge cell.
 struct Sobel {
-  const double* d;
+  const float* d;
   int w, h;
   double scale;
   double at(int x, int y) const {
@@ -214,6 +214,32 @@ struct Sobel {
   }
 };
 
+// D in metres capped at d_max, in float (the cells' precision), from the exact EDT of the
+// occupied cells. The capped float transform (4 bytes a cell, no site array) where the
+// cap fits it, the double one beyond 4096 cells of d_max; the same values either way.
+std::vector<float> distancesMetres(const OccupancyGrid2D& occ, float d_max) {
+  const GridGeometry2D& g = occ.geometry;
+  const double d_max_cells = double(d_max) / g.resolution;
+  // Any squared distance at or above the cap is beyond d_max.
+  const double cap = std::ceil(d_max_cells * d_max_cells) + 1.0;
+  auto metres = [&](double sq) {
+    const double m = sq >= kEdtInfinity ? d_max : std::sqrt(sq) * g.resolution;
+    return static_cast<float>(std::min<double>(m, d_max));
+  };
+  if (cap <= double(1 << 24)) {
+    std::vector<float> d =
+        cappedSquaredDistanceTransform2D(occ.state, kOccupied, g.width, g.height, cap);
+    for (float& v : d) v = metres(v);
+    return d;
+  }
+  std::vector<std::uint8_t> sites(occ.state.size());
+  for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = occ.state[i] == kOccupied;
+  const std::vector<double> sq = squaredDistanceTransform2D(sites, g.width, g.height);
+  std::vector<float> d(sq.size());
+  for (std::size_t i = 0; i < sq.size(); ++i) d[i] = metres(sq[i]);
+  return d;
+}
+
 }  // namespace
 
 GridField2D GridField2D::build(const OccupancyGrid2D& occ, const FieldParams& params) {
@@ -222,18 +248,7 @@ GridField2D GridField2D::build(const OccupancyGrid2D& occ, const FieldParams& pa
     throw std::invalid_argument("GridField2D::build: occupancy size does not match geometry");
   }
   const float d_max = static_cast<float>(params.d_max_m);
-  std::vector<double> d;
-  {
-    std::vector<std::uint8_t> sites(occ.state.size());
-    for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = occ.state[i] == kOccupied;
-    d = squaredDistanceTransform2D(sites, g.width, g.height);
-  }
-  // In place: squared cells -> metres capped at d_max, held at float precision (the
-  // dense cells' precision, so both layouts derive from the same D).
-  for (double& v : d) {
-    const double m = v >= kEdtInfinity ? d_max : std::sqrt(v) * g.resolution;
-    v = static_cast<double>(static_cast<float>(std::min<double>(m, d_max)));
-  }
+  const std::vector<float> d = distancesMetres(occ, d_max);
   const Sobel sobel{d.data(), g.width, g.height, 1.0 / (8.0 * g.resolution)};
   if (params.layout == FieldLayout::kBlocks4) {
     return fromBlocks(g, d_max, packBlocks(g.width, g.height, d_max, [&](int x, int y) {

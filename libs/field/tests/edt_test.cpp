@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include "pm/field/edt.hpp"
 #include "pm/field/grid2d.hpp"
@@ -68,6 +70,37 @@ TEST(Edt, FieldDistancesAreBruteForceTimesResolutionCapped) {
       EXPECT_NEAR(field.cell(x, y).d, expect, 1e-6 * std::max(1.0, expect));
     }
   }
+}
+
+// The capped float transform the field's build uses: the double transform's values below
+// the cap, the cap at and above it.
+TEST(Edt, CappedFloatTransformIsTheExactOneBelowTheCap) {
+  std::mt19937 rng(11);
+  const int w = 53, h = 41;
+  std::bernoulli_distribution b(0.01);
+  std::vector<std::uint8_t> state(std::size_t(w) * h, pm::field::kFree), sites(state.size());
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    sites[i] = b(rng);
+    if (sites[i]) state[i] = pm::field::kOccupied;
+  }
+  const std::vector<double> exact = pm::field::squaredDistanceTransform2D(sites, w, h);
+  for (const double cap : {5.0, 65.0, 1601.0}) {
+    const std::vector<float> capped =
+        pm::field::cappedSquaredDistanceTransform2D(state, pm::field::kOccupied, w, h, cap);
+    ASSERT_EQ(capped.size(), exact.size());
+    int below = 0;
+    for (std::size_t i = 0; i < exact.size(); ++i) {
+      if (exact[i] < cap) {
+        ASSERT_EQ(double(capped[i]), exact[i]) << "cap " << cap << ", cell " << i;
+        ++below;
+      } else {
+        ASSERT_EQ(double(capped[i]), cap) << "cap " << cap << ", cell " << i;
+      }
+    }
+    EXPECT_GT(below, 0);
+  }
+  EXPECT_THROW(pm::field::cappedSquaredDistanceTransform2D(state, 2, w, h, 0.0),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -21,4 +21,14 @@ void squaredDistanceTransform1D(const double* f, int n, double* out, Edt1DScratc
 std::vector<double> squaredDistanceTransform2D(const std::vector<std::uint8_t>& sites,
                                                int width, int height);
 
+// The same over the cells whose state is `site`, capped: a squared distance at or above
+// `cap` is stored as `cap` (exact below it: a capped value only stands in for a larger
+// one, and (q - p)^2 + cap >= cap never wins a minimum below cap), in float, which holds
+// every integer below 2^24 exactly, so the values are the uncapped transform's below the
+// cap. Half the memory of the double transform and no separate site array: the 2D
+// field's build uses it. Needs 0 < cap <= 2^24 (throws std::invalid_argument otherwise).
+std::vector<float> cappedSquaredDistanceTransform2D(const std::vector<std::uint8_t>& state,
+                                                    std::uint8_t site, int width, int height,
+                                                    double cap);
+
 }  // namespace pm::field
