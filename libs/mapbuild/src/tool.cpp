@@ -59,7 +59,7 @@ std::string help() {
          "  --d-max M            cap of the distance field in metres (default 2)\n"
          "  --field-layout L     2D field cells: blocks4 (4-byte cells in sparse 32 x 32\n"
          "                       blocks, .pmmap version 3) or dense16 (16 bytes a cell,\n"
-         "                       version 2); default blocks4\n"
+         "                       version 2); default dense16 (docs/performance.md)\n"
          "  --max-memory-mb N    refuse maps whose build would need more (default 2048)\n"
          "  --preview OUT.png    also write a picture of the field with a metre scale\n"
          "  --ros-yaml MAP.yaml  also write the occupancy grid as a ROS map_server map\n"

@@ -61,7 +61,10 @@ bool parseFieldLayout(const std::string& text, FieldLayout* out);
 
 struct FieldParams {
   double d_max_m = 2.0;  // cap of D (METHOD §1: >= Lc)
-  FieldLayout layout = FieldLayout::kBlocks4;  // docs/performance.md "Scaling" decided it
+  // dense16 stays the default for now: with blocks4, global localisation's margin rule
+  // (docs/global-localisation.md) made one wrong decision in 50 compass-free Intel starts
+  // (docs/performance.md, "Scaling"); blocks4 is pm-map-build --field-layout blocks4.
+  FieldLayout layout = FieldLayout::kDense16;
 };
 
 // Interleaved per-cell record (16 bytes): one SIMD load per neighbour in the bilinear
