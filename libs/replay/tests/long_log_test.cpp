@@ -14,6 +14,7 @@
 #include <zlib.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -78,9 +79,19 @@ struct Probe {
   long peak_kb = 0;
 };
 
+// In the sanitized build AddressSanitizer keeps freed memory in a quarantine (up to 256 MB
+// by default) instead of reusing it, so the probe's peak would grow with everything the
+// replay ever allocated and freed, not with what it holds: the probe runs without the
+// quarantine. A probe built without ASan ignores the variable.
+std::string withoutAsanQuarantine() {
+  const char* given = std::getenv("ASAN_OPTIONS");
+  return std::string("ASAN_OPTIONS='") + (given ? std::string(given) + ":" : std::string()) +
+         "quarantine_size_mb=0:thread_local_quarantine_size_kb=0' ";
+}
+
 Probe probe(const std::string& log, bool whole) {
-  const std::string cmd =
-      std::string(PM_PEAK_MEMORY_PROBE) + " '" + log + "'" + (whole ? " --whole" : "");
+  const std::string cmd = withoutAsanQuarantine() + PM_PEAK_MEMORY_PROBE + " '" + log + "'" +
+                          (whole ? " --whole" : "");
   std::unique_ptr<FILE, decltype(&pclose)> p(popen(cmd.c_str(), "r"), pclose);
   Probe r;
   char line[256] = {};
