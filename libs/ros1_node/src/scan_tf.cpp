@@ -16,10 +16,12 @@ TfLookup lookupAtStamp(const tf2::BufferCore& buffer, const ScanTfParams& p,
     out.transforms.mount = toIsometry(mount.transform);
     out.status = TfLookup::Status::kReady;
   } catch (const tf2::ExtrapolationException& e) {
-    // Into the future: the transform has not arrived yet. Into the past: it never will.
+    // Into the past: it never will arrive. Anything else may still come: into the future,
+    // and "only time T is in the buffer" (one sample so far: the first scans of a run, whose
+    // stamps are past the first odometry message until the second one arrives).
     const std::string what = e.what();
-    out.status = what.find("into the future") != std::string::npos ? TfLookup::Status::kWait
-                                                                   : TfLookup::Status::kFailed;
+    out.status = what.find("into the past") != std::string::npos ? TfLookup::Status::kFailed
+                                                                 : TfLookup::Status::kWait;
     out.why = what;
   } catch (const tf2::LookupException& e) {
     // A frame tf has not heard of yet (no message so far): wait for it as well.

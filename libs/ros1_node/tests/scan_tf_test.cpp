@@ -55,6 +55,22 @@ TEST_F(ScanTf, FutureStampWaitsPastStampFails) {
   EXPECT_NE(past.why.find("past"), std::string::npos) << past.why;
 }
 
+// The first scans of a run: one odometry sample in the buffer, a scan stamped after it.
+// tf2 says "only time T is in the buffer" (not "into the future"): the scan waits for the
+// second sample instead of being dropped (seen as 2 of 600 scans dropped on a loaded machine).
+TEST(ScanTfStart, AScanAfterTheOnlySampleWaitsForTheNext) {
+  tf2::BufferCore buffer{ros::Duration(30.0)};
+  buffer.setTransform(link("odom", "base_link", 10.0, 1.0, 0.0), "test");
+  buffer.setTransform(link("base_link", "laser", 0.0, 0.25, 0.5), "test", true);
+  const ScanTfParams params;
+  const TfLookup early = lookupAtStamp(buffer, params, "laser", ros::Time(10.05));
+  EXPECT_EQ(early.status, TfLookup::Status::kWait) << early.why;
+  buffer.setTransform(link("odom", "base_link", 10.1, 2.0, 0.0), "test");
+  const TfLookup later = lookupAtStamp(buffer, params, "laser", ros::Time(10.05));
+  ASSERT_EQ(later.status, TfLookup::Status::kReady) << later.why;
+  EXPECT_NEAR(later.transforms.odometry.x, 1.5, 1e-9);
+}
+
 TEST_F(ScanTf, WaitingScansLeaveInArrivalOrderWhenTfArrives) {
   ScanTfQueue<int> q(buffer_, params_);
   std::vector<int> out;
