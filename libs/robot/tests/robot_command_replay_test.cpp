@@ -14,22 +14,13 @@
 #include "pm/robot/robot_loop.hpp"
 #include "pm/sim/world.hpp"
 #include "pm_test_util.hpp"
+#include "rooms_scan.hpp"
 #include "sim_drive.hpp"
 
 namespace pm::robot {
 namespace {
 
-sensors::LaserScan scanAt(const Pose2D& truth, double t, std::uint32_t seed) {
-  const sim::ScanParams sp = test::scanParams(seed);
-  const std::vector<double> r = sim::simulateRanges(test::rooms().world, truth, sp);
-  sensors::LaserScan s;
-  s.t = t;
-  s.angle_start_rad = -0.5 * sp.fov_rad;
-  s.angle_step_rad = sp.fov_rad / (sp.beams - 1);
-  s.range_max_m = sp.range_max_m;
-  for (const double x : r) s.ranges.push_back(std::isfinite(x) ? static_cast<float>(x) : 0.0f);
-  return s;
-}
+using test::roomsScan;
 
 command::PoseWithCovariance pwc(const Pose2D& p, double var_xy, double var_th) {
   command::PoseWithCovariance out;
@@ -58,7 +49,7 @@ TEST(RobotCommandReplay, ACommandedSessionReplayedByPmLocalizeGivesTheSamePoses)
   const auto drive = [&](std::size_t from, std::size_t to) {
     for (std::size_t k = from; k < to; ++k) {
       loop.odometry(path[k].t, path[k].odometry);
-      const std::optional<PoseMessage> m = loop.scan(scanAt(path[k].truth, path[k].t, 11 + k));
+      const std::optional<PoseMessage> m = loop.scan(roomsScan(path[k].truth, path[k].t, 11 + k));
       ASSERT_TRUE(m);
       published[std::lround(path[k].t * 1e6)] = *m;
     }

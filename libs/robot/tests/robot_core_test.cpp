@@ -5,6 +5,7 @@
 #include "pm/robot/robot_core.hpp"
 #include "pm/sensors/laser_scan.hpp"
 #include "pm/sim/world.hpp"
+#include "rooms_scan.hpp"
 #include "sim_drive.hpp"
 
 namespace pm::robot {
@@ -12,15 +13,7 @@ namespace {
 
 // The simulated scan at `truth`, through the planar laser's stage with its defaults.
 PointCloud scanAt(const Pose2D& truth, double t, std::uint32_t seed) {
-  const sim::ScanParams sp = test::scanParams(seed);
-  const std::vector<double> r = sim::simulateRanges(test::rooms().world, truth, sp);
-  sensors::LaserScan s;
-  s.t = t;
-  s.angle_start_rad = -0.5 * sp.fov_rad;
-  s.angle_step_rad = sp.fov_rad / (sp.beams - 1);
-  s.range_max_m = sp.range_max_m;
-  for (const double x : r) s.ranges.push_back(std::isfinite(x) ? static_cast<float>(x) : 0.0f);
-  return sensors::laserScanToPoints(s, {});
+  return sensors::laserScanToPoints(test::roomsScan(truth, t, seed), {});
 }
 
 CoreParams params() {

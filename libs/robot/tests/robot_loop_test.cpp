@@ -17,22 +17,13 @@
 #include "pm/robot/robot_loop.hpp"
 #include "pm/sim/world.hpp"
 #include "pm_test_util.hpp"
+#include "rooms_scan.hpp"
 #include "sim_drive.hpp"
 
 namespace pm::robot {
 namespace {
 
-sensors::LaserScan scanAt(const Pose2D& truth, double t, std::uint32_t seed) {
-  const sim::ScanParams sp = test::scanParams(seed);
-  const std::vector<double> r = sim::simulateRanges(test::rooms().world, truth, sp);
-  sensors::LaserScan s;
-  s.t = t;
-  s.angle_start_rad = -0.5 * sp.fov_rad;
-  s.angle_step_rad = sp.fov_rad / (sp.beams - 1);
-  s.range_max_m = sp.range_max_m;
-  for (const double x : r) s.ranges.push_back(std::isfinite(x) ? static_cast<float>(x) : 0.0f);
-  return s;
-}
+using test::roomsScan;
 
 // The rooms map, optionally in another frame (shifted by dx, dy: the same building as
 // another floor's map would place it), with its field capped at d_max.
@@ -72,7 +63,7 @@ class RobotLoopShell : public ::testing::Test {
     PoseMessage last;
     for (std::size_t k = from; k < to; ++k) {
       loop.odometry(path[k].t, path[k].odometry);
-      const std::optional<PoseMessage> m = loop.scan(scanAt(path[k].truth, path[k].t, 11 + k));
+      const std::optional<PoseMessage> m = loop.scan(roomsScan(path[k].truth, path[k].t, 11 + k));
       EXPECT_TRUE(m.has_value());
       if (!m) continue;
       loop.publish(*m);
