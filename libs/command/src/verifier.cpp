@@ -89,8 +89,8 @@ std::optional<std::vector<std::uint8_t>> parseKeyHex(const std::string& text, st
 }
 
 CommandVerifier::CommandVerifier(std::vector<std::uint8_t> key,
-                                 std::optional<std::uint64_t> last_counter)
-    : key_(std::move(key)), last_counter_(last_counter) {}
+                                 std::optional<std::uint64_t> last_counter, KeepCounter keep)
+    : key_(std::move(key)), last_counter_(last_counter), keep_(std::move(keep)) {}
 
 bool CommandVerifier::authentic(const Framed& f, std::string* why) {
   if (key_.empty()) {
@@ -113,6 +113,21 @@ bool CommandVerifier::authentic(const Framed& f, std::string* why) {
   }
   return true;
 }
+
+namespace {
+
+// Why the command's pose (if it carries one) is refused, or "" when it has none or it is good.
+std::string badPose(const Command& c) {
+  const PoseWithCovariance* pose = nullptr;
+  if (const auto* s = std::get_if<SetPose>(&c)) pose = &s->pose;
+  if (const auto* s = std::get_if<Relocalise>(&c); s && s->seed) pose = &*s->seed;
+  if (const auto* s = std::get_if<SwitchMap>(&c); s && s->pose) pose = &*s->pose;
+  if (!pose) return "";
+  const std::string bad = checkPose(*pose);
+  return bad.empty() ? "" : std::string(verbOf(c)) + ": " + bad;
+}
+
+}  // namespace
 
 std::optional<Datagram> CommandVerifier::accept(const std::string& bytes, std::string* why) {
   ++counters_.received;
@@ -149,16 +164,17 @@ std::optional<Datagram> CommandVerifier::accept(const std::string& bytes, std::s
         std::to_string(*last_counter_) + " (a replayed or stale command)";
     return std::nullopt;
   }
-  const Command& c = r.datagram.command;
-  const PoseWithCovariance* pose = nullptr;
-  if (const auto* s = std::get_if<SetPose>(&c)) pose = &s->pose;
-  if (const auto* s = std::get_if<Relocalise>(&c); s && s->seed) pose = &*s->seed;
-  if (const auto* s = std::get_if<SwitchMap>(&c); s && s->pose) pose = &*s->pose;
-  if (pose) {
-    const std::string bad = checkPose(*pose);
-    if (!bad.empty()) {
-      ++counters_.invalid_pose;
-      w = std::string(verbOf(c)) + ": " + bad;
+  if (const std::string bad = badPose(r.datagram.command); !bad.empty()) {
+    ++counters_.invalid_pose;
+    w = bad;
+    return std::nullopt;
+  }
+  if (keep_) {
+    std::string keep_why;
+    if (!keep_(r.datagram.counter, &keep_why)) {
+      ++counters_.unkept;
+      w = std::string(verbOf(r.datagram.command)) + " refused: its counter could not be kept (" +
+          keep_why + "), and a restart would accept it again";
       return std::nullopt;
     }
   }
@@ -181,6 +197,9 @@ void CommandInputParams::validate() const {
   checkThat(isLoopbackAddress(address) || !key_file.empty(), "key_file",
             "a key file: the command input listens beyond loopback (address = " + address +
                 "), where every command must carry an HMAC-SHA256 tag");
+  checkThat(key_file.empty() || !counter_file.empty(), "counter_file",
+            "a counter file with the key: a keyed input keeps its last accepted counter there, "
+            "so that a command captured before a restart of pm-robot is refused after it");
 }
 
 }  // namespace pm::command

@@ -177,6 +177,32 @@ TEST(CommandKey, ParsesHexKeysOf16To64Bytes) {
   EXPECT_TRUE(parseKeyHex(std::string(32, 'A')));
 }
 
+// The keep hook sees every command that passed every check, before it is accepted; one it
+// could not keep is refused and counted, and the last counter stays where it was.
+TEST(CommandVerifier, ACommandWhoseCounterCannotBeKeptIsRefused) {
+  std::vector<std::uint64_t> kept;
+  bool can_keep = true;
+  CommandVerifier v({}, std::uint64_t{4}, [&](std::uint64_t n, std::string* why) {
+    if (!can_keep) *why = "disk full";
+    if (can_keep) kept.push_back(n);
+    return can_keep;
+  });
+  const auto body = [](std::uint64_t n) { return encodeDatagram({n, Relocalise{}}); };
+  EXPECT_FALSE(v.accept(body(4)));  // replayed: never reaches the hook
+  EXPECT_TRUE(v.accept(body(5)));
+  can_keep = false;
+  std::string why;
+  EXPECT_FALSE(v.accept(body(6), &why));
+  EXPECT_NE(why.find("disk full"), std::string::npos) << why;
+  EXPECT_EQ(v.counters().unkept, 1u);
+  EXPECT_EQ(v.lastCounter(), std::optional<std::uint64_t>(5));
+  can_keep = true;
+  EXPECT_TRUE(v.accept(body(6)));
+  EXPECT_EQ(kept, (std::vector<std::uint64_t>{5, 6}));
+  EXPECT_EQ(v.counters().accepted, 2u);
+  EXPECT_EQ(v.counters().dropped(), 2u);
+}
+
 TEST(CommandInput, KeyRequiredBeyondLoopback) {
   CommandInputParams p;
   EXPECT_NO_THROW(p.validate());
@@ -188,6 +214,13 @@ TEST(CommandInput, KeyRequiredBeyondLoopback) {
     EXPECT_EQ(e.key(), "key_file");
   }
   p.key_file = "robot.key";
+  try {  // a key without a counter file: a restart would accept a captured command again
+    p.validate();
+    FAIL() << "a key without a counter file was accepted";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "counter_file");
+  }
+  p.counter_file = "robot.counter";
   EXPECT_NO_THROW(p.validate());
   p.port = 0;  // any free port, as [odometry_in]'s
   EXPECT_NO_THROW(p.validate());

@@ -8,6 +8,7 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "pm/command/verifier.hpp"
@@ -35,6 +36,15 @@ class CommandInput {
   std::unique_ptr<devices::UdpReceiver> rx_;
   command::CommandVerifier verifier_;
 };
+
+// [command_in] counter_file: the last accepted counter, kept across restarts. A two-line
+// text file, written atomically (the old or the new counter, whole):
+//   pm-robot command counter v1
+//   <counter>
+// std::nullopt when the file does not exist yet; io::InputError naming the file and the
+// line when it exists but is not such a file (a robot does not guess its replay state).
+std::optional<std::uint64_t> loadCommandCounter(const std::string& path);
+void saveCommandCounter(const std::string& path, std::uint64_t counter);
 
 // "received N, accepted N, dropped N (bad_tag N, ...)" for the statistics.
 std::string commandCountersText(const command::CommandCounters& c);

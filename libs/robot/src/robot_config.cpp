@@ -75,6 +75,7 @@ void readInputsAndOutputs(io::ConfigReader& r, RobotConfig& c) {
   r.get("command_in", "address", k.address);
   r.get("command_in", "port", k.port);
   getPath(r, "command_in", "key_file", k.key_file);
+  getPath(r, "command_in", "counter_file", k.counter_file);
   r.validate("command_in", [&] { k.validate(); });
   // Every key of [maps] is a map's name.
   if (const io::IniDocument::Section* maps = r.document().section("maps")) {

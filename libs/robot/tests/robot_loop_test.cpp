@@ -218,6 +218,7 @@ class RobotCommandInput : public RobotLoopShell {
     cfg_.output.session_rawlog = dir_ + "/session.rawlog";
     if (!key_hex.empty()) {
       cfg_.command_in.key_file = dir_ + "/command.key";
+      cfg_.command_in.counter_file = dir_ + "/command.counter";
       test::writeFile(cfg_.command_in.key_file, key_hex + "\n");
     }
     auto loop = open(test::path()[0].truth);
@@ -313,6 +314,50 @@ TEST_F(RobotCommandInput, KeyedInputDropsWrongKeyMissingTagReplayedCounterAndFli
       << log_.str();
 }
 
+// The counter is kept across a restart of pm-robot: a datagram captured before the restart
+// is refused after it, and the next command of the sender is accepted.
+TEST_F(RobotCommandInput, ACommandCapturedBeforeARestartIsRefusedAfterIt) {
+  const std::vector<std::uint8_t> key(32, 0x5a);
+  std::string hex;
+  for (int i = 0; i < 32; ++i) hex += "5a";
+  const auto signed_body = [&](std::uint64_t n) {
+    return command::signDatagram(command::encodeDatagram({n, command::Relocalise{}}), key);
+  };
+  const std::string captured = signed_body(1000);
+  {
+    auto loop = openWithCommands(hex);
+    drive(*loop, 0, 10);
+    send(*loop, captured);
+    EXPECT_EQ(loop->commandCounters()->accepted, 1u);
+    loop->close();
+  }
+  EXPECT_EQ(test::readFile(dir_ + "/command.counter"), "pm-robot command counter v1\n1000\n");
+  auto loop = openWithCommands(hex);  // the restart: a new loop on the same files
+  drive(*loop, 0, 10);
+  send(*loop, captured);
+  const command::CommandCounters& c = *loop->commandCounters();
+  EXPECT_EQ(c.replayed, 1u);
+  EXPECT_EQ(c.accepted, 0u);
+  EXPECT_EQ(loop->core().localizer().state(), localize::LocalizerState::kTracking);
+  send(*loop, signed_body(1001));
+  EXPECT_EQ(c.accepted, 1u);
+  EXPECT_EQ(loop->core().localizer().state(), localize::LocalizerState::kInitialising);
+  loop->close();
+  EXPECT_EQ(test::readFile(dir_ + "/command.counter"), "pm-robot command counter v1\n1001\n");
+}
+
+// A counter file that is not one stops pm-robot at start, naming the file and the line: it
+// would otherwise start with no replay protection.
+TEST_F(RobotCommandInput, AnInvalidCounterFileIsNamedAtStart) {
+  test::writeFile(dir_ + "/command.counter", "pm-robot command counter v1\ntwelve\n");
+  const std::string e = test::thrownMessage<io::InputError>([&] { openWithCommands(std::string(64, 'a')); });
+  EXPECT_NE(e.find(dir_ + "/command.counter"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 2"), std::string::npos) << e;
+  test::writeFile(dir_ + "/command.counter", "pm-robot last pose v1\n1\n");
+  const std::string h = test::thrownMessage<io::InputError>([&] { openWithCommands(std::string(64, 'a')); });
+  EXPECT_NE(h.find("line 1"), std::string::npos) << h;
+}
+
 TEST(RobotCommandConfig, AnInputBeyondLoopbackWithoutAKeyIsRefused) {
   const std::string dir = test::makeTempDir("robot_cmd_cfg");
   test::writeFile(dir + "/r.ini", "[robot]\nmap = m.pmmap\n[replay]\nlog = l.clf\n"
@@ -322,9 +367,11 @@ TEST(RobotCommandConfig, AnInputBeyondLoopbackWithoutAKeyIsRefused) {
   EXPECT_NE(e.find("beyond loopback"), std::string::npos) << e;
   test::writeFile(dir + "/r.ini", "[robot]\nmap = m.pmmap\n[replay]\nlog = l.clf\n"
                                   "[command_in]\nenabled = true\naddress = 0.0.0.0\nkey_file = k.key\n"
+                                  "counter_file = state/k.counter\n"
                                   "[maps]\nfloor2 = maps/f2.pmmap\n");
   const RobotConfig c = loadRobotConfig(dir + "/r.ini");
   EXPECT_EQ(c.command_in.key_file, dir + "/k.key");
+  EXPECT_EQ(c.command_in.counter_file, dir + "/state/k.counter");
   EXPECT_EQ(c.site_maps.at("floor2"), dir + "/maps/f2.pmmap");
 }
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,18 +40,28 @@ struct CommandCounters {
   std::size_t missing_tag = 0, bad_tag = 0;  // keyed input: no tag / a tag that does not verify
   std::size_t replayed = 0;                  // counter at or below the last accepted one
   std::size_t invalid_pose = 0;              // checkPose refused the pose
+  std::size_t unkept = 0;  // valid, but its counter could not be kept (refused: fail closed)
   std::size_t dropped() const {
-    return oversized + garbage + malformed + missing_tag + bad_tag + replayed + invalid_pose;
+    return oversized + garbage + malformed + missing_tag + bad_tag + replayed + invalid_pose +
+           unkept;
   }
 };
+
+// Keeps an accepted command's counter where a restart finds it (pm-robot: an atomic write
+// of [command_in] counter_file); false with why when it could not.
+using KeepCounter = std::function<bool(std::uint64_t counter, std::string* why)>;
 
 class CommandVerifier {
  public:
   // key empty: an input without a key (loopback only, CommandInputParams), where a tagged
   // datagram is refused as a bad tag (the sender and the robot disagree about the key).
   // last_counter: the last counter accepted before a restart, if it was kept.
+  // keep: called with the counter of every command that passed every check, before it is
+  // accepted; a command whose counter could not be kept is refused (counted as unkept), so
+  // that no command takes effect that a restart would accept again.
   explicit CommandVerifier(std::vector<std::uint8_t> key = {},
-                           std::optional<std::uint64_t> last_counter = std::nullopt);
+                           std::optional<std::uint64_t> last_counter = std::nullopt,
+                           KeepCounter keep = {});
 
   // The command, or std::nullopt with why saying what was wrong. The tag is checked before
   // the body is parsed, and the counter only moves on for an accepted command.
@@ -65,6 +76,7 @@ class CommandVerifier {
 
   std::vector<std::uint8_t> key_;
   std::optional<std::uint64_t> last_counter_;
+  KeepCounter keep_;
   CommandCounters counters_;
 };
 
@@ -76,6 +88,9 @@ struct CommandInputParams {
   std::string address = "127.0.0.1";  // listen only here; 0.0.0.0 = every interface
   int port = 5602;        // 0: any free port
   std::string key_file;  // hex key (parseKeyHex); empty = no key (loopback only)
+  // Where the last accepted counter is kept across restarts (required with a key, so that a
+  // datagram captured before a restart is refused after it); empty = not kept (no key).
+  std::string counter_file;
 
   void validate() const;  // ParamError (pm/common/params.hpp)
 };
