@@ -39,8 +39,8 @@ install(CODE "
   message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/lib/systemd/system/pm-robot.service\")
 " COMPONENT runtime)
 
-# Debian packages: pm-localize (tools, configs, unit) and pm-localize-dev (headers,
-# static libraries, CMake package). Runtime dependencies are read off the binaries by
+# Debian packages: pm-localize (tools, configs, unit), pm-localize-dev (headers,
+# static libraries, CMake package) and, with ROS 1, pm-localize-ros (the node). Runtime dependencies are read off the binaries by
 # dpkg-shlibdeps, so they are exactly the Debian 12 libraries the tools link.
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME pm-localize)
@@ -52,6 +52,17 @@ set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL runtime dev)
+# With Debian's ROS 1 (cmake/PmRos1.cmake), a third package: pm-localize-ros, the ROS node
+# with its package.xml and launch file (install component `ros`). It depends on
+# pm-localize for the configs its launch file names, and on roslaunch to start it; its
+# ROS libraries are read off the node by dpkg-shlibdeps like the tools' libraries.
+if(PM_HAVE_ROS1)
+  list(APPEND CPACK_COMPONENTS_ALL ros)
+  set(CPACK_DEBIAN_ROS_PACKAGE_NAME pm-localize-ros)
+  set(CPACK_DEBIAN_ROS_PACKAGE_DEPENDS "pm-localize (= ${PROJECT_VERSION}), python3-roslaunch")
+  set(CPACK_COMPONENT_ROS_DESCRIPTION
+      "pm_localize_node: Perfect Match localisation as a ROS 1 node in AMCL's place")
+endif()
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

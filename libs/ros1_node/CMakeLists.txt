@@ -31,8 +31,8 @@ install(CODE "if(NOT \"\${CMAKE_INSTALL_PREFIX}\" STREQUAL \"/usr\")
   file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/.catkin\" \"\")
 endif()" COMPONENT ros)
 # The ROS package (ros/): package.xml and the launch file where rospack and roslaunch look
-# for them (PREFIX/share/pm_localize), in the install component `ros` that the Debian
-# packages of cmake/PmInstall.cmake do not carry.
+# for them (PREFIX/share/pm_localize), in the install component `ros` (the Debian package
+# pm-localize-ros of cmake/PmInstall.cmake).
 install(FILES ${PROJECT_SOURCE_DIR}/ros/package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/pm_localize
         COMPONENT ros)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/ros/launch DESTINATION ${CMAKE_INSTALL_DATADIR}/pm_localize

@@ -5,7 +5,8 @@ add_test(NAME Package.InstallAndBuildTheExampleConsumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PM_MRPT_DATASETS})
 add_test(NAME Package.DebianPackagesHoldTheToolsAndDeclareTheirDependencies
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_package_test.sh ${PROJECT_BINARY_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_package_test.sh ${PROJECT_BINARY_DIR}
+                 $<IF:$<BOOL:${PM_HAVE_ROS1}>,ros,no-ros>)
 add_test(NAME Package.EveryPathAShippedConfigNamesResolves
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/config_paths_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})

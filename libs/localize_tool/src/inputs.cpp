@@ -138,6 +138,7 @@ void requireInputFiles(const Options& o) {
   for (const std::string* f : {&o.map, &o.reference, &o.relations, &o.init_file, &o.lut}) {
     if (!f->empty()) io::requireFile(*f);
   }
+  for (const auto& [name, file] : o.site_maps) io::requireFile(file);
   const CompassSpec compass = parseCompassSpec(o.compass.empty() ? "log" : o.compass);
   if (compass.kind == CompassSpec::Kind::kReference) io::requireFile(compass.reference);
   sensor_stage::requireLog(o.log);

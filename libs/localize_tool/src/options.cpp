@@ -30,6 +30,9 @@ const char* const kUsage =
     "  --hypotheses FILE   per cycle and hypothesis: id, pose, cost, score, state\n"
     "  --lut FILE          MSL camera: the colour table (pm-lut build); default: built\n"
     "                      from the config's [lut] HSV boxes\n"
+    "  --site-map NAME=FILE  a pm-robot session's SWITCH_MAP: the map its [maps] named\n"
+    "                      NAME (or a recorded map path NAME read from FILE instead);\n"
+    "                      repeatable\n"
     "  --start-scan N      begin at the N-th laser scan of the log (0-based)\n"
     "  --sensor LABEL      which laser of a rawlog with several\n"
     "  --scan-topic T      ROS bag: the LaserScan topic (default /scan, else the only one)\n"
@@ -119,6 +122,16 @@ Options parseOptions(int argc, const char* const* argv) {
                 }
                 const std::vector<double> p = cli::numbers("--init", v, 3, "x,y,yaw_deg");
                 o.init = Pose2D{p[0], p[1], deg2rad(p[2])};
+              })
+      .option("--site-map",
+              [&o](const std::string& v) {
+                const std::size_t eq = v.find('=');
+                if (eq == 0 || eq == std::string::npos || eq + 1 == v.size()) {
+                  throw UsageError("--site-map takes NAME=FILE, got '" + v + "'");
+                }
+                if (!o.site_maps.emplace(v.substr(0, eq), v.substr(eq + 1)).second) {
+                  throw UsageError("--site-map " + v.substr(0, eq) + " is given twice");
+                }
               })
       .option("--start-scan", [&o](const std::string& v) {
         // An integer parse, not a float cast: 1e30 -> long would be undefined behaviour.

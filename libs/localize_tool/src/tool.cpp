@@ -181,16 +181,22 @@ struct StepFiles {
 };
 
 // Step 2: every event of the log through the localiser, one at a time, from --start-scan.
+// The localiser and its map are the replay's: a recorded SWITCH_MAP replaces both, as it
+// did on the robot (RobotCore::switchMap).
 class Replay {
  public:
-  Replay(const Options& o, Inputs& in, localize::Localizer& localizer, StepFiles& files)
-      : o_(o), in_(in), localizer_(localizer), files_(files) {}
+  Replay(const Options& o, Inputs& in, StepFiles& files)
+      : o_(o), in_(in), files_(files),
+        localizer_(std::make_unique<localize::Localizer>(in.map.matchField(), in.map.occupancy,
+                                                         in.cfg.localizer)) {}
 
   RunRecord run(bool bar_allowed);
+  const localize::Localizer& localizer() const { return *localizer_; }
 
  private:
   bool feed(const ReplayEvent& e, bool before_start);
   void applyCommand(const ReplayEvent& e);
+  void switchMap(const ReplayEvent& e, const command::SwitchMap& sm);
   void start(const ReplayEvent& e);
   void step(const ReplayEvent& e, std::size_t this_scan);
   void noteSymmetry(localize::LocalizerStep& st, const PointCloud& pts);
@@ -199,10 +205,15 @@ class Replay {
 
   const Options& o_;
   Inputs& in_;
-  localize::Localizer& localizer_;
   StepFiles& files_;
+  // The map a SWITCH_MAP loaded (in.map until then), kept at a fixed address because the
+  // localiser holds its field by reference.
+  std::unique_ptr<mapfile::MapData> switched_map_;
+  const mapfile::MapData* map_ = &in_.map;
+  std::unique_ptr<localize::Localizer> localizer_;
   RunRecord rec_;
   std::optional<Pose2D> odometry_before_start_;
+  std::optional<std::pair<double, Pose2D>> last_odometry_;  // the next localiser's reference
   bool started_ = false;
 };
 
@@ -238,12 +249,13 @@ bool Replay::feed(const ReplayEvent& e, bool before_start) {
     if (before_start) {
       odometry_before_start_ = e.odometry;
     } else {
-      localizer_.addOdometry(e.t, e.odometry);
+      localizer_->addOdometry(e.t, e.odometry);
+      last_odometry_ = {e.t, e.odometry};
     }
     return false;
   }
   if (e.type == ReplayEvent::Type::kCompass) {
-    if (in_.use_compass && !before_start) localizer_.addCompass(e.t, e.compass_heading_rad);
+    if (in_.use_compass && !before_start) localizer_->addCompass(e.t, e.compass_heading_rad);
     return false;
   }
   if (e.type == ReplayEvent::Type::kCommand) {
@@ -256,8 +268,7 @@ bool Replay::feed(const ReplayEvent& e, bool before_start) {
 
 // A runtime command pm-robot accepted (its session rawlog, docs/robot.md): the Localizer
 // told what pm-robot's RobotCore was told, at the same point of the log. A command before
-// the first step replaces the start, as on the robot. A map switch needs the other map,
-// which the log does not name in a way pm-localize can load: refused, as a bad command is.
+// the first step replaces the start, as on the robot.
 void Replay::applyCommand(const ReplayEvent& e) {
   const command::ParseResult r = command::parseBody(e.command);
   if (r.outcome != command::ParseOutcome::kOk) {
@@ -266,28 +277,58 @@ void Replay::applyCommand(const ReplayEvent& e) {
   if (!started_) start(e);
   const command::Command& c = r.datagram.command;
   if (const auto* sp = std::get_if<command::SetPose>(&c)) {
-    localizer_.startTracking(sp->pose.pose, sp->pose.covariance, in_.use_compass);
+    localizer_->startTracking(sp->pose.pose, sp->pose.covariance, in_.use_compass);
   } else if (const auto* rl = std::get_if<command::Relocalise>(&c)) {
-    localizer_.startGlobal(rl->seed ? std::optional<Pose2D>(rl->seed->pose) : std::nullopt,
-                           in_.use_compass);
+    localizer_->startGlobal(rl->seed ? std::optional<Pose2D>(rl->seed->pose) : std::nullopt,
+                            in_.use_compass);
   } else {
-    throw io::InputError(o_.log, e.where,
-                         "a SWITCH_MAP command: pm-localize replays one map (the session's "
-                         "part on each map is replayed with that map, split at the switch)");
+    switchMap(e, std::get<command::SwitchMap>(c));
   }
+}
+
+// The map the command named: by name through --site-map (pm-robot's [maps] is not in the
+// log), by path as recorded unless --site-map redirects that path. The same checks against
+// the config as the first map (and as pm-robot's switch); the next localiser starts from
+// the last odometry, then tracks from the pose given or localises globally.
+void Replay::switchMap(const ReplayEvent& e, const command::SwitchMap& sm) {
+  const auto it = o_.site_maps.find(sm.map);
+  if (sm.by == command::SwitchMap::By::kName && it == o_.site_maps.end()) {
+    throw io::InputError(o_.log, e.where,
+                         "SWITCH_MAP NAME " + sm.map + ": the session names a map of pm-robot's "
+                         "[maps]; give pm-localize --site-map " + sm.map + "=FILE");
+  }
+  const std::string file = it != o_.site_maps.end() ? it->second : sm.map;
+  auto next_map = std::make_unique<mapfile::MapData>(mapfile::readPmMap(file));
+  sensor_stage::checkMap(in_.cfg, *next_map, {o_.config, file, o_.lut});
+  auto next = std::make_unique<localize::Localizer>(next_map->matchField(), next_map->occupancy,
+                                                    in_.cfg.localizer);
+  if (last_odometry_) next->addOdometry(last_odometry_->first, last_odometry_->second);
+  if (sm.pose) {
+    next->startTracking(sm.pose->pose, sm.pose->covariance, in_.use_compass);
+  } else {
+    next->startGlobal({}, in_.use_compass);
+  }
+  localizer_ = std::move(next);  // the old localiser goes before its map
+  switched_map_ = std::move(next_map);
+  map_ = switched_map_.get();
+  rec_.events.push_back(fmt("t = %.2f: ", e.t) + "map switched by command to " + file +
+                        (sm.pose ? ", tracking from the pose given" : ", global localisation"));
 }
 
 void Replay::start(const ReplayEvent& e) {
   started_ = true;
-  if (odometry_before_start_) localizer_.addOdometry(e.t, *odometry_before_start_);
+  if (odometry_before_start_) {
+    localizer_->addOdometry(e.t, *odometry_before_start_);
+    last_odometry_ = {e.t, *odometry_before_start_};
+  }
   if (!in_.init) {
     try {
-      localizer_.startGlobal({}, in_.use_compass);
+      localizer_->startGlobal({}, in_.use_compass);
     } catch (const std::invalid_argument& bad) {
       throw io::InputError(o_.map, "", bad.what());  // e.g. a map with no free cell
     }
   } else {
-    localizer_.startTracking(*in_.init, in_.use_compass);
+    localizer_->startTracking(*in_.init, in_.use_compass);
   }
   rec_.first_t = e.t;
   in_.times.to_first_step_s = secondsSince(in_.times.start);
@@ -297,7 +338,7 @@ void Replay::step(const ReplayEvent& e, std::size_t this_scan) {
   const auto t0 = Clock::now();
   const PointCloud pts = sensor_stage::stepPoints(*in_.stage, e, o_.log);
   const auto t1 = Clock::now();
-  localize::LocalizerStep st = localizer_.addScan(e.t, pts);
+  localize::LocalizerStep st = localizer_->addScan(e.t, pts);
   noteSymmetry(st, pts);
   const auto t2 = Clock::now();
   const double match_us = std::chrono::duration<double, std::micro>(t2 - t1).count();
@@ -313,7 +354,7 @@ void Replay::step(const ReplayEvent& e, std::size_t this_scan) {
 void Replay::noteSymmetry(localize::LocalizerStep& st, const PointCloud& pts) {
   if (!in_.camera || !st.global || !st.global->decision || st.global->with_compass) return;
   const msl::SymmetryCheck sym =
-      msl::checkSymmetry(in_.map.field, pts, st.global->decision->pose,
+      msl::checkSymmetry(map_->field, pts, st.global->decision->pose,
                          in_.cfg.localizer.global.score_ratio, in_.cfg.localizer.tracking.match);
   if (!sym.ambiguous) return;
   ++rec_.symmetry_ambiguous;
@@ -522,9 +563,10 @@ int run(const Options& o, std::ostream& out, std::ostream& err, bool bar_allowed
   in.times.start = start;
   err << "pm-localize: config: "
       << (in.config_file.empty() ? "none given, built-in defaults" : in.config_file) << "\n";
-  localize::Localizer localizer(in.map.matchField(), in.map.occupancy, in.cfg.localizer);
   StepFiles files(o);
-  RunRecord rec = Replay(o, in, localizer, files).run(bar_allowed);
+  Replay replay(o, in, files);
+  RunRecord rec = replay.run(bar_allowed);
+  const localize::Localizer& localizer = replay.localizer();
   if (in.camera && o.global && !rec.decision && !in.use_compass) {
     noteUndecidedSymmetry(localizer, rec);
   }

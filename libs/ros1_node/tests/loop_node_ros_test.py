@@ -6,7 +6,11 @@ the same bag within 1 mm; then the runtime cases of issue 24 (initialpose after 
 global_localization from a wrong start, set_map, the map arriving late on `map`, a restart
 resuming from the saved pose and one after the robot was moved, a consumer of
 map -> base_link at the scan stamps). Inputs from the environment: PM_NODE,
-PM_LOCALIZE (the pm-localize executable), PM_INTEL_BAG600, PM_INTEL_MAP, PM_CONFIG."""
+PM_LOCALIZE (the pm-localize executable), PM_INTEL_BAG600, PM_INTEL_MAP, PM_CONFIG.
+
+The whole Intel bag (13,631 scans, 45 min of log: 4.5 min at 10x) is too long for the
+suite; docs/ros.md gives the command that runs the first test on it, with PM_INTEL_BAG600
+naming the whole bag and PM_SCANS its scan count."""
 
 import math
 import os
@@ -26,7 +30,9 @@ MAP = os.environ['PM_INTEL_MAP']
 CONFIG = os.environ['PM_CONFIG']
 MAP_BUILD = os.environ['PM_MAP_BUILD']
 HARNESS = os.environ['PM_ROS_HARNESS']
-SCANS = 600
+SCANS = int(os.environ.get('PM_SCANS', '600'))
+# Waits that grow with the bag: 600 scans play in 12 s at 10x.
+LONG = max(120.0, SCANS / 600 * 120.0)
 # pm-localize --init 0,0,0 starts with radish.ini's [tracking] init_sigma_xy_m = 0.2 and
 # init_sigma_theta_deg = 5; the node is given the same start as AMCL's initial_pose_*.
 START = ['_initial_pose_x:=0.0', '_initial_pose_y:=0.0', '_initial_pose_a:=0.0',
@@ -129,12 +135,12 @@ class LoopNodeThroughRos(unittest.TestCase):
         return self.start_client('record_pose.py', out, 'rec.log')
 
     def play(self, *args):
-        play_bag(self.master, BAG, *args)
+        play_bag(self.master, BAG, *args, timeout=LONG)
 
     def pm_localize(self, out, *args):
         r = subprocess.run([PM_LOCALIZE, '--map', MAP, '--log', BAG, '--config', CONFIG,
                             '--scan-topic', '/base_scan', '--odom-frame', 'odom', '--out', out,
-                            '--quiet', *args], capture_output=True, text=True, timeout=120)
+                            '--quiet', *args], capture_output=True, text=True, timeout=LONG)
         self.assertEqual(r.returncode, 0, r.stderr)
         return tum(out)
 
@@ -174,7 +180,7 @@ class LoopNodeThroughRos(unittest.TestCase):
         consumer = self.start_client('tf_consumer.py', consumed, 'consumer.log')
         self.play('-r', '10')
         time.sleep(2.0)  # the node's queue drains
-        self.master.wait_for(lambda: f'scans {SCANS}\n' in self.log('consumer.log'), timeout=60,
+        self.master.wait_for(lambda: f'scans {SCANS}\n' in self.log('consumer.log'), timeout=LONG / 2,
                              what='the consumer to look up every scan')
         for p in (consumer, rec, node):
             stop_process(p)

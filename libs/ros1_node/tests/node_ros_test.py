@@ -15,7 +15,7 @@ import sys
 import unittest
 
 sys.path.insert(0, os.environ['PM_ROS_HARNESS'])
-from pm_ros_harness import RosMaster, stop_process  # noqa: E402
+from pm_ros_harness import RosMaster, play_bag, stop_process  # noqa: E402
 
 NODE = os.environ['PM_FAKE_NODE']
 BAG = os.environ['PM_INTEL_BAG']
@@ -145,11 +145,9 @@ class NodeThroughRos(unittest.TestCase):
         self.procs.append(rec)
         self.master.wait_for(lambda: 'ready' in open(os.path.join(self.master.home, 'rec.log')).read(),
                              what='the recorder')
-        # -d 2: rosbag play advertises its topics, then waits for the node to connect
-        play = self.master.run(['rosbag', 'play', '--clock', '-q', '-d', '2', '-r', '10', '-u', '30',
-                                BAG],
-                               timeout=120)
-        self.assertEqual(play.returncode, 0, play.stderr)
+        # Resumed once the node and the recorder are connected to every topic they listen to
+        # (a fixed delay after advertising only guesses how long that takes).
+        play_bag(self.master, BAG, '-r', '10', '-u', '30')
         self.master.wait_for(lambda: len(self.port_calls('SCAN')) > 0, what='scans')
         stop_process(rec)
         stop_process(node)

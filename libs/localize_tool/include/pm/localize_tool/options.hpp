@@ -1,6 +1,7 @@
 #pragma once
 // pm-localize's command line: the options and the --compass spec.
 
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,9 @@ struct Options {
   // of them or --global.
   std::optional<Pose2D> init;
   std::string init_file;
+  // --site-map NAME=FILE: the maps a session rawlog's SWITCH_MAP commands name (by pm-robot's
+  // [maps] name, or a recorded path to read from another file).
+  std::map<std::string, std::string> site_maps;
   long start_scan = 0;
   bool quiet = false;
   bool help = false;
