@@ -71,7 +71,7 @@ endfunction()
 # One GoogleTest executable, registered with ctest by gtest_discover_tests; FIXTURES are
 # ctest fixtures its tests require (made by a FIXTURES_SETUP test, e.g. generated inputs).
 function(pm_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS;FIXTURES" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;DEPS;LABELS;FIXTURES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_compile_options(${name} PRIVATE ${PM_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
@@ -94,6 +94,10 @@ function(pm_add_test name)
   set(props "LABELS \"${ARG_LABELS}\"")
   if(ARG_FIXTURES)
     string(APPEND props " FIXTURES_REQUIRED \"${ARG_FIXTURES}\"")
+  endif()
+  # A machine-wide resource the executable's tests hold alone (a fixed UDP port).
+  if(ARG_RESOURCE_LOCK)
+    string(APPEND props " RESOURCE_LOCK \"${ARG_RESOURCE_LOCK}\"")
   endif()
   set(script "${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake")
   file(WRITE "${script}" "foreach(t IN LISTS ${name}_TESTS)\n"

@@ -1,5 +1,6 @@
 #include "pm/devices/mrpt_imu.hpp"
 #include "pm/devices/mrpt_laser.hpp"
+#include "pm/devices/mrpt_velodyne.hpp"
 
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/hwdrivers/CGenericSensor.h>
@@ -8,12 +9,19 @@
 #include <mrpt/hwdrivers/CIMUXSens_MT4.h>
 #include <mrpt/hwdrivers/CLMS100eth.h>
 #include <mrpt/hwdrivers/CSickLaserSerial.h>
+#include <mrpt/hwdrivers/CVelodyneScanner.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservationIMU.h>
+#include <mrpt/obs/CObservationVelodyneScan.h>
 
 #include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "pm/io/error.hpp"
 #include "pm/mrpt_io/mrpt_convert.hpp"
@@ -62,6 +70,7 @@ mrpt::hwdrivers::CGenericSensor::Ptr makeDriver(const std::string& name) {
   if (name == "CLMS100Eth") return std::make_shared<mrpt::hwdrivers::CLMS100Eth>();
   if (name == "CIMUXSens_MT4") return std::make_shared<mrpt::hwdrivers::CIMUXSens_MT4>();
   if (name == "CIMUIntersense") return std::make_shared<mrpt::hwdrivers::CIMUIntersense>();
+  if (name == "CVelodyneScanner") return std::make_shared<mrpt::hwdrivers::CVelodyneScanner>();
   return nullptr;
 }
 
@@ -172,6 +181,144 @@ std::vector<std::pair<double, double>> MrptImu::poll() {
     }
   }
   return out;
+}
+
+}  // namespace pm::devices
+
+namespace pm::devices {
+
+const std::vector<std::string>& supportedLidarDrivers() {
+  static const std::vector<std::string> d = {"CVelodyneScanner"};
+  return d;
+}
+
+sensors::PointSweep stampAtLastPoint(sensors::PointSweep sweep) {
+  if (sweep.dt_s.empty()) return sweep;
+  const float last = *std::max_element(sweep.dt_s.begin(), sweep.dt_s.end());
+  sweep.t += static_cast<double>(last);
+  for (float& dt : sweep.dt_s) dt -= last;
+  return sweep;
+}
+
+// What the worker and the caller share; the worker only runs between open() and the
+// destructor (or the driver's stop).
+struct MrptVelodyne::Impl {
+  std::shared_ptr<mrpt::hwdrivers::CVelodyneScanner> sensor;
+  std::thread worker;
+  std::atomic<bool> stop{false};
+  mutable std::mutex m;
+  std::condition_variable space;
+  std::deque<sensors::PointSweep> queue;  // guarded by m, and the three below
+  bool running = false;
+  std::string stopped_why;  // pending until poll() says it
+  std::size_t dropped = 0;
+
+  void push(sensors::PointSweep s, bool wait_for_space);
+  void run(const std::string& section, const std::string& driver, bool pcap);
+  void join() {
+    stop = true;
+    space.notify_all();
+    if (worker.joinable()) worker.join();
+  }
+};
+
+void MrptVelodyne::Impl::push(sensors::PointSweep s, bool wait_for_space) {
+  std::unique_lock<std::mutex> lock(m);
+  if (wait_for_space) {
+    space.wait(lock, [&] { return stop || queue.size() < kMaxQueued; });
+  } else if (queue.size() >= kMaxQueued) {
+    queue.pop_front();
+    ++dropped;
+  }
+  queue.push_back(std::move(s));
+}
+
+// The driver's loop, as rawlog-grabber's sensor thread runs it: doProcess() as fast as it
+// returns (it waits for the packets itself), each completed turn converted and queued.
+void MrptVelodyne::Impl::run(const std::string& section, const std::string& driver, bool pcap) {
+  while (!stop) {
+    std::string why;
+    mrpt::hwdrivers::CGenericSensor::TListObservations obs;
+    bool ok = true;
+    try {
+      obs = processDriver(*sensor, section, driver, &ok);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (why.empty() && sensor->getState() == mrpt::hwdrivers::CGenericSensor::ssError) {
+      why = "[" + section + "] " + driver + " stopped: " +
+            (pcap ? "the end of pcap_input (pcap_read_once) or a read error" : "a receive error");
+    }
+    for (const auto& [t, o] : obs) {
+      const auto scan = std::dynamic_pointer_cast<mrpt::obs::CObservationVelodyneScan>(o);
+      if (!scan) continue;  // the position packets' CObservationGPS
+      try {
+        push(stampAtLastPoint(mrpt_io::toPointSweep(*scan)), pcap);
+      } catch (const std::exception& e) {  // MRPT's decoder on a packet it cannot read
+        why = "[" + section + "] " + driver + ": a turn MRPT cannot decode: " + firstLines(e.what());
+      }
+    }
+    if (!why.empty()) {
+      const std::lock_guard<std::mutex> lock(m);
+      running = false;
+      stopped_why = why;
+      return;
+    }
+  }
+  const std::lock_guard<std::mutex> lock(m);
+  running = false;
+}
+
+MrptVelodyne::MrptVelodyne(const std::string& ini_path, const std::string& section)
+    : impl_(std::make_unique<Impl>()), section_(section) {
+  auto sensor = loadDriver(ini_path, section, supportedLidarDrivers(), "3D lidar", &driver_);
+  impl_->sensor = std::dynamic_pointer_cast<mrpt::hwdrivers::CVelodyneScanner>(sensor);
+  impl_->sensor->setPCAPVerbosity(false);  // pm-robot says what happens on stderr itself
+  pcap_input_ = impl_->sensor->getPCAPInputFile();
+  if (!pcap_input_.empty() && !std::ifstream(pcap_input_)) {
+    throw io::ConfigError(ini_path, "[" + section + "] pcap_input",
+                          "cannot open '" + pcap_input_ + "' (a pcap file of the lidar's packets)");
+  }
+}
+
+MrptVelodyne::~MrptVelodyne() { impl_->join(); }
+
+void MrptVelodyne::open() {
+  if (isOpen()) return;
+  impl_->join();  // a worker that stopped on its own has returned
+  impl_->stop = false;
+  bool started = false;
+  startDriver(*impl_->sensor, section_, driver_, &started);
+  {
+    const std::lock_guard<std::mutex> lock(impl_->m);
+    impl_->running = true;
+    impl_->stopped_why.clear();
+  }
+  impl_->worker = std::thread([this] { impl_->run(section_, driver_, fromPcap()); });
+}
+
+bool MrptVelodyne::isOpen() const {
+  const std::lock_guard<std::mutex> lock(impl_->m);
+  return impl_->running;
+}
+
+std::vector<sensors::PointSweep> MrptVelodyne::poll() {
+  std::vector<sensors::PointSweep> out;
+  std::string why;
+  {
+    const std::lock_guard<std::mutex> lock(impl_->m);
+    out.assign(std::make_move_iterator(impl_->queue.begin()), std::make_move_iterator(impl_->queue.end()));
+    impl_->queue.clear();
+    if (out.empty()) std::swap(why, impl_->stopped_why);
+  }
+  impl_->space.notify_all();
+  if (!why.empty()) throw std::runtime_error(why);
+  return out;
+}
+
+std::size_t MrptVelodyne::dropped() const {
+  const std::lock_guard<std::mutex> lock(impl_->m);
+  return impl_->dropped;
 }
 
 }  // namespace pm::devices
