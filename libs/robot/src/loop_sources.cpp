@@ -77,21 +77,42 @@ void SerialOdometry::poll(SteadyClock::time_point now, const MessageSink& sink, 
   }
 }
 
-std::vector<sensors::LaserScan> LiveLaser::poll(SteadyClock::time_point now, std::ostream& err) {
-  if (!laser_.isOpen() &&
-      (!last_try_ || now - *last_try_ >= std::chrono::duration<double>(reopen_interval_s_))) {
-    last_try_ = now;
-    try {
-      laser_.open();
-      err << "pm-robot: laser [" << laser_.section() << "] " << laser_.driver() << " open\n";
-    } catch (const std::exception& e) {
-      err << "pm-robot: " << e.what() << " (retrying every " << reopen_interval_s_ << " s)\n";
-    }
+namespace {
+
+// Opens a closed MRPT device when its reopen interval is up (at once the first time),
+// saying so on err either way.
+template <class Device>
+void openIfDue(Device& d, const char* what, std::optional<SteadyClock::time_point>& last_try,
+               double interval_s, SteadyClock::time_point now, std::ostream& err) {
+  if (d.isOpen() || (last_try && now - *last_try < std::chrono::duration<double>(interval_s))) return;
+  last_try = now;
+  try {
+    d.open();
+    err << "pm-robot: " << what << " [" << d.section() << "] " << d.driver() << " open\n";
+  } catch (const std::exception& e) {
+    err << "pm-robot: " << e.what() << " (retrying every " << interval_s << " s)\n";
   }
+}
+
+}  // namespace
+
+std::vector<sensors::LaserScan> LiveLaser::poll(SteadyClock::time_point now, std::ostream& err) {
+  openIfDue(laser_, "laser", last_try_, reopen_interval_s_, now, err);
   try {
     return laser_.poll();
   } catch (const std::exception& e) {
     err << "pm-robot: laser failed: " << e.what() << "; reopening\n";
+    return {};
+  }
+}
+
+std::vector<sensors::PointSweep> LiveLidar::poll(SteadyClock::time_point now, std::ostream& err) {
+  if (!ended_) openIfDue(lidar_, "lidar", last_try_, reopen_interval_s_, now, err);
+  try {
+    return lidar_.poll();
+  } catch (const std::exception& e) {
+    ended_ = lidar_.fromPcap();
+    err << "pm-robot: lidar: " << e.what() << (ended_ ? " (the pcap file is played)\n" : "; reopening\n");
     return {};
   }
 }

@@ -1,8 +1,9 @@
 #pragma once
 // The sources pm-robot's loop polls, one small class each: odometry/compass lines over UDP
 // (a bounded drain per cycle) and a serial port (reopened when it fails), the live MRPT
-// laser (reopened when it fails or a Hokuyo is plugged in), the tilting laser's servo
-// (sweep and tilt history). Private to libs/robot.
+// laser (reopened when it fails or a Hokuyo is plugged in), the live 3D lidar (MRPT's
+// Velodyne driver), the tilting laser's servo (sweep and tilt history). Private to
+// libs/robot.
 
 #include <chrono>
 #include <cstdint>
@@ -15,6 +16,7 @@
 
 #include "pm/devices/dynamixel.hpp"
 #include "pm/devices/mrpt_laser.hpp"
+#include "pm/devices/mrpt_velodyne.hpp"
 #include "pm/devices/serial.hpp"
 #include "pm/devices/udp.hpp"
 #include "pm/robot/input_message.hpp"
@@ -76,6 +78,23 @@ class LiveLaser {
   devices::MrptLaser laser_;
   double reopen_interval_s_;
   std::optional<SteadyClock::time_point> last_try_;
+};
+
+// [lidar_source]: MRPT's Velodyne driver (its own worker thread), opened in the loop and
+// reopened after a failure; a pcap file played once is not reopened at its end.
+class LiveLidar {
+ public:
+  LiveLidar(const std::string& ini, const LaserSourceParams& p)
+      : lidar_(ini, p.section), reopen_interval_s_(p.reopen_interval_s) {}
+  // The turns completed since the last call (none while it is closed).
+  std::vector<sensors::PointSweep> poll(SteadyClock::time_point now, std::ostream& err);
+  std::size_t dropped() const { return lidar_.dropped(); }
+
+ private:
+  devices::MrptVelodyne lidar_;
+  double reopen_interval_s_;
+  std::optional<SteadyClock::time_point> last_try_;
+  bool ended_ = false;  // the pcap file was played to its end
 };
 
 // [dynamixel]: the tilting laser's servo, swept between its ends; its present position is

@@ -87,6 +87,10 @@ void readDevices(io::ConfigReader& r, RobotConfig& c) {
   r.get("laser_source", "reopen_interval_s", c.laser_source.reopen_interval_s);
   r.validate("laser_source", [&] { c.laser_source.validate(); });
   if (!c.laser_source.section.empty()) r.allowSection(c.laser_source.section);
+  r.get("lidar_source", "section", c.lidar_source.section);
+  r.get("lidar_source", "reopen_interval_s", c.lidar_source.reopen_interval_s);
+  r.validate("lidar_source", [&] { c.lidar_source.validate(); });
+  if (!c.lidar_source.section.empty()) r.allowSection(c.lidar_source.section);
   DynamixelParams& d = c.dynamixel;
   r.get("dynamixel", "enabled", d.enabled);
   r.get("dynamixel", "device", d.device);
@@ -160,6 +164,7 @@ void RobotConfig::validate() const {
   inSection("odometry_in", [&] { odometry_in.validate(); });
   inSection("odometry_serial", [&] { odometry_serial.validate(); });
   inSection("laser_source", [&] { laser_source.validate(); });
+  inSection("lidar_source", [&] { lidar_source.validate(); });
   inSection("dynamixel", [&] { dynamixel.validate(); });
   inSection("last_pose", [&] { last_pose.validate(); });
   inSection("health", [&] { health.validate(); });
@@ -167,7 +172,16 @@ void RobotConfig::validate() const {
   inSection("command_in", [&] { command_in.validate(); });
   if (loop.source != "live") return;
   // A live run without its main sensor would run quietly with no step at all.
-  if (!localize.vision && laser_source.section.empty()) {
+  const bool lidar_stage = localize.lidar && !localize.vision;
+  if (lidar_stage && lidar_source.section.empty()) {
+    throw ParamError("source", "a main sensor with source = live and [lidar3d]: a [lidar_source] section "
+                     "(the MRPT Velodyne grabber section)", "'live'", "robot");
+  }
+  if (!lidar_stage && !lidar_source.section.empty()) {
+    throw ParamError("section", "a [lidar3d] stage for the lidar's sweeps (the config has none)",
+                     "'" + lidar_source.section + "'", "lidar_source");
+  }
+  if (!lidar_stage && !localize.vision && laser_source.section.empty()) {
     throw ParamError("source", "a main sensor with source = live: a [laser_source] section (the "
                      "MRPT laser) or, with the camera's [mirror], the [camera]", "'live'", "robot");
   }

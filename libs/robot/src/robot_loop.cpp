@@ -65,6 +65,11 @@ struct RobotLoop::Impl {
   InputFilter udp_filter;
   std::unique_ptr<SerialOdometry> serial;
   std::unique_ptr<LiveLaser> laser;
+  std::unique_ptr<LiveLidar> lidar;
+  std::size_t lidar_sweeps = 0;
+  // The odometry of the last second, handed to each live sweep for its deskew (as the log
+  // readers hand it to theirs).
+  replay::SweepOdometry sweep_odometry;
   std::unique_ptr<ServoTilt> servo;
   std::size_t untilted_scans = 0;  // live tilting laser: scans with no servo reading near them
   std::unique_ptr<devices::Camera> camera;
@@ -145,6 +150,7 @@ void RobotLoop::Impl::openInputs() {
   }
   if (replay) return;
   if (!cfg.laser_source.section.empty()) laser = std::make_unique<LiveLaser>(cfg.file, cfg.laser_source);
+  if (!cfg.lidar_source.section.empty()) lidar = std::make_unique<LiveLidar>(cfg.file, cfg.lidar_source);
   if (cfg.dynamixel.enabled) servo = std::make_unique<ServoTilt>(cfg.dynamixel);
   const bool camera_stage = stage->stepInput() == sensor_stage::StepInput::kImage;
   if (cfg.camera.enabled || camera_stage) camera = std::make_unique<devices::Camera>(cfg.camera.device);
@@ -221,6 +227,8 @@ RobotLoop::~RobotLoop() {
 
 void RobotLoop::Impl::input(const InputMessage& m) {
   if (m.kind == InputMessage::Kind::kOdometry) {
+    ReplayEvent e = ReplayEvent::odometryAt(m.t_s, m.t_s, m.odometry, "");
+    sweep_odometry.pass(e);
     core->addOdometry(m.t_s, m.odometry);
     if (rawlog) rawlog->addOdometry(m.t_s, m.odometry);
   } else {
@@ -255,6 +263,15 @@ std::optional<PoseMessage> RobotLoop::scan(const sensors::LaserScan& scan,
   // With the camera its frames are the steps (as in pm-localize).
   if (m.stage->stepInput() != sensor_stage::StepInput::kLaserScan) return std::nullopt;
   return m.step(scan.t, m.stage->fromScan(scan, measured_tilt_rad));
+}
+
+std::optional<PoseMessage> RobotLoop::sweep(sensors::PointSweep sweep) {
+  Impl& m = *impl_;
+  if (m.stage->stepInput() != sensor_stage::StepInput::kPoints) return std::nullopt;
+  const double t = sweep.t;
+  ReplayEvent e = ReplayEvent::pointsAt(t, t, std::move(sweep), "");
+  if (e.sweep.odometry.empty()) m.sweep_odometry.pass(e);
+  return m.step(t, m.stage->fromPoints(e.sweep));
 }
 
 std::optional<PoseMessage> RobotLoop::image(double t, const cv::Mat& bgr) {
@@ -378,6 +395,7 @@ bool RobotLoop::poll(Clock::time_point now) {
   bool stepped = pollReplay(now);
   if (m.servo) m.servo->poll(now_s, m.err);
   stepped = pollLaser(now) || stepped;
+  stepped = pollLidar(now) || stepped;
   stepped = pollCamera(now_s) || stepped;
   return stepped;
 }
@@ -437,6 +455,21 @@ bool RobotLoop::pollLaser(Clock::time_point now) {
       }
     }
     if (const std::optional<PoseMessage> msg = scan(s, tilt)) {
+      publish(*msg);
+      stepped = true;
+    }
+  }
+  return stepped;
+}
+
+bool RobotLoop::pollLidar(Clock::time_point now) {
+  Impl& m = *impl_;
+  if (!m.lidar) return false;
+  bool stepped = false;
+  for (sensors::PointSweep& s : m.lidar->poll(now, m.err)) {
+    if (stopRequested()) break;
+    ++m.lidar_sweeps;
+    if (const std::optional<PoseMessage> msg = sweep(std::move(s))) {
       publish(*msg);
       stepped = true;
     }
@@ -512,6 +545,10 @@ void RobotLoop::report() const {
   if (m.odom_udp) m.err << "pm-robot: UDP odometry/compass input: " << countersText(m.udp_filter.counters()) << "\n";
   if (m.serial) m.err << "pm-robot: serial odometry/compass input: " << countersText(m.serial->counters()) << "\n";
   if (m.camera) m.err << "pm-robot: camera frames " << m.camera_frames << "\n";
+  if (m.lidar) {
+    m.err << "pm-robot: lidar sweeps " << m.lidar_sweeps << " (dropped by the driver's queue "
+          << m.lidar->dropped() << ")\n";
+  }
   if (m.commands) m.err << "pm-robot: command input: " << commandCountersText(m.commands->counters()) << "\n";
   if (m.servo && m.cfg.localize.tilting) {
     m.err << "pm-robot: tilting-laser scans without a servo reading " << m.untilted_scans << "\n";

@@ -33,3 +33,15 @@ pm_add_test(robot_sensors_dataset_test
   DEPS pm::robot pm::devices pm::localize_tool pm::mapbuild pm::sim_robvigil pm::sim_msl pm::io
   LABELS dataset
   TIMEOUT 300)
+
+# pm-robot with a live VLP-16 through MRPT's CVelodyneScanner: a simulated lidar run in
+# ../shared/datasets/octomap/geb079.bt (4 s) encoded as the sensor's packets into a pcap
+# file (the devices tests' encoder), played by the driver into the loop (~4 s: the
+# driver's 100 ms between turns); the live lidar's config checks.
+pm_add_test(robot_velodyne_dataset_test
+  SOURCES robot_velodyne_test.cpp
+  DEPS pm::robot pm::devices pm::mapbuild pm::sim_robvigil pm::replay pm::config pm::io pm::localize
+       pm::mapfile pm::sensor_stage
+  LABELS dataset
+  TIMEOUT 300)
+target_include_directories(robot_velodyne_dataset_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../devices/tests)

@@ -2,8 +2,8 @@
 // The pm-robot INI file (docs/robot.md): pm-localize's stage sections ([laser],
 // [tracking], [odometry], [match], [rprop], [global], [lost], [log]) plus pm-robot's
 // own. Keys are the params-struct fields; unknown keys and sections are errors, except
-// the MRPT laser section named by [laser_source] section, which is MRPT's
-// (rawlog-grabber's keys, read by the driver).
+// the MRPT sections named by [laser_source] section and [lidar_source] section, which are
+// MRPT's (rawlog-grabber's keys, read by the driver).
 
 #include <cstdint>
 #include <map>
@@ -51,10 +51,12 @@ struct OdometrySerialParams {
   void validate() const;           // baud in [9600, 1000000]; reopen_interval_s [0.1, 3600]
 };
 
-// [laser_source] section (source = live): which MRPT grabber section is the laser.
+// [laser_source] section (source = live): which MRPT grabber section is the laser. Also
+// [lidar_source]: which one is the 3D lidar (driver = CVelodyneScanner), whose sweeps are
+// the steps of the [lidar3d] stage.
 struct LaserSourceParams {
-  std::string section;  // e.g. LASER; empty = no live laser
-  double reopen_interval_s = 2.0;  // a laser that failed is reopened this often
+  std::string section;  // e.g. LASER, velodyne; empty = no live laser / lidar
+  double reopen_interval_s = 2.0;  // a device that failed is reopened this often
   void validate() const;           // reopen_interval_s in [0.1, 3600]
 };
 
@@ -108,6 +110,7 @@ struct RobotConfig {
   OdometryInParams odometry_in;
   OdometrySerialParams odometry_serial;
   LaserSourceParams laser_source;
+  LaserSourceParams lidar_source;  // [lidar_source]
   DynamixelParams dynamixel;
   CameraParams camera;
   UsbParams usb;
@@ -123,8 +126,9 @@ struct RobotConfig {
   std::map<std::string, std::string> site_maps;
 
   // Every section's validate() (a ParamError names the section), then what the sections
-  // must say together: a live source needs its main sensor (a [laser_source] section, or
-  // the [camera] with [mirror]); a live tilting laser needs its servo ([dynamixel]).
+  // must say together: a live source needs its main sensor (a [laser_source] section, a
+  // [lidar_source] section with [lidar3d], or the [camera] with [mirror]); a live tilting
+  // laser needs its servo ([dynamixel]).
   // RobotLoop calls it when it opens; the loader before it returns.
   void validate() const;
 };

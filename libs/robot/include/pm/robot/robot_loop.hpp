@@ -46,6 +46,7 @@
 #include "pm/robot/robot_config.hpp"
 #include "pm/robot/robot_core.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::robot {
 
@@ -95,7 +96,8 @@ class RobotLoop {
   // --- pm-robot's cycle ---
   // poll: everything that arrived by `now` (USB events, UDP and serial odometry/compass
   // lines, at most kMaxDatagramsPerCycle datagrams, the replayed log's due events, the live
-  // laser's scans, the servo's status, the camera's newest frame), each step published.
+  // laser's scans, the servo's status, the live lidar's sweeps, the camera's newest
+  // frame), each step published.
   // Returns whether a step was made.
   bool poll(Clock::time_point now);
   // A status message when no step came, the outputs flushed, the last pose saved when its
@@ -122,6 +124,10 @@ class RobotLoop {
   // Throws sensor_stage::StageError for a reading the stage cannot use.
   std::optional<PoseMessage> scan(const sensors::LaserScan& scan,
                                   std::optional<double> measured_tilt_rad = std::nullopt);
+  // One step when a 3D lidar's sweeps are the stage's steps ([lidar3d]; nullopt otherwise).
+  // A sweep without odometry gets the odometry of the last second given to odometry(),
+  // for its deskew (pm/sensors/lidar3d.hpp).
+  std::optional<PoseMessage> sweep(sensors::PointSweep sweep);
   // One step when images are the stage's steps (nullopt otherwise). Throws StageError.
   std::optional<PoseMessage> image(double t, const cv::Mat& bgr);
   // The message for `now_s` when no step came (health on the source clock).
@@ -161,6 +167,7 @@ class RobotLoop {
  private:
   bool pollReplay(Clock::time_point now);
   bool pollLaser(Clock::time_point now);
+  bool pollLidar(Clock::time_point now);
   void replayCommand(const replay::ReplayEvent& e);
   bool pollCamera(double now_s);
   bool stopRequested() const;

@@ -1,0 +1,260 @@
+// pm-robot with a live VLP-16 through MRPT's own CVelodyneScanner, without a lidar: a
+// simulated lidar run (pm-simulate robvigil --sensor lidar3d in
+// ../shared/datasets/octomap/geb079.bt) is encoded as the sensor's UDP packets by the
+// tests' encoder (libs/devices/tests/vlp16_encoder.hpp) into a pcap file, which the
+// [velodyne] grabber section plays (pcap_input) through the real driver into pm-robot's
+// loop (RobotLoop, polled as runRobot polls it) with configs/lidar3d.ini's stages. The
+// test is the robot's base: it gives the loop the run's odometry as [odometry_in] would,
+// up to the end of the sweep the driver plays next, as a base sending odometry in real
+// time does. The published poses follow the truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "pm/config/config.hpp"
+#include "pm/devices/udp.hpp"
+#include "pm/io/tum.hpp"
+#include "pm/localize/localizer.hpp"
+#include "pm/mapfile/pmmap.hpp"
+#include "pm/mapbuild/tool.hpp"
+#include "pm/replay/replay.hpp"
+#include "pm/robot/pose_message.hpp"
+#include "pm/robot/robot_config.hpp"
+#include "pm/robot/robot_loop.hpp"
+#include "pm/sensor_stage/sensor_stage.hpp"
+#include "pm/sim_robvigil/simulate.hpp"
+#include "pm_test_util.hpp"
+#include "vlp16_encoder.hpp"
+
+namespace pm::robot {
+namespace {
+
+namespace v = test::vlp16;
+const std::string kGeb079 = std::string(PM_SHARED_DATASETS) + "/octomap/geb079.bt";
+const std::string kLidarIni = std::string(PM_SOURCE_DIR) + "/configs/lidar3d.ini";
+// The $GPRMC hour the position packet gives: the turns are stamped 2026-01-01 00:00:00 UTC
+// plus the packets' microseconds since the top of the hour, which count from 1 s before
+// the simulator's first sweep (its log's clock is another epoch's).
+constexpr double kHourStart = 1767225600.0;
+constexpr int kPerTurn = 1800;  // the simulator's 0.2 deg firings
+
+// The simulator's sweeps (sensor frame, stamped at their end) -> the VLP-16's firings:
+// each return goes to its firing (azimuth / 0.2 deg) and its laser (elevation); firing i
+// of the sweep ending at t was fired at t - 0.1 + i x 0.1 / 1800 s, as the simulator
+// fires. Then the first packet of one more turn, which closes the last.
+std::vector<v::Firing> firingsOf(const std::vector<const replay::ReplayEvent*>& sweeps, double base,
+                                 std::size_t* unplaced) {
+  std::vector<v::Firing> f;
+  for (const replay::ReplayEvent* e : sweeps) {
+    const std::size_t first = f.size();
+    for (int i = 0; i < kPerTurn; ++i) {
+      v::Firing x;
+      x.t_s = e->t - base - 0.1 + i * (0.1 / kPerTurn);
+      x.azimuth_cdeg = i * 20;
+      f.push_back(x);
+    }
+    const PointCloud& p = e->sweep.points;
+    for (Eigen::Index c = 0; c < p.cols(); ++c) {
+      const double r = p.col(c).norm();
+      double az = std::atan2(-p(1, c), p(0, c)) * 180.0 / kPi;
+      if (az < 0) az += 360.0;
+      const int laser = v::laserOf(std::asin(p(2, c) / r) * 180.0 / kPi);
+      if (laser < 0) {
+        ++*unplaced;
+        continue;
+      }
+      f[first + std::size_t(std::lround(az / 0.2) % kPerTurn)].range_m[laser] = r;
+    }
+  }
+  for (int i = 0; i < v::kFiringsPerPacket; ++i) {
+    v::Firing x;
+    x.t_s = f.back().t_s + 0.1 / kPerTurn;
+    x.azimuth_cdeg = i * 20;
+    f.push_back(x);
+  }
+  return f;
+}
+
+struct Errors {
+  double mean_m = 0, max_m = 0, mean_heading_deg = 0;
+};
+
+// The same run's rawlog through the stage and the Localizer in process (the rawlog path,
+// as pm-localize runs it), from the same start: the figure the live path is held to.
+Errors rawlogPath(const replay::ReplayLog& log, const std::string& map_path, const std::vector<io::TumPose>& truth,
+                  const Pose2D& start) {
+  const config::LocalizeConfig cfg = config::loadLocalizeConfig(kLidarIni);
+  const mapfile::MapData map = mapfile::readPmMap(map_path);
+  const auto stage = sensor_stage::makeSensorStage(cfg, {});
+  localize::Localizer loc(map.matchField(), map.occupancy, cfg.localizer);
+  Errors r;
+  std::size_t n = 0;
+  for (const replay::ReplayEvent& e : log.events) {
+    if (e.type == replay::ReplayEvent::Type::kOdometry) loc.addOdometry(e.t, e.odometry);
+    if (!stage->isStep(e)) continue;
+    if (n == 0) loc.startTracking(start, false);
+    const localize::LocalizerStep st = loc.addScan(e.t, sensor_stage::stepPoints(*stage, e, log.file));
+    const auto at = std::find_if(truth.begin(), truth.end(), [&](const io::TumPose& p) { return std::abs(p.t - e.t) < 1e-6; });
+    if (!st.pose_valid || at == truth.end()) continue;
+    const double d = std::hypot(st.estimate.pose.x - at->pose.x, st.estimate.pose.y - at->pose.y);
+    r.mean_m += d;
+    r.max_m = std::max(r.max_m, d);
+    r.mean_heading_deg += rad2deg(std::abs(std::remainder(st.estimate.pose.theta - at->pose.theta, 2 * kPi)));
+    ++n;
+  }
+  r.mean_m /= double(std::max<std::size_t>(n, 1));
+  r.mean_heading_deg /= double(std::max<std::size_t>(n, 1));
+  return r;
+}
+
+std::string buildMap(const std::string& dir) {
+  const test::ToolRun r =
+      test::runTool(mapbuild::runMapBuildTool, "pm-map-build", {kGeb079, "--out", dir + "/band.pmmap", "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  return dir + "/band.pmmap";
+}
+
+TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
+  const std::string dir = std::filesystem::path(test::makeTempDir("robot_velodyne")).lexically_normal().string();
+  sim_robvigil::SimParams sp;
+  sp.sensor = sim_robvigil::SimSensor::kLidar3D;
+  sp.seconds = 4.0;
+  sp.people = 25;
+  sp.seed = 1;
+  sp.speed_m_s = 1.0;
+  sp.planar_laser = false;
+  sim_robvigil::simulate(kGeb079, dir, sp);
+  const std::string map = buildMap(dir);
+  const std::vector<io::TumPose> truth = io::readTum(dir + "/truth.tum");
+
+  const replay::ReplayLog log =
+      replay::loadReplayLog(dir + "/log.rawlog", config::loadLocalizeConfig(kLidarIni).replay, {true, ""});
+  std::vector<const replay::ReplayEvent*> sweeps, odometry;
+  for (const replay::ReplayEvent& e : log.events) {
+    if (e.type == replay::ReplayEvent::Type::kPoints) sweeps.push_back(&e);
+    if (e.type == replay::ReplayEvent::Type::kOdometry) odometry.push_back(&e);
+  }
+  ASSERT_EQ(sweeps.size(), 40u);  // 4 s at 10 Hz
+  const double base = std::floor(sweeps[0]->t) - 1.0;  // the simulator's time at the hour's start
+  std::size_t unplaced = 0;
+  std::vector<v::Datagram> pcap{{0.0, v::kPositionPort, v::positionPacket(0.0, 1, 1, 26, 0)}};
+  for (v::Packet& p : v::encodeData(firingsOf(sweeps, base, &unplaced))) pcap.push_back({0.0, v::kDataPort, std::move(p)});
+  EXPECT_EQ(unplaced, 0u);  // every simulated return is on one of the 16 lasers
+  v::writePcap(dir + "/run.pcap", pcap);
+
+  devices::UdpReceiver poses("127.0.0.1", 0);
+  test::writeFile(dir + "/robot.ini",
+                  test::readFile(kLidarIni) + "\n[robot]\nmap = " + map + "\nsource = live\nperiod_ms = 20\n" +
+                      "[udp_out]\nport = " + std::to_string(poses.port()) + "\n[usb]\nwatch = false\n" +
+                      "[lidar_source]\nsection = velodyne\n[velodyne]\ndriver = CVelodyneScanner\nmodel = VLP16\n" +
+                      "pcap_input = " + dir + "/run.pcap\npcap_read_once = true\n" +
+                      "pcap_read_full_scan_delay_ms = 100\npose_z = 1.0\n");  // the simulator's mount
+  OpenOptions opt;
+  const auto first = std::find_if(truth.begin(), truth.end(),
+                                  [&](const io::TumPose& p) { return std::abs(p.t - sweeps[0]->t) < 1e-6; });
+  ASSERT_NE(first, truth.end());
+  opt.init = first->pose;  // the truth at the first sweep's end
+  std::ostringstream err;
+  RobotLoop loop(loadRobotConfig(dir + "/robot.ini"), opt, err);
+
+  std::size_t next_odometry = 0, bursts = 0;
+  const auto feedTo = [&](double t) {  // the base's odometry up to t (simulator time)
+    for (; next_odometry < odometry.size() && odometry[next_odometry]->t <= t + 1e-9; ++next_odometry) {
+      loop.odometry(kHourStart + odometry[next_odometry]->t - base, odometry[next_odometry]->odometry);
+    }
+  };
+  feedTo(sweeps[0]->t);
+  std::vector<PoseMessage> steps;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (loop.core().steps() < sweeps.size() && std::chrono::steady_clock::now() < deadline) {
+    const std::size_t before = loop.core().steps();
+    const auto now = std::chrono::steady_clock::now();
+    loop.endCycle(now, loop.poll(now));
+    const std::size_t after = loop.core().steps();
+    if (after > before + 1) ++bursts;  // two sweeps in one cycle: the second had less odometry
+    if (after > before && after < sweeps.size()) feedTo(sweeps[after]->t);
+    while (const auto d = poses.receive()) {
+      const std::optional<PoseMessage> m = decodeBinary(*d);
+      ASSERT_TRUE(m);
+      if (m->stamp_s < kHourStart + 3600.0 && m->pose_valid) steps.push_back(*m);  // not the wall-clock status
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  loop.close();
+  ASSERT_EQ(loop.core().steps(), sweeps.size()) << err.str();
+  EXPECT_NE(err.str().find("lidar [velodyne] CVelodyneScanner open"), std::string::npos) << err.str();
+
+  // Step j against the truth at the end of sweep j: the estimate is the pose at the newest
+  // odometry the sweep came with (its end; pm/sensors/lidar3d.hpp). The turn itself is
+  // stamped at its last point, within the sweep.
+  ASSERT_EQ(steps.size(), sweeps.size());
+  double sum = 0, worst = 0, sum_heading = 0;
+  std::size_t n = 0;
+  for (std::size_t j = 0; j < steps.size(); ++j) {
+    const PoseMessage& m = steps[j];
+    const double t = m.stamp_s - kHourStart + base;
+    const auto at = std::find_if(truth.begin(), truth.end(),
+                                 [&](const io::TumPose& p) { return std::abs(p.t - sweeps[j]->t) < 1e-6; });
+    ASSERT_NE(at, truth.end()) << "no truth at sweep " << j;
+    ASSERT_TRUE(t > sweeps[j]->t - 0.1 && t <= sweeps[j]->t) << "step " << j << " at " << t;
+    const double e = std::hypot(m.pose.x - at->pose.x, m.pose.y - at->pose.y);
+    sum += e;
+    worst = std::max(worst, e);
+    sum_heading += std::abs(std::remainder(m.pose.theta - at->pose.theta, 2 * kPi));
+    ++n;
+  }
+  ASSERT_EQ(n, sweeps.size());
+  const double mean = sum / double(n), mean_heading_deg = rad2deg(sum_heading / double(n));
+  const Errors rawlog = rawlogPath(log, map, truth, first->pose);
+  std::printf("the same run's rawlog through the stage: mean %.4f m, max %.4f m, mean heading %.3f deg\n",
+              rawlog.mean_m, rawlog.max_m, rawlog.mean_heading_deg);
+  std::printf("pm-robot, VLP-16 pcap through CVelodyneScanner, geb079 4 s at 1 m/s, 25 people: %zu steps, "
+              "mean %.4f m, max %.4f m, mean heading %.3f deg (cycles with two sweeps: %zu)\n",
+              n, mean, worst, mean_heading_deg, bursts);
+  // The rawlog path gives 0.0083 m, max 0.022 m, 0.048 deg on this run; through the packets
+  // 0.0131 m, max 0.028 m, 0.111 deg, because MRPT's decoder reads one of the two firings of
+  // each block (half the returns, 0.4 deg apart) and places laser k 5k/6 x 0.01 deg further
+  // on than the simulator fired it (the VLP-16's laser timing: up to 0.13 deg for the upper
+  // beams the band holds, a turn of the cloud the heading takes). The bounds leave 50 %
+  // above that for another machine's timing (a cycle with two sweeps): a tracked run.
+  EXPECT_LE(mean, 0.02);
+  EXPECT_LE(mean_heading_deg, 0.17);
+  EXPECT_LE(worst, 0.045);
+}
+
+TEST(RobotVelodyne, LiveLidarConfigsAreChecked) {
+  const std::string dir = test::makeTempDir("robot_velodyne_cfg");
+  test::writeFile(dir + "/map.pmmap", "");
+  const std::string base = "[robot]\nmap = map.pmmap\nsource = live\n";
+  test::writeFile(dir + "/a.ini", test::readFile(kLidarIni) + "\n" + base);
+  try {
+    loadRobotConfig(dir + "/a.ini");
+    FAIL() << "a live [lidar3d] run without its lidar";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("[lidar_source] section"), std::string::npos) << e.what();
+  }
+  test::writeFile(dir + "/b.ini", base + "[laser_source]\nsection = LASER\n[LASER]\ndriver = CHokuyoURG\n" +
+                                      "[lidar_source]\nsection = velodyne\n[velodyne]\ndriver = CVelodyneScanner\n");
+  try {
+    loadRobotConfig(dir + "/b.ini");
+    FAIL() << "a lidar without the [lidar3d] stage";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("[lidar_source] section"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a [lidar3d] stage"), std::string::npos) << e.what();
+  }
+  test::writeFile(dir + "/c.ini", test::readFile(kLidarIni) + "\n" + base +
+                                      "[lidar_source]\nsection = velodyne\nreopen_interval_s = 0\n");
+  try {
+    loadRobotConfig(dir + "/c.ini");
+    FAIL() << "reopen_interval_s out of range";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("reopen_interval_s"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pm::robot
