@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "pm/config/config.hpp"
+#include "pm/devices/mrpt_velodyne.hpp"
 #include "pm/devices/udp.hpp"
 #include "pm/io/tum.hpp"
 #include "pm/localize/localizer.hpp"
@@ -224,6 +225,21 @@ TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
   EXPECT_LE(mean, 0.02);
   EXPECT_LE(mean_heading_deg, 0.17);
   EXPECT_LE(worst, 0.045);
+}
+
+// configs/robot-velodyne.ini after configs/lidar3d.ini is a live lidar config, and MRPT's
+// driver takes its [velodyne] section (its loadConfig, with the comments).
+TEST(RobotVelodyne, ExampleConfigLoads) {
+  const std::string dir = test::makeTempDir("robot_velodyne_example");
+  test::writeFile(dir + "/robot.ini", test::readFile(kLidarIni) + "\n" +
+                                          test::readFile(std::string(PM_SOURCE_DIR) + "/configs/robot-velodyne.ini"));
+  const RobotConfig c = loadRobotConfig(dir + "/robot.ini");
+  EXPECT_EQ(c.loop.source, "live");
+  EXPECT_EQ(c.lidar_source.section, "velodyne");
+  EXPECT_TRUE(c.localize.lidar.has_value());
+  const devices::MrptVelodyne lidar(dir + "/robot.ini", "velodyne");
+  EXPECT_EQ(lidar.driver(), "CVelodyneScanner");
+  EXPECT_FALSE(lidar.fromPcap());
 }
 
 TEST(RobotVelodyne, LiveLidarConfigsAreChecked) {
