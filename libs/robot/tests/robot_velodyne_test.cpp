@@ -86,8 +86,8 @@ struct Errors {
 
 // The same run's rawlog through the stage and the Localizer in process (the rawlog path,
 // as pm-localize runs it), from the same start: the figure the live path is held to.
-Errors rawlogPath(const replay::ReplayLog& log, const std::string& map_path, const std::vector<io::TumPose>& truth,
-                  const Pose2D& start) {
+Errors rawlogPath(const replay::ReplayLog& log, const std::string& map_path,
+                  const std::vector<io::TumPose>& truth, const Pose2D& start) {
   const config::LocalizeConfig cfg = config::loadLocalizeConfig(kLidarIni);
   const mapfile::MapData map = mapfile::readPmMap(map_path);
   const auto stage = sensor_stage::makeSensorStage(cfg, {});
@@ -99,7 +99,8 @@ Errors rawlogPath(const replay::ReplayLog& log, const std::string& map_path, con
     if (!stage->isStep(e)) continue;
     if (n == 0) loc.startTracking(start, false);
     const localize::LocalizerStep st = loc.addScan(e.t, sensor_stage::stepPoints(*stage, e, log.file));
-    const auto at = std::find_if(truth.begin(), truth.end(), [&](const io::TumPose& p) { return std::abs(p.t - e.t) < 1e-6; });
+    const auto at = std::find_if(truth.begin(), truth.end(),
+                                 [&](const io::TumPose& p) { return std::abs(p.t - e.t) < 1e-6; });
     if (!st.pose_valid || at == truth.end()) continue;
     const double d = std::hypot(st.estimate.pose.x - at->pose.x, st.estimate.pose.y - at->pose.y);
     r.mean_m += d;
@@ -119,8 +120,23 @@ std::string buildMap(const std::string& dir) {
   return dir + "/band.pmmap";
 }
 
-TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
-  const std::string dir = std::filesystem::path(test::makeTempDir("robot_velodyne")).lexically_normal().string();
+// A simulated lidar run and what the test takes from it.
+struct SimRun {
+  std::string dir, map;
+  std::vector<io::TumPose> truth;
+  replay::ReplayLog log;
+  std::vector<const replay::ReplayEvent*> sweeps, odometry;
+  double base = 0;  // the simulator's time at the hour's start
+  const io::TumPose* truthAt(double t) const {
+    const auto at = std::find_if(truth.begin(), truth.end(),
+                                 [&](const io::TumPose& p) { return std::abs(p.t - t) < 1e-6; });
+    return at == truth.end() ? nullptr : &*at;
+  }
+};
+
+// geb079, 4 s at 1 m/s, 25 people, seed 1: the lidar only; its map; its pcap file.
+void simulateRun(SimRun& r) {
+  r.dir = std::filesystem::path(test::makeTempDir("robot_velodyne")).lexically_normal().string();
   sim_robvigil::SimParams sp;
   sp.sensor = sim_robvigil::SimSensor::kLidar3D;
   sp.seconds = 4.0;
@@ -128,103 +144,109 @@ TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
   sp.seed = 1;
   sp.speed_m_s = 1.0;
   sp.planar_laser = false;
-  sim_robvigil::simulate(kGeb079, dir, sp);
-  const std::string map = buildMap(dir);
-  const std::vector<io::TumPose> truth = io::readTum(dir + "/truth.tum");
-
-  const replay::ReplayLog log =
-      replay::loadReplayLog(dir + "/log.rawlog", config::loadLocalizeConfig(kLidarIni).replay, {true, ""});
-  std::vector<const replay::ReplayEvent*> sweeps, odometry;
-  for (const replay::ReplayEvent& e : log.events) {
-    if (e.type == replay::ReplayEvent::Type::kPoints) sweeps.push_back(&e);
-    if (e.type == replay::ReplayEvent::Type::kOdometry) odometry.push_back(&e);
+  sim_robvigil::simulate(kGeb079, r.dir, sp);
+  r.map = buildMap(r.dir);
+  r.truth = io::readTum(r.dir + "/truth.tum");
+  r.log = replay::loadReplayLog(r.dir + "/log.rawlog", config::loadLocalizeConfig(kLidarIni).replay,
+                                {true, ""});
+  for (const replay::ReplayEvent& e : r.log.events) {
+    if (e.type == replay::ReplayEvent::Type::kPoints) r.sweeps.push_back(&e);
+    if (e.type == replay::ReplayEvent::Type::kOdometry) r.odometry.push_back(&e);
   }
-  ASSERT_EQ(sweeps.size(), 40u);  // 4 s at 10 Hz
-  const double base = std::floor(sweeps[0]->t) - 1.0;  // the simulator's time at the hour's start
+  ASSERT_EQ(r.sweeps.size(), 40u);  // 4 s at 10 Hz
+  r.base = std::floor(r.sweeps[0]->t) - 1.0;
   std::size_t unplaced = 0;
   std::vector<v::Datagram> pcap{{0.0, v::kPositionPort, v::positionPacket(0.0, 1, 1, 26, 0)}};
-  for (v::Packet& p : v::encodeData(firingsOf(sweeps, base, &unplaced))) pcap.push_back({0.0, v::kDataPort, std::move(p)});
+  for (v::Packet& p : v::encodeData(firingsOf(r.sweeps, r.base, &unplaced))) {
+    pcap.push_back({0.0, v::kDataPort, std::move(p)});
+  }
   EXPECT_EQ(unplaced, 0u);  // every simulated return is on one of the 16 lasers
-  v::writePcap(dir + "/run.pcap", pcap);
+  v::writePcap(r.dir + "/run.pcap", pcap);
+}
 
+// pm-robot's loop with the [velodyne] section playing the run's pcap file, polled as
+// runRobot polls it; the test gives the odometry up to the end of the sweep the driver
+// plays next. The published steps (the status of a cycle without one, on the wall clock,
+// left out).
+std::vector<PoseMessage> runLoop(const SimRun& r, std::size_t* bursts, std::string* err_text) {
   devices::UdpReceiver poses("127.0.0.1", 0);
-  test::writeFile(dir + "/robot.ini",
-                  test::readFile(kLidarIni) + "\n[robot]\nmap = " + map + "\nsource = live\nperiod_ms = 20\n" +
+  test::writeFile(r.dir + "/robot.ini",
+                  test::readFile(kLidarIni) + "\n[robot]\nmap = " + r.map + "\nsource = live\nperiod_ms = 20\n" +
                       "[udp_out]\nport = " + std::to_string(poses.port()) + "\n[usb]\nwatch = false\n" +
                       "[lidar_source]\nsection = velodyne\n[velodyne]\ndriver = CVelodyneScanner\nmodel = VLP16\n" +
-                      "pcap_input = " + dir + "/run.pcap\npcap_read_once = true\n" +
+                      "pcap_input = " + r.dir + "/run.pcap\npcap_read_once = true\n" +
                       "pcap_read_full_scan_delay_ms = 100\npose_z = 1.0\n");  // the simulator's mount
   OpenOptions opt;
-  const auto first = std::find_if(truth.begin(), truth.end(),
-                                  [&](const io::TumPose& p) { return std::abs(p.t - sweeps[0]->t) < 1e-6; });
-  ASSERT_NE(first, truth.end());
-  opt.init = first->pose;  // the truth at the first sweep's end
+  opt.init = r.truthAt(r.sweeps[0]->t)->pose;  // the truth at the first sweep's end
   std::ostringstream err;
-  RobotLoop loop(loadRobotConfig(dir + "/robot.ini"), opt, err);
-
-  std::size_t next_odometry = 0, bursts = 0;
+  RobotLoop loop(loadRobotConfig(r.dir + "/robot.ini"), opt, err);
+  std::size_t next = 0;
   const auto feedTo = [&](double t) {  // the base's odometry up to t (simulator time)
-    for (; next_odometry < odometry.size() && odometry[next_odometry]->t <= t + 1e-9; ++next_odometry) {
-      loop.odometry(kHourStart + odometry[next_odometry]->t - base, odometry[next_odometry]->odometry);
+    for (; next < r.odometry.size() && r.odometry[next]->t <= t + 1e-9; ++next) {
+      loop.odometry(kHourStart + r.odometry[next]->t - r.base, r.odometry[next]->odometry);
     }
   };
-  feedTo(sweeps[0]->t);
+  feedTo(r.sweeps[0]->t);
   std::vector<PoseMessage> steps;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (loop.core().steps() < sweeps.size() && std::chrono::steady_clock::now() < deadline) {
+  while (loop.core().steps() < r.sweeps.size() && std::chrono::steady_clock::now() < deadline) {
     const std::size_t before = loop.core().steps();
     const auto now = std::chrono::steady_clock::now();
     loop.endCycle(now, loop.poll(now));
     const std::size_t after = loop.core().steps();
-    if (after > before + 1) ++bursts;  // two sweeps in one cycle: the second had less odometry
-    if (after > before && after < sweeps.size()) feedTo(sweeps[after]->t);
+    if (after > before + 1) ++*bursts;  // two sweeps in one cycle: the second had less odometry
+    if (after > before && after < r.sweeps.size()) feedTo(r.sweeps[after]->t);
     while (const auto d = poses.receive()) {
       const std::optional<PoseMessage> m = decodeBinary(*d);
-      ASSERT_TRUE(m);
-      if (m->stamp_s < kHourStart + 3600.0 && m->pose_valid) steps.push_back(*m);  // not the wall-clock status
+      if (m && m->pose_valid && m->stamp_s < kHourStart + 3600.0) steps.push_back(*m);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   loop.close();
-  ASSERT_EQ(loop.core().steps(), sweeps.size()) << err.str();
-  EXPECT_NE(err.str().find("lidar [velodyne] CVelodyneScanner open"), std::string::npos) << err.str();
+  *err_text = err.str();
+  return steps;
+}
 
+TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
+  SimRun r;
+  simulateRun(r);
+  if (HasFatalFailure()) return;
+  std::size_t bursts = 0;
+  std::string err;
+  const std::vector<PoseMessage> steps = runLoop(r, &bursts, &err);
+  EXPECT_NE(err.find("lidar [velodyne] CVelodyneScanner open"), std::string::npos) << err;
+  ASSERT_EQ(steps.size(), r.sweeps.size()) << err;
   // Step j against the truth at the end of sweep j: the estimate is the pose at the newest
   // odometry the sweep came with (its end; pm/sensors/lidar3d.hpp). The turn itself is
   // stamped at its last point, within the sweep.
-  ASSERT_EQ(steps.size(), sweeps.size());
-  double sum = 0, worst = 0, sum_heading = 0;
-  std::size_t n = 0;
+  Errors got;
   for (std::size_t j = 0; j < steps.size(); ++j) {
     const PoseMessage& m = steps[j];
-    const double t = m.stamp_s - kHourStart + base;
-    const auto at = std::find_if(truth.begin(), truth.end(),
-                                 [&](const io::TumPose& p) { return std::abs(p.t - sweeps[j]->t) < 1e-6; });
-    ASSERT_NE(at, truth.end()) << "no truth at sweep " << j;
-    ASSERT_TRUE(t > sweeps[j]->t - 0.1 && t <= sweeps[j]->t) << "step " << j << " at " << t;
+    const double t = m.stamp_s - kHourStart + r.base;
+    const io::TumPose* at = r.truthAt(r.sweeps[j]->t);
+    ASSERT_NE(at, nullptr) << "no truth at sweep " << j;
+    ASSERT_TRUE(t > r.sweeps[j]->t - 0.1 && t <= r.sweeps[j]->t) << "step " << j << " at " << t;
     const double e = std::hypot(m.pose.x - at->pose.x, m.pose.y - at->pose.y);
-    sum += e;
-    worst = std::max(worst, e);
-    sum_heading += std::abs(std::remainder(m.pose.theta - at->pose.theta, 2 * kPi));
-    ++n;
+    got.mean_m += e / double(steps.size());
+    got.max_m = std::max(got.max_m, e);
+    const double heading = std::abs(std::remainder(m.pose.theta - at->pose.theta, 2 * kPi));
+    got.mean_heading_deg += rad2deg(heading) / double(steps.size());
   }
-  ASSERT_EQ(n, sweeps.size());
-  const double mean = sum / double(n), mean_heading_deg = rad2deg(sum_heading / double(n));
-  const Errors rawlog = rawlogPath(log, map, truth, first->pose);
+  const Errors rawlog = rawlogPath(r.log, r.map, r.truth, r.truthAt(r.sweeps[0]->t)->pose);
   std::printf("the same run's rawlog through the stage: mean %.4f m, max %.4f m, mean heading %.3f deg\n",
               rawlog.mean_m, rawlog.max_m, rawlog.mean_heading_deg);
   std::printf("pm-robot, VLP-16 pcap through CVelodyneScanner, geb079 4 s at 1 m/s, 25 people: %zu steps, "
               "mean %.4f m, max %.4f m, mean heading %.3f deg (cycles with two sweeps: %zu)\n",
-              n, mean, worst, mean_heading_deg, bursts);
+              steps.size(), got.mean_m, got.max_m, got.mean_heading_deg, bursts);
   // The rawlog path gives 0.0083 m, max 0.022 m, 0.048 deg on this run; through the packets
   // 0.0131 m, max 0.028 m, 0.111 deg, because MRPT's decoder reads one of the two firings of
   // each block (half the returns, 0.4 deg apart) and places laser k 5k/6 x 0.01 deg further
   // on than the simulator fired it (the VLP-16's laser timing: up to 0.13 deg for the upper
   // beams the band holds, a turn of the cloud the heading takes). The bounds leave 50 %
   // above that for another machine's timing (a cycle with two sweeps): a tracked run.
-  EXPECT_LE(mean, 0.02);
-  EXPECT_LE(mean_heading_deg, 0.17);
-  EXPECT_LE(worst, 0.045);
+  EXPECT_LE(got.mean_m, 0.02);
+  EXPECT_LE(got.mean_heading_deg, 0.17);
+  EXPECT_LE(got.max_m, 0.045);
 }
 
 // configs/robot-velodyne.ini after configs/lidar3d.ini is a live lidar config, and MRPT's
