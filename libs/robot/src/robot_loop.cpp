@@ -267,6 +267,7 @@ std::optional<PoseMessage> RobotLoop::scan(const sensors::LaserScan& scan,
 
 std::optional<PoseMessage> RobotLoop::sweep(sensors::PointSweep sweep) {
   Impl& m = *impl_;
+  if (m.rawlog) m.rawlog->addSweep(sweep);
   if (m.stage->stepInput() != sensor_stage::StepInput::kPoints) return std::nullopt;
   const double t = sweep.t;
   ReplayEvent e = ReplayEvent::pointsAt(t, t, std::move(sweep), "");

@@ -1,10 +1,12 @@
 #include "pm/robot/session_rawlog.hpp"
 
+#include <mrpt/maps/CSimplePointsMap.h>
 #include <mrpt/math/CMatrixFixed.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservationComment.h>
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CObservationPointCloud.h>
 #include <mrpt/poses/CPose3D.h>
 #include <mrpt/serialization/CArchive.h>
 #include <mrpt/serialization/archiveFrom_std_streams.h>
@@ -55,6 +57,18 @@ void SessionRawlog::addCompass(double t, double heading_rad) {
   ++written_;
 }
 
+namespace {
+
+mrpt::poses::CPose3D toCPose3D(const Eigen::Isometry3d& pose) {
+  mrpt::math::CMatrixDouble44 m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = pose.matrix()(r, c);
+  }
+  return mrpt::poses::CPose3D(m);
+}
+
+}  // namespace
+
 void SessionRawlog::addScan(const sensors::LaserScan& s) {
   auto o = mrpt::obs::CObservation2DRangeScan::Create();
   o->timestamp = mrpt::Clock::fromDouble(s.t);
@@ -71,11 +85,23 @@ void SessionRawlog::addScan(const sensors::LaserScan& s) {
   // MRPT's beam i is at -aperture/2 + i * step (rightToLeft); ours at start + i * step.
   const double offset = s.angle_start_rad + (o->rightToLeft ? 0.5 : -0.5) * o->aperture;
   const Eigen::Isometry3d pose = s.sensor_pose * Eigen::AngleAxisd(offset, Eigen::Vector3d::UnitZ());
-  mrpt::math::CMatrixDouble44 m;
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) m(r, c) = pose.matrix()(r, c);
+  o->sensorPose = toCPose3D(pose);
+  impl_->arch << *o;
+  ++written_;
+}
+
+void SessionRawlog::addSweep(const sensors::PointSweep& s) {
+  auto o = mrpt::obs::CObservationPointCloud::Create();
+  o->timestamp = mrpt::Clock::fromDouble(s.t);
+  o->sensorLabel = s.label.empty() ? "LIDAR3D" : s.label;
+  o->sensorPose = toCPose3D(s.sensor_pose);
+  auto points = std::make_shared<mrpt::maps::CSimplePointsMap>();
+  points->reserve(static_cast<std::size_t>(s.points.cols()));
+  for (Eigen::Index i = 0; i < s.points.cols(); ++i) {
+    points->insertPointFast(static_cast<float>(s.points(0, i)), static_cast<float>(s.points(1, i)),
+                            static_cast<float>(s.points(2, i)));
   }
-  o->sensorPose = mrpt::poses::CPose3D(m);
+  o->pointcloud = points;
   impl_->arch << *o;
   ++written_;
 }

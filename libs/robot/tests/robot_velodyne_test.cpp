@@ -82,34 +82,36 @@ std::vector<v::Firing> firingsOf(const std::vector<const replay::ReplayEvent*>& 
 
 struct Errors {
   double mean_m = 0, max_m = 0, mean_heading_deg = 0;
+  std::size_t steps = 0;
 };
 
-// The same run's rawlog through the stage and the Localizer in process (the rawlog path,
-// as pm-localize runs it), from the same start: the figure the live path is held to.
-Errors rawlogPath(const replay::ReplayLog& log, const std::string& map_path,
-                  const std::vector<io::TumPose>& truth, const Pose2D& start) {
+// A rawlog through the stage and the Localizer in process (the rawlog path, as
+// pm-localize runs it) from `start`, sweep k against truth[k]: the simulator's rawlog (the
+// figure the live path is held to) or pm-robot's session rawlog.
+Errors rawlogPath(const std::string& rawlog, const std::string& map_path, const std::vector<Pose2D>& truth,
+                  const Pose2D& start) {
   const config::LocalizeConfig cfg = config::loadLocalizeConfig(kLidarIni);
+  const replay::ReplayLog log = replay::loadReplayLog(rawlog, cfg.replay, {true, ""});
   const mapfile::MapData map = mapfile::readPmMap(map_path);
   const auto stage = sensor_stage::makeSensorStage(cfg, {});
   localize::Localizer loc(map.matchField(), map.occupancy, cfg.localizer);
   Errors r;
-  std::size_t n = 0;
+  std::size_t k = 0;
   for (const replay::ReplayEvent& e : log.events) {
     if (e.type == replay::ReplayEvent::Type::kOdometry) loc.addOdometry(e.t, e.odometry);
-    if (!stage->isStep(e)) continue;
-    if (n == 0) loc.startTracking(start, false);
+    if (!stage->isStep(e) || k >= truth.size()) continue;
+    if (k == 0) loc.startTracking(start, false);
     const localize::LocalizerStep st = loc.addScan(e.t, sensor_stage::stepPoints(*stage, e, log.file));
-    const auto at = std::find_if(truth.begin(), truth.end(),
-                                 [&](const io::TumPose& p) { return std::abs(p.t - e.t) < 1e-6; });
-    if (!st.pose_valid || at == truth.end()) continue;
-    const double d = std::hypot(st.estimate.pose.x - at->pose.x, st.estimate.pose.y - at->pose.y);
+    const Pose2D& gt = truth[k++];
+    if (!st.pose_valid) continue;
+    const double d = std::hypot(st.estimate.pose.x - gt.x, st.estimate.pose.y - gt.y);
     r.mean_m += d;
     r.max_m = std::max(r.max_m, d);
-    r.mean_heading_deg += rad2deg(std::abs(std::remainder(st.estimate.pose.theta - at->pose.theta, 2 * kPi)));
-    ++n;
+    r.mean_heading_deg += rad2deg(std::abs(std::remainder(st.estimate.pose.theta - gt.theta, 2 * kPi)));
+    ++r.steps;
   }
-  r.mean_m /= double(std::max<std::size_t>(n, 1));
-  r.mean_heading_deg /= double(std::max<std::size_t>(n, 1));
+  r.mean_m /= double(std::max<std::size_t>(r.steps, 1));
+  r.mean_heading_deg /= double(std::max<std::size_t>(r.steps, 1));
   return r;
 }
 
@@ -127,6 +129,11 @@ struct SimRun {
   replay::ReplayLog log;
   std::vector<const replay::ReplayEvent*> sweeps, odometry;
   double base = 0;  // the simulator's time at the hour's start
+  std::vector<Pose2D> truthAtSweeps() const {
+    std::vector<Pose2D> out;
+    for (const replay::ReplayEvent* e : sweeps) out.push_back(truthAt(e->t)->pose);
+    return out;
+  }
   const io::TumPose* truthAt(double t) const {
     const auto at = std::find_if(truth.begin(), truth.end(),
                                  [&](const io::TumPose& p) { return std::abs(p.t - t) < 1e-6; });
@@ -175,7 +182,8 @@ std::vector<PoseMessage> runLoop(const SimRun& r, std::size_t* bursts, std::stri
                       "[udp_out]\nport = " + std::to_string(poses.port()) + "\n[usb]\nwatch = false\n" +
                       "[lidar_source]\nsection = velodyne\n[velodyne]\ndriver = CVelodyneScanner\nmodel = VLP16\n" +
                       "pcap_input = " + r.dir + "/run.pcap\npcap_read_once = true\n" +
-                      "pcap_read_full_scan_delay_ms = 100\npose_z = 1.0\n");  // the simulator's mount
+                      "pcap_read_full_scan_delay_ms = 100\npose_z = 1.0\n" +  // the simulator's mount
+                      "[output]\nsession_rawlog = " + r.dir + "/session.rawlog\n");
   OpenOptions opt;
   opt.init = r.truthAt(r.sweeps[0]->t)->pose;  // the truth at the first sweep's end
   std::ostringstream err;
@@ -232,9 +240,17 @@ TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
     const double heading = std::abs(std::remainder(m.pose.theta - at->pose.theta, 2 * kPi));
     got.mean_heading_deg += rad2deg(heading) / double(steps.size());
   }
-  const Errors rawlog = rawlogPath(r.log, r.map, r.truth, r.truthAt(r.sweeps[0]->t)->pose);
+  const Pose2D start = r.truthAt(r.sweeps[0]->t)->pose;
+  const Errors rawlog = rawlogPath(r.dir + "/log.rawlog", r.map, r.truthAtSweeps(), start);
   std::printf("the same run's rawlog through the stage: mean %.4f m, max %.4f m, mean heading %.3f deg\n",
               rawlog.mean_m, rawlog.max_m, rawlog.mean_heading_deg);
+  // pm-robot's session rawlog of the run (the live sweeps as CObservationPointCloud, their
+  // times from the azimuth) replays along the truth too.
+  const Errors session = rawlogPath(r.dir + "/session.rawlog", r.map, r.truthAtSweeps(), start);
+  std::printf("pm-robot's session rawlog through the stage: %zu steps, mean %.4f m, max %.4f m, "
+              "mean heading %.3f deg\n", session.steps, session.mean_m, session.max_m, session.mean_heading_deg);
+  EXPECT_EQ(session.steps, r.sweeps.size());
+  EXPECT_LE(session.mean_m, 0.02);
   std::printf("pm-robot, VLP-16 pcap through CVelodyneScanner, geb079 4 s at 1 m/s, 25 people: %zu steps, "
               "mean %.4f m, max %.4f m, mean heading %.3f deg (cycles with two sweeps: %zu)\n",
               steps.size(), got.mean_m, got.max_m, got.mean_heading_deg, bursts);

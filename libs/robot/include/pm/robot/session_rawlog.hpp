@@ -1,7 +1,8 @@
 #pragma once
 // The session record: everything pm-robot received (odometry, compass, laser scans, the
-// accepted commands), as an MRPT rawlog (a stream of observations: CObservationOdometry,
-// CObservationIMU with the yaw, CObservation2DRangeScan, CObservationComment), so a field
+// live 3D lidar's sweeps, the accepted commands), as an MRPT rawlog (a stream of
+// observations: CObservationOdometry, CObservationIMU with the yaw,
+// CObservation2DRangeScan, CObservationPointCloud, CObservationComment), so a field
 // problem is replayed with pm-localize or
 // MRPT's own tools. Written as it comes and flushed every cycle: after a crash the file
 // holds every whole observation before it; closed cleanly on exit.
@@ -11,6 +12,7 @@
 
 #include "pm/common/pose.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::robot {
 
@@ -28,6 +30,10 @@ class SessionRawlog {
   // an asymmetric scan (CARMEN's -90..+89 degrees) is written with the sensor pose turned
   // by the offset.
   void addScan(const sensors::LaserScan& scan);
+  // A 3D lidar's sweep as a CObservationPointCloud (sensor frame, its sensor pose, stamped
+  // at the sweep's t): MRPT 2.5's point maps hold no per-point times, so a replay takes
+  // them from the azimuth ([lidar3d] sweep_period_s, stamp_at_fraction = 1: the end).
+  void addSweep(const sensors::PointSweep& sweep);
   // An accepted runtime command (the datagram's body, without its tag) as an MRPT
   // CObservationComment labelled COMMAND at the source time it took effect; readers that do
   // not know commands skip it.
