@@ -33,7 +33,9 @@ TEST(VelodyneUdp, LiveSocketGivesTheSameTurnsAsThePcap) {
     to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     ASSERT_EQ(::sendto(sock, d.payload.data(), d.payload.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to),
               ssize_t(d.payload.size()));
-    if (++sent % 10 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    // 5 datagrams per 15 ms, a third of what the driver reads (~1 a ms): the socket buffer
+    // (~90 datagrams) covers 0.25 s of the worker not running on a loaded machine.
+    if (++sent % 5 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(15));
   }
   ::close(sock);
   std::string why;
