@@ -29,6 +29,7 @@
 #include "pm/sensor_stage/sensor_stage.hpp"
 #include "pm/sim_robvigil/simulate.hpp"
 #include "pm_test_util.hpp"
+#include "robot_test_util.hpp"
 #include "vlp16_encoder.hpp"
 
 namespace pm::robot {
@@ -171,6 +172,20 @@ void simulateRun(SimRun& r) {
   v::writePcap(r.dir + "/run.pcap", pcap);
 }
 
+// Simulated and encoded once for the test binary.
+const SimRun& simulatedRun() {
+  static SimRun r;
+  if (r.sweeps.empty()) simulateRun(r);
+  return r;
+}
+
+// The grabber section that plays the run's pcap file once, a turn every delay_ms.
+std::string velodyneSections(const SimRun& r, int delay_ms) {
+  return "[lidar_source]\nsection = velodyne\n[velodyne]\ndriver = CVelodyneScanner\nmodel = VLP16\n"
+         "pcap_input = " + r.dir + "/run.pcap\npcap_read_once = true\npcap_read_full_scan_delay_ms = " +
+         std::to_string(delay_ms) + "\npose_z = 1.0\n";  // the simulator's mount
+}
+
 // pm-robot's loop with the [velodyne] section playing the run's pcap file, polled as
 // runRobot polls it; the test gives the odometry up to the end of the sweep the driver
 // plays next. The published steps (the status of a cycle without one, on the wall clock,
@@ -180,10 +195,7 @@ std::vector<PoseMessage> runLoop(const SimRun& r, std::size_t* bursts, std::stri
   test::writeFile(r.dir + "/robot.ini",
                   test::readFile(kLidarIni) + "\n[robot]\nmap = " + r.map + "\nsource = live\nperiod_ms = 20\n" +
                       "[udp_out]\nport = " + std::to_string(poses.port()) + "\n[usb]\nwatch = false\n" +
-                      "[lidar_source]\nsection = velodyne\n[velodyne]\ndriver = CVelodyneScanner\nmodel = VLP16\n" +
-                      "pcap_input = " + r.dir + "/run.pcap\npcap_read_once = true\n" +
-                      "pcap_read_full_scan_delay_ms = 100\npose_z = 1.0\n" +  // the simulator's mount
-                      "[output]\nsession_rawlog = " + r.dir + "/session.rawlog\n");
+                      velodyneSections(r, 100) + "[output]\nsession_rawlog = " + r.dir + "/session.rawlog\n");
   OpenOptions opt;
   opt.init = r.truthAt(r.sweeps[0]->t)->pose;  // the truth at the first sweep's end
   std::ostringstream err;
@@ -216,9 +228,8 @@ std::vector<PoseMessage> runLoop(const SimRun& r, std::size_t* bursts, std::stri
 }
 
 TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
-  SimRun r;
-  simulateRun(r);
-  if (HasFatalFailure()) return;
+  const SimRun& r = simulatedRun();
+  ASSERT_EQ(r.sweeps.size(), 40u);
   std::size_t bursts = 0;
   std::string err;
   const std::vector<PoseMessage> steps = runLoop(r, &bursts, &err);
@@ -263,6 +274,32 @@ TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
   EXPECT_LE(got.mean_m, 0.02);
   EXPECT_LE(got.mean_heading_deg, 0.17);
   EXPECT_LE(got.max_m, 0.045);
+}
+
+// The pm-robot program (runRobot, as from the command line) with the same pcap file and no
+// odometry: the driver opens, every turn is a step and is published, the end of the file
+// is reported, the statistics count the sweeps, the exit is clean.
+TEST(RobotVelodyne, PmRobotPlaysThePcapFile) {
+  const SimRun& r = simulatedRun();
+  ASSERT_EQ(r.sweeps.size(), 40u);
+  const std::string dir = test::makeTempDir("robot_velodyne_tool");
+  const Pose2D start = r.truthAt(r.sweeps[0]->t)->pose;
+  char init[96];
+  std::snprintf(init, sizeof init, "%.6f,%.6f,%.6f", start.x, start.y, rad2deg(start.theta));
+  const test_util::RobotRun run = test_util::runRobotConfig(
+      dir,
+      test::readFile(kLidarIni) + "\n[robot]\nmap = " + r.map + "\nsource = live\nperiod_ms = 100\n" +
+          "[usb]\nwatch = false\n" + velodyneSections(r, 20),
+      {"--init", init, "--duration", "3"}, [] {});
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.err.find("lidar [velodyne] CVelodyneScanner open"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("[velodyne] CVelodyneScanner stopped: the end of pcap_input"), std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("lidar sweeps 40 (dropped by the driver's queue 0)"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("localizer steps 40,"), std::string::npos) << run.err;
+  std::size_t steps = 0;
+  for (const PoseMessage& m : run.messages) steps += m.stamp_s < kHourStart + 3600.0 ? 1 : 0;
+  EXPECT_GE(steps, 40u);  // each step, and the status of cycles after the last repeats its time
 }
 
 // configs/robot-velodyne.ini after configs/lidar3d.ini is a live lidar config, and MRPT's
