@@ -55,5 +55,29 @@ TEST(VelodyneUdp, LiveSocketGivesTheSameTurnsAsThePcap) {
   EXPECT_EQ(lidar.dropped(), 0u);
 }
 
+// Another program holding the data port: open() fails naming the section and the driver,
+// and the lidar stays closed (pm-robot retries every reopen_interval_s).
+TEST(VelodyneUdp, PortInUseIsNamed) {
+  const int sock = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(sock, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(v::kDataPort);
+  at.sin_addr.s_addr = htonl(INADDR_ANY);
+  ASSERT_EQ(::bind(sock, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
+  MrptVelodyne lidar(ini(""), "velodyne");
+  try {
+    lidar.open();
+    FAIL() << "port 2368 is taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("[velodyne] CVelodyneScanner cannot start"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(lidar.isOpen());
+  ::close(sock);
+  lidar.open();  // free again
+  EXPECT_TRUE(lidar.isOpen());
+}
+
 }  // namespace
 }  // namespace pm::devices
