@@ -41,7 +41,7 @@ pm_add_test(robot_sensors_dataset_test
 pm_add_test(robot_velodyne_dataset_test
   SOURCES robot_velodyne_test.cpp
   DEPS pm::robot pm::devices pm::mapbuild pm::sim_robvigil pm::replay pm::config pm::io pm::localize
-       pm::mapfile pm::sensor_stage pm::localize_tool
+       pm::mapfile pm::sensor_stage pm::localize_tool mrpt::obs
   LABELS dataset
   TIMEOUT 300)
 target_include_directories(robot_velodyne_dataset_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../devices/tests)

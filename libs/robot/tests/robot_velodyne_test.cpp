@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <thread>
 
 #include "pm/config/config.hpp"
@@ -30,6 +31,7 @@
 #include "pm/sim_robvigil/simulate.hpp"
 #include "pm_test_util.hpp"
 #include "robot_test_util.hpp"
+#include "velodyne_fixture.hpp"
 #include "vlp16_encoder.hpp"
 
 namespace pm::robot {
@@ -172,6 +174,49 @@ void simulateRun(SimRun& r) {
   v::writePcap(r.dir + "/run.pcap", pcap);
 }
 
+// The encoder's oracle on the simulated data: MRPT's generatePointCloud of the first
+// sweep's packets gives back the simulator's returns within the encoding's resolution,
+// 2 mm (rounded: 1 mm) in range and 0.01 deg in azimuth and elevation, with what MRPT
+// does to any VLP-16 stream (libs/devices/tests/mrpt_velodyne_test.cpp): only the first
+// firing of each block, laser k placed 5k/6 x 0.01 deg on (the laser timing), its sine
+// table's up to 0.01 deg; nothing closer than 1 m.
+void expectFirstSweepDecodes(const SimRun& r) {
+  const PointCloud& p = r.sweeps[0]->sweep.points;
+  std::map<std::pair<int, int>, double> sim;  // (firing, laser) -> range: the packets' order
+  for (Eigen::Index c = 0; c < p.cols(); ++c) {
+    const double range = p.col(c).norm();
+    double az = std::atan2(-p(1, c), p(0, c)) * 180.0 / kPi;
+    if (az < 0) az += 360.0;
+    const int laser = v::laserOf(std::asin(p(2, c) / range) * 180.0 / kPi);
+    sim[{int(std::lround(az / 0.2) % kPerTurn), laser}] = range;
+  }
+  std::size_t unplaced = 0;
+  const std::vector<v::Packet> packets = v::encodeData(firingsOf({r.sweeps[0]}, r.base, &unplaced));
+  const mrpt::obs::CObservationVelodyneScan obs =
+      devices::velodyne_fixture::decoded(packets, 0, kPerTurn / v::kFiringsPerPacket);
+  const auto& pc = obs.point_cloud;
+  std::size_t n = 0;
+  double worst_range = 0, worst_az = 0, worst_el = 0;
+  for (const auto& [key, range] : sim) {
+    const auto [firing, k] = key;
+    if (firing % 2 == 1 || range < obs.minRange) continue;
+    ASSERT_LT(n, pc.size());
+    const double x = pc.x[n], y = pc.y[n], z = pc.z[n], d = std::sqrt(x * x + y * y + z * z);
+    const double want_az = (firing * 20 + (5 * k + 3) / 6) / 100.0;
+    worst_range = std::max(worst_range, std::abs(d - range));
+    worst_az = std::max(worst_az, std::abs(std::remainder(std::atan2(-y, x) * 180.0 / kPi - want_az, 360.0)));
+    worst_el = std::max(worst_el, std::abs(std::asin(z / d) * 180.0 / kPi - v::elevationDeg(k)));
+    ++n;
+  }
+  EXPECT_EQ(n, pc.size());
+  EXPECT_GT(n, 10000u);  // about half the sweep's ~28,000 returns
+  EXPECT_LE(worst_range, 0.001 + 1e-4);  // float32 coordinates at up to 100 m
+  EXPECT_LE(worst_az, 0.01 + 1e-4);
+  EXPECT_LE(worst_el, 0.01);
+  std::printf("first simulated sweep through MRPT's decoder: %zu of %zu returns, range %.2e m, azimuth "
+              "%.4f deg, elevation %.4f deg\n", n, sim.size(), worst_range, worst_az, worst_el);
+}
+
 // Simulated and encoded once for the test binary.
 const SimRun& simulatedRun() {
   static SimRun r;
@@ -230,6 +275,7 @@ std::vector<PoseMessage> runLoop(const SimRun& r, std::size_t* bursts, std::stri
 TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
   const SimRun& r = simulatedRun();
   ASSERT_EQ(r.sweeps.size(), 40u);
+  expectFirstSweepDecodes(r);
   std::size_t bursts = 0;
   std::string err;
   const std::vector<PoseMessage> steps = runLoop(r, &bursts, &err);
@@ -336,6 +382,14 @@ TEST(RobotVelodyne, LiveLidarConfigsAreChecked) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("[lidar_source] section"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("a [lidar3d] stage"), std::string::npos) << e.what();
+  }
+  test::writeFile(dir + "/d.ini", test::readFile(kLidarIni) + "\n" + base +
+                                      "[lidar_source]\nsection = velodyne\nsectoin = other\n[velodyne]\n");
+  try {
+    loadRobotConfig(dir + "/d.ini");
+    FAIL() << "an unknown key in [lidar_source]";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("sectoin"), std::string::npos) << e.what();
   }
   test::writeFile(dir + "/c.ini", test::readFile(kLidarIni) + "\n" + base +
                                       "[lidar_source]\nsection = velodyne\nreopen_interval_s = 0\n");
