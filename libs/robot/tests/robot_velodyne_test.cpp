@@ -202,7 +202,8 @@ void expectFirstSweepDecodes(const SimRun& r) {
     if (firing % 2 == 1 || range < obs.minRange) continue;
     ASSERT_LT(n, pc.size());
     const double x = pc.x[n], y = pc.y[n], z = pc.z[n], d = std::sqrt(x * x + y * y + z * z);
-    const double want_az = (firing * 20 + (5 * k + 3) / 6) / 100.0;
+    const int timing_cdeg = (5 * k + 3) / 6;  // 5k/6 units rounded half up, as MRPT rounds
+    const double want_az = (firing * 20 + timing_cdeg) / 100.0;
     worst_range = std::max(worst_range, std::abs(d - range));
     worst_az = std::max(worst_az, std::abs(std::remainder(std::atan2(-y, x) * 180.0 / kPi - want_az, 360.0)));
     worst_el = std::max(worst_el, std::abs(std::asin(z / d) * 180.0 / kPi - v::elevationDeg(k)));
