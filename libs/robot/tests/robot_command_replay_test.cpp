@@ -30,12 +30,36 @@ command::PoseWithCovariance pwc(const Pose2D& p, double var_xy, double var_th) {
   return out;
 }
 
+// The largest distance between pm-localize's poses and the loop's, over the scans where the
+// loop published a valid pose; every such scan must have a pose in the replay.
+double worstDifference(const std::map<long, PoseMessage>& published,
+                       const std::vector<io::TumPose>& again) {
+  std::size_t matched = 0, valid = 0;
+  double worst = 0.0;
+  for (const auto& [t_us, m] : published) valid += m.pose_valid ? 1 : 0;
+  for (const io::TumPose& p : again) {
+    const auto it = published.find(std::lround(p.t * 1e6));
+    if (it == published.end() || !it->second.pose_valid) continue;
+    ++matched;
+    worst = std::max(worst, std::hypot(p.pose.x - it->second.pose.x, p.pose.y - it->second.pose.y));
+  }
+  EXPECT_EQ(matched, valid);
+  return worst;
+}
+
+// The rooms map, or the second floor's map as the site places it (dx east of the first).
+std::shared_ptr<mapfile::MapData> roomsMap(double dx) {
+  auto map = std::make_shared<mapfile::MapData>();
+  map->occupancy = test::rooms().occ;
+  map->occupancy.geometry.origin_x += dx;
+  map->field = field::GridField2D::build(map->occupancy, {2.0});
+  return map;
+}
+
 TEST(RobotCommandReplay, ACommandedSessionReplayedByPmLocalizeGivesTheSamePoses) {
   const std::string dir = test::makeTempDir("robot_cmd_replay");
   const auto& path = test::path();
-  auto map = std::make_shared<mapfile::MapData>();
-  map->occupancy = test::rooms().occ;
-  map->field = field::GridField2D::build(map->occupancy, {2.0});
+  const auto map = roomsMap(0.0);
   mapfile::writePmMap(dir + "/rooms.pmmap", *map);
   RobotConfig cfg;
   cfg.file = dir + "/shell.ini";
@@ -81,49 +105,14 @@ TEST(RobotCommandReplay, ACommandedSessionReplayedByPmLocalizeGivesTheSamePoses)
     return io::readTum(out);
   };
   const std::vector<io::TumPose> again = replay(dir + "/session.rawlog", dir + "/again.tum");
-  std::size_t matched = 0, valid = 0;
-  double worst = 0.0;
-  for (const auto& [t_us, m] : published) valid += m.pose_valid ? 1 : 0;
-  for (const io::TumPose& p : again) {
-    const auto it = published.find(std::lround(p.t * 1e6));
-    if (it == published.end() || !it->second.pose_valid) continue;
-    ++matched;
-    const double d = std::hypot(p.pose.x - it->second.pose.x, p.pose.y - it->second.pose.y);
-    worst = std::max(worst, d);
-  }
-  EXPECT_EQ(matched, valid);  // every pose the loop published, at the same scan
+  // Every pose the loop published comes back at the same scan (worstDifference checks).
   // Not bit for bit: MRPT stores a scan's aperture as a float (1e-8 rad), which RPROP
   // amplifies for a few scans (robot_replay_test's session replay); measured here 0.33 mm
   // at worst, around the relocalisation. The kidnap is 2 m.
+  const double worst = worstDifference(published, again);
   EXPECT_LE(worst, 1e-3);
-  std::cout << "commanded session through pm-localize: " << matched << " poses, max difference "
+  std::cout << "commanded session through pm-localize: " << again.size() << " poses, max difference "
             << worst << " m\n";
-}
-
-// The largest distance between pm-localize's poses and the loop's, over the scans where the
-// loop published a valid pose; every such scan must have a pose in the replay.
-double worstDifference(const std::map<long, PoseMessage>& published,
-                       const std::vector<io::TumPose>& again) {
-  std::size_t matched = 0, valid = 0;
-  double worst = 0.0;
-  for (const auto& [t_us, m] : published) valid += m.pose_valid ? 1 : 0;
-  for (const io::TumPose& p : again) {
-    const auto it = published.find(std::lround(p.t * 1e6));
-    if (it == published.end() || !it->second.pose_valid) continue;
-    ++matched;
-    worst = std::max(worst, std::hypot(p.pose.x - it->second.pose.x, p.pose.y - it->second.pose.y));
-  }
-  EXPECT_EQ(matched, valid);
-  return worst;
-}
-
-// The rooms map as the second floor's map would place it: 10 m east in the site's frame.
-std::shared_ptr<mapfile::MapData> roomsMap(double dx) {
-  auto map = std::make_shared<mapfile::MapData>();
-  map->occupancy = test::rooms().occ;
-  map->occupancy.geometry.origin_x += dx;
-  map->field = field::GridField2D::build(map->occupancy, {2.0});
-  return map;
 }
 
 TEST(RobotCommandReplay, ASessionThatSwitchedMapsReplaysWithTheSiteMapsGiven) {
