@@ -11,6 +11,7 @@ pm_add_library(mapbuild
     src/image_grid.cpp
     src/msl_field.cpp
     src/octomap_source.cpp
+    src/octree_stream.cpp
     src/mrpt_source.cpp
     src/preview.cpp
     src/ros_export.cpp

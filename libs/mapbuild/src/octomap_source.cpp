@@ -16,6 +16,7 @@
 #include "pm/io/octomap_file.hpp"
 #include "pm/mapbuild/build.hpp"
 #include "pm/mapbuild/octomap_build.hpp"
+#include "pm/mapbuild/octree_stream.hpp"
 
 namespace pm::mapbuild {
 namespace {
@@ -74,6 +75,14 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
   return std::unique_ptr<octomap::OcTree>(static_cast<octomap::OcTree*>(any.release()));
 }
 
+// The first line of a .bt; anything else (a .ot, a missing or foreign file) goes to the
+// library path, whose checks name what is wrong.
+bool octoMapIsBinary(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  return in && std::getline(in, line) && line.rfind("# Octomap OcTree binary file", 0) == 0;
+}
+
 // Target cells whose centre lies in [c - half, c + half) along one axis (at least the cell
 // holding c, so a voxel smaller than a cell is not lost), clamped to [0, n).
 bool cellRange(double c, double half, double origin, double res, int n, int* lo, int* hi) {
@@ -107,11 +116,26 @@ struct Extent {
   double z_lo, z_hi;
 };
 
-Extent extentOf(const octomap::OcTree& tree, const OctoMapParams& o, const std::string& path) {
-  Extent e{};
-  tree.getMetricMin(e.mnx, e.mny, e.mnz);
-  tree.getMetricMax(e.mxx, e.mxy, e.mxz);
-  if (tree.size() == 0 || !(e.mxx > e.mnx)) throw InputError(path, "", "the OctoMap is empty");
+// The extent as the library's getMetricMin/Max give it (calcMinMax over every leaf, free
+// and occupied), for a reader that has no tree.
+struct Bounds {
+  double mn[3] = {1e300, 1e300, 1e300};
+  double mx[3] = {-1e300, -1e300, -1e300};
+  void add(const OctreeLeaf& l) {
+    const double half = l.size / 2.0;
+    const double c[3] = {l.x, l.y, l.z};
+    for (int a = 0; a < 3; ++a) {
+      const double lo = c[a] - half;  // calcMinMax's own arithmetic: lo, then lo + size
+      mn[a] = std::min(mn[a], lo);
+      mx[a] = std::max(mx[a], lo + l.size);
+    }
+  }
+};
+
+Extent extentOf(const double mn[3], const double mx[3], std::size_t nodes,
+                const OctoMapParams& o, const std::string& path) {
+  Extent e{mn[0], mn[1], mn[2], mx[0], mx[1], mx[2], 0.0, 0.0};
+  if (nodes == 0 || !(e.mxx > e.mnx)) throw InputError(path, "", "the OctoMap is empty");
   e.z_lo = o.z_min_m;
   e.z_hi = std::isnan(o.z_max_m) ? e.mxz : o.z_max_m;
   if (!(e.z_hi > e.z_lo)) {
@@ -120,6 +144,13 @@ Extent extentOf(const octomap::OcTree& tree, const OctoMapParams& o, const std::
                          " m is empty: the map's top is at z = " + num(e.mxz) + " m");
   }
   return e;
+}
+
+Extent extentOf(const octomap::OcTree& tree, const OctoMapParams& o, const std::string& path) {
+  double mn[3], mx[3];
+  tree.getMetricMin(mn[0], mn[1], mn[2]);
+  tree.getMetricMax(mx[0], mx[1], mx[2]);
+  return extentOf(mn, mx, tree.size(), o, path);
 }
 
 pm::field::GridGeometry3D bandGeometry(const Extent& e, double res) {
@@ -148,24 +179,26 @@ void checkOctoMapMemory(const pm::field::GridGeometry3D& g, std::size_t voxels,
 
 // Occupied voxels of the band (centre in [z_lo, z_hi]), rasterised onto the grid; an
 // empty band is an InputError that says where the occupied voxels are.
-pm::field::OccupiedVoxels3D bandVoxels(const octomap::OcTree& tree,
+// `each_leaf(visit)` calls visit(x, y, z, size, occupied) for every leaf of the map.
+template <class EachLeaf>
+pm::field::OccupiedVoxels3D bandVoxels(const EachLeaf& each_leaf,
                                        const pm::field::GridGeometry3D& g, const Extent& e,
                                        const std::string& path) {
   pm::field::OccupiedVoxels3D occ;
   occ.geometry = g;
   const double res = g.resolution;
   double occ_z_lo = 1e300, occ_z_hi = -1e300;
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const double half = 0.5 * it.getSize();
-    occ_z_lo = std::min(occ_z_lo, it.getZ() - half);
-    occ_z_hi = std::max(occ_z_hi, it.getZ() + half);
-    if (it.getZ() + half <= e.z_lo || it.getZ() - half > e.z_hi) continue;
+  each_leaf([&](double lx, double ly, double lz, double size, bool occupied) {
+    if (!occupied) return;
+    const double half = 0.5 * size;
+    occ_z_lo = std::min(occ_z_lo, lz - half);
+    occ_z_hi = std::max(occ_z_hi, lz + half);
+    if (lz + half <= e.z_lo || lz - half > e.z_hi) return;
     int x0, x1, y0, y1, z0, z1;
-    if (!cellRange(it.getX(), half, g.origin_x, res, g.width, &x0, &x1) ||
-        !cellRange(it.getY(), half, g.origin_y, res, g.height, &y0, &y1) ||
-        !cellRange(it.getZ(), half, g.origin_z, res, g.depth, &z0, &z1)) {
-      continue;
+    if (!cellRange(lx, half, g.origin_x, res, g.width, &x0, &x1) ||
+        !cellRange(ly, half, g.origin_y, res, g.height, &y0, &y1) ||
+        !cellRange(lz, half, g.origin_z, res, g.depth, &z0, &z1)) {
+      return;
     }
     for (int z = z0; z <= z1; ++z) {
       const double cz = g.cellCenterZ(z);
@@ -173,7 +206,7 @@ pm::field::OccupiedVoxels3D bandVoxels(const octomap::OcTree& tree,
       for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x) occ.add(x, y, z);
     }
-  }
+  });
   if (occ.size() == 0) {
     const std::string span = occ_z_lo <= occ_z_hi
                                  ? "the occupied voxels span z " + fixed2(occ_z_lo) + " .. " +
@@ -186,32 +219,39 @@ pm::field::OccupiedVoxels3D bandVoxels(const octomap::OcTree& tree,
   return occ;
 }
 
+// The box of the map the planar grid reads: the map's x/y extent, the robot's body slice
+// in z, as the float corners the library's bounding-box iterator takes.
+std::pair<octomap::point3d, octomap::point3d> planeBox(const Extent& e, const OctoMapParams& o) {
+  return {octomap::point3d(static_cast<float>(e.mnx), static_cast<float>(e.mny),
+                           static_cast<float>(o.robot_z_min_m)),
+          octomap::point3d(static_cast<float>(e.mxx), static_cast<float>(e.mxy),
+                           static_cast<float>(o.robot_z_max_m))};
+}
+
 // The planar free-space grid at the robot's height (METHOD §4 seeds on it): free where
 // the body slice is known free, occupied where a voxel of it is occupied.
-pm::field::OccupancyGrid2D robotPlane(const octomap::OcTree& tree,
-                                      const pm::field::GridGeometry3D& g, const Extent& e,
+// `each_box_leaf(visit)` calls visit(x, y, z, size, occupied) for every leaf planeBox's
+// bounding-box iteration yields.
+template <class EachLeaf>
+pm::field::OccupancyGrid2D robotPlane(const EachLeaf& each_box_leaf,
+                                      const pm::field::GridGeometry3D& g,
                                       const OctoMapParams& o) {
   const pm::field::GridGeometry2D g2 = g.planar();
   pm::field::OccupancyGrid2D plane(g2, pm::field::kUnknown);
-  const octomap::point3d lo(static_cast<float>(e.mnx), static_cast<float>(e.mny),
-                            static_cast<float>(o.robot_z_min_m));
-  const octomap::point3d hi(static_cast<float>(e.mxx), static_cast<float>(e.mxy),
-                            static_cast<float>(o.robot_z_max_m));
   for (int pass = 0; pass < 2; ++pass) {  // free first, then occupied over it
-    for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
-      const bool occupied = tree.isNodeOccupied(*it);
-      if (occupied != (pass == 1)) continue;
-      const double half = 0.5 * it.getSize();
-      if (it.getZ() + half <= o.robot_z_min_m || it.getZ() - half >= o.robot_z_max_m) continue;
+    each_box_leaf([&](double lx, double ly, double lz, double size, bool occupied) {
+      if (occupied != (pass == 1)) return;
+      const double half = 0.5 * size;
+      if (lz + half <= o.robot_z_min_m || lz - half >= o.robot_z_max_m) return;
       int x0, x1, y0, y1;
-      if (!cellRange(it.getX(), half, g.origin_x, g.resolution, g.width, &x0, &x1) ||
-          !cellRange(it.getY(), half, g.origin_y, g.resolution, g.height, &y0, &y1)) {
-        continue;
+      if (!cellRange(lx, half, g.origin_x, g.resolution, g.width, &x0, &x1) ||
+          !cellRange(ly, half, g.origin_y, g.resolution, g.height, &y0, &y1)) {
+        return;
       }
       for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x)
           plane.state[g2.index(x, y)] = occupied ? pm::field::kOccupied : pm::field::kFree;
-    }
+    });
   }
   return plane;
 }
@@ -240,25 +280,102 @@ double estimatedOctoMapBuildBytes(std::size_t cells3d, std::size_t cells2d,
   return 4.0 * cells3d + 10.0 * cells2d + 4.0 * occupied_voxels;
 }
 
-pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& p) {
+namespace {
+
+// What the 3D field and its planar grid are made of, from either reader.
+struct BandInputs {
+  Extent extent{};
+  pm::field::GridGeometry3D geometry;
+  pm::field::OccupiedVoxels3D occupied;
+  pm::field::OccupancyGrid2D plane;
+  double tree_resolution = 0.0;
+};
+
+// The OctoMap library's tree: the .ot path, and the .bt stream's test oracle.
+BandInputs readWithLibrary(const std::string& path, const BuildParams& p) {
+  std::unique_ptr<octomap::OcTree> tree = readTree(path);
+  BandInputs in;
+  in.extent = extentOf(*tree, p.octomap, path);
+  in.tree_resolution = tree->getResolution();
+  in.geometry = bandGeometry(in.extent, p.resolution_m > 0 ? p.resolution_m : in.tree_resolution);
+  // Before the voxel list, which a fine resampling makes long.
+  checkOctoMapMemory(in.geometry, 0, p, path);
+  const octomap::OcTree& t = *tree;
+  auto each = [&t](auto it, auto end, auto&& visit) {
+    for (; it != end; ++it) visit(it.getX(), it.getY(), it.getZ(), it.getSize(), t.isNodeOccupied(*it));
+  };
+  in.occupied = bandVoxels(
+      [&](auto&& visit) { each(t.begin_leafs(), t.end_leafs(), visit); }, in.geometry,
+      in.extent, path);
+  checkOctoMapMemory(in.geometry, in.occupied.size(), p, path);
+  const auto [lo, hi] = planeBox(in.extent, p.octomap);
+  in.plane = robotPlane(
+      [&](auto&& visit) { each(t.begin_leafs_bbx(lo, hi), t.end_leafs_bbx(), visit); },
+      in.geometry, p.octomap);
+  return in;
+}
+
+// The .bt read as a stream of leaves (octree_stream.hpp): no tree in memory; three passes
+// over the bytes (extent, band, planar grid), each yielding the leaves the library's
+// iterators would.
+BandInputs readStreamed(const std::string& path, const BuildParams& p) {
+  const BinaryOctreeStream stream(path);
+  BandInputs in;
+  Bounds b;
+  stream.forEachLeaf([&b](const OctreeLeaf& l) { b.add(l); });
+  in.extent = extentOf(b.mn, b.mx, stream.nodes(), p.octomap, path);
+  in.tree_resolution = stream.resolution();
+  in.geometry = bandGeometry(in.extent, p.resolution_m > 0 ? p.resolution_m : in.tree_resolution);
+  checkOctoMapMemory(in.geometry, 0, p, path);
+  in.occupied = bandVoxels(
+      [&](auto&& visit) {
+        stream.forEachLeaf(
+            [&](const OctreeLeaf& l) { visit(l.x, l.y, l.z, l.size, l.occupied); });
+      },
+      in.geometry, in.extent, path);
+  checkOctoMapMemory(in.geometry, in.occupied.size(), p, path);
+  // leaf_bbx_iterator(min, max): keys of the float corners (no leaf at all if one is
+  // outside the tree), then a node is kept where [key - off, key + off] meets them, off
+  // being the library's centre offset at the node's depth (0 for a single voxel).
+  const auto [lo, hi] = planeBox(in.extent, p.octomap);
+  std::uint16_t kmin[3], kmax[3];
+  bool box_valid = true;
+  for (int a = 0; a < 3; ++a) {
+    box_valid = box_valid && stream.coordToKey(lo(a), &kmin[a]) && stream.coordToKey(hi(a), &kmax[a]);
+  }
+  in.plane = robotPlane(
+      [&](auto&& visit) {
+        if (!box_valid) return;
+        stream.forEachLeaf([&](const OctreeLeaf& l) {
+          const int off = 32768 >> l.depth;
+          for (int a = 0; a < 3; ++a) {
+            if (!(kmin[a] <= l.key[a] + off && kmax[a] >= l.key[a] - off)) return;
+          }
+          visit(l.x, l.y, l.z, l.size, l.occupied);
+        });
+      },
+      in.geometry, p.octomap);
+  return in;
+}
+
+}  // namespace
+
+pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& p,
+                                  OctoMapReader reader) {
   const OctoMapParams& o = p.octomap;
   checkOctoMapParams(p);
-  std::unique_ptr<octomap::OcTree> tree = readTree(path);
-  const Extent e = extentOf(*tree, o, path);
-  const double tree_res = tree->getResolution();
-  const pm::field::GridGeometry3D g =
-      bandGeometry(e, p.resolution_m > 0 ? p.resolution_m : tree_res);
-  checkOctoMapMemory(g, 0, p, path);  // before the voxel list, which a fine resampling makes long
-  const pm::field::OccupiedVoxels3D occ = bandVoxels(*tree, g, e, path);
-  checkOctoMapMemory(g, occ.size(), p, path);
-  pm::field::OccupancyGrid2D plane = robotPlane(*tree, g, e, o);
-  tree.reset();
-  keepRobotClear(plane, o.robot_radius_m);
+  const bool binary = octoMapIsBinary(path);
+  BandInputs in = binary && reader == OctoMapReader::Stream ? readStreamed(path, p)
+                                                            : readWithLibrary(path, p);
+  const Extent& e = in.extent;
+  const pm::field::GridGeometry3D& g = in.geometry;
+  keepRobotClear(in.plane, o.robot_radius_m);
 
   pm::mapfile::MapData map;
-  const std::size_t n_occ = occ.size();
-  map.field3d = pm::field::GridField3D::build(occ, pm::field::FieldParams{p.d_max_m});
-  map.occupancy = std::move(plane);
+  const std::size_t n_occ = in.occupied.size();
+  map.field3d = pm::field::GridField3D::build(in.occupied, pm::field::FieldParams{p.d_max_m});
+  in.occupied = {};
+  map.occupancy = std::move(in.plane);
   map.meta.z_min_m = e.z_lo;
   map.meta.origin_z_m = g.origin_z;
   const std::string name = std::filesystem::path(path).filename().string();
@@ -268,7 +385,7 @@ pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& p)
                          {"resolution_m", num(g.resolution)},
                          {"d_max_m", num(p.d_max_m)},
                          {"builder", "pm-map-build"},
-                         {"octomap_resolution_m", num(tree_res)},
+                         {"octomap_resolution_m", num(in.tree_resolution)},
                          {"z_min_m", num(e.z_lo)},
                          {"z_max_m", num(e.z_hi)},
                          {"robot_z_min_m", num(o.robot_z_min_m)},

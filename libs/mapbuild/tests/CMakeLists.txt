@@ -11,7 +11,7 @@ pm_add_test(mapbuild_unit_test
   LABELS unit)
 
 pm_add_test(mapbuild_dataset_test
-  SOURCES dataset_test.cpp octomap_test.cpp
+  SOURCES dataset_test.cpp octomap_test.cpp octree_stream_test.cpp
   DEPS pm::mapbuild opencv_core opencv_imgproc opencv_imgcodecs ${OCTOMAP_LIBRARIES}
   LABELS dataset
   TIMEOUT 120)

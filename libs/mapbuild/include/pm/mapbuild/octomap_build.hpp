@@ -25,14 +25,21 @@ struct OctoMapParams {
   double robot_radius_m = 0.3;
 };
 
-// Reads the OctoMap with the OctoMap library after checking its structure byte by byte
-// (a truncated or corrupt file is an InputError naming the byte), keeps the band, builds
-// the 3D field. No occupied voxel in the band, or no free column, is an InputError; a
-// field above params.max_memory_mb a MemoryLimitError saying how much it would need.
-pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& params);
+// How a .bt is read. Stream (the default): the file's 2-bit node stream walked leaf by leaf
+// (octree_stream.hpp), no tree in memory. Library: the OctoMap library's OcTree, the
+// stream's test oracle (the same field byte for byte). A .ot (full node values) is always
+// read by the library.
+enum class OctoMapReader { Stream, Library };
+
+// Reads the OctoMap after checking its structure byte by byte (a truncated or corrupt
+// file is an InputError naming the byte), keeps the band, builds the 3D field. No
+// occupied voxel in the band, or no free column, is an InputError; a field above
+// params.max_memory_mb a MemoryLimitError saying how much it would need.
+pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& params,
+                                  OctoMapReader reader = OctoMapReader::Stream);
 
 // Bytes the 3D build needs at its peak for a grid of this size (the field, the planar
-// grids, the occupied-voxel list), without the OctoMap itself.
+// grids, the occupied-voxel list), without the OctoMap library's tree (the .ot path's).
 double estimatedOctoMapBuildBytes(std::size_t cells3d, std::size_t cells2d,
                                   std::size_t occupied_voxels);
 
