@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "pm/field/edt.hpp"
 #include "pm/field/grid3d.hpp"
@@ -302,15 +303,19 @@ BandInputs readWithLibrary(const std::string& path, const BuildParams& p) {
   checkOctoMapMemory(in.geometry, 0, p, path);
   const octomap::OcTree& t = *tree;
   auto each = [&t](auto it, auto end, auto&& visit) {
-    for (; it != end; ++it) visit(it.getX(), it.getY(), it.getZ(), it.getSize(), t.isNodeOccupied(*it));
+    for (; it != end; ++it) {
+      visit(it.getX(), it.getY(), it.getZ(), it.getSize(), t.isNodeOccupied(*it));
+    }
   };
   in.occupied = bandVoxels(
       [&](auto&& visit) { each(t.begin_leafs(), t.end_leafs(), visit); }, in.geometry,
       in.extent, path);
   checkOctoMapMemory(in.geometry, in.occupied.size(), p, path);
-  const auto [lo, hi] = planeBox(in.extent, p.octomap);
+  const std::pair<octomap::point3d, octomap::point3d> box = planeBox(in.extent, p.octomap);
   in.plane = robotPlane(
-      [&](auto&& visit) { each(t.begin_leafs_bbx(lo, hi), t.end_leafs_bbx(), visit); },
+      [&](auto&& visit) {
+        each(t.begin_leafs_bbx(box.first, box.second), t.end_leafs_bbx(), visit);
+      },
       in.geometry, p.octomap);
   return in;
 }
@@ -337,11 +342,12 @@ BandInputs readStreamed(const std::string& path, const BuildParams& p) {
   // leaf_bbx_iterator(min, max): keys of the float corners (no leaf at all if one is
   // outside the tree), then a node is kept where [key - off, key + off] meets them, off
   // being the library's centre offset at the node's depth (0 for a single voxel).
-  const auto [lo, hi] = planeBox(in.extent, p.octomap);
+  const std::pair<octomap::point3d, octomap::point3d> box = planeBox(in.extent, p.octomap);
   std::uint16_t kmin[3], kmax[3];
   bool box_valid = true;
   for (int a = 0; a < 3; ++a) {
-    box_valid = box_valid && stream.coordToKey(lo(a), &kmin[a]) && stream.coordToKey(hi(a), &kmax[a]);
+    box_valid = box_valid && stream.coordToKey(box.first(a), &kmin[a]) &&
+                stream.coordToKey(box.second(a), &kmax[a]);
   }
   in.plane = robotPlane(
       [&](auto&& visit) {

@@ -102,8 +102,9 @@ TEST(OctreeStream, GeneratedBuildingLeavesAreTheLibrarysLeaves) {
 // The whole 3D build (field, planar grid, metadata) from both readers, as encoded .pmmap
 // bytes.
 void expectSameMapBothWays(const std::string& path, const BuildParams& p) {
-  const std::string streamed = pm::mapfile::encodePmMap(buildOctoMap(path, p, OctoMapReader::Stream));
-  const std::string library = pm::mapfile::encodePmMap(buildOctoMap(path, p, OctoMapReader::Library));
+  using pm::mapfile::encodePmMap;
+  const std::string streamed = encodePmMap(buildOctoMap(path, p, OctoMapReader::Stream));
+  const std::string library = encodePmMap(buildOctoMap(path, p, OctoMapReader::Library));
   EXPECT_GT(streamed.size(), 10000u);
   EXPECT_TRUE(streamed == library) << path;
 }
@@ -172,7 +173,8 @@ TEST(OctreeStream, FlippedBitsAreRefusedOrReadAsTheLibraryReadsThem) {
     // short): refused.
     std::string damaged = bytes;
     damaged[i] = static_cast<char>(damaged[i] ^ (1 << bit(rng)));
-    const bool ok = expectRefusedOrAsTheLibrary(damaged, "bit flipped in byte " + std::to_string(i));
+    const std::string at = " in byte " + std::to_string(i);
+    const bool ok = expectRefusedOrAsTheLibrary(damaged, "bit flipped" + at);
     (ok ? read : refused) += 1;
     // A leaf's code turned from free to occupied or back (both bits flipped): still a
     // well-formed tree, read as the library reads it.
@@ -181,7 +183,7 @@ TEST(OctreeStream, FlippedBitsAreRefusedOrReadAsTheLibraryReadsThem) {
       if (code != 1 && code != 2) continue;
       damaged = bytes;
       damaged[i] = static_cast<char>(damaged[i] ^ (3 << (2 * slot)));
-      EXPECT_TRUE(expectRefusedOrAsTheLibrary(damaged, "leaf swapped in byte " + std::to_string(i)));
+      EXPECT_TRUE(expectRefusedOrAsTheLibrary(damaged, "leaf swapped" + at));
       ++swapped;
     }
   }
