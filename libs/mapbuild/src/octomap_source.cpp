@@ -76,14 +76,6 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
   return std::unique_ptr<octomap::OcTree>(static_cast<octomap::OcTree*>(any.release()));
 }
 
-// The first line of a .bt; anything else (a .ot, a missing or foreign file) goes to the
-// library path, whose checks name what is wrong.
-bool octoMapIsBinary(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  return in && std::getline(in, line) && line.rfind("# Octomap OcTree binary file", 0) == 0;
-}
-
 // Target cells whose centre lies in [c - half, c + half) along one axis (at least the cell
 // holding c, so a voxel smaller than a cell is not lost), clamped to [0, n).
 bool cellRange(double c, double half, double origin, double res, int n, int* lo, int* hi) {
@@ -292,7 +284,7 @@ struct BandInputs {
   double tree_resolution = 0.0;
 };
 
-// The OctoMap library's tree: the .ot path, and the .bt stream's test oracle.
+// The OctoMap library's tree: the stream's test oracle.
 BandInputs readWithLibrary(const std::string& path, const BuildParams& p) {
   std::unique_ptr<octomap::OcTree> tree = readTree(path);
   BandInputs in;
@@ -320,11 +312,11 @@ BandInputs readWithLibrary(const std::string& path, const BuildParams& p) {
   return in;
 }
 
-// The .bt read as a stream of leaves (octree_stream.hpp): no tree in memory; three passes
+// The file read as a stream of leaves (octree_stream.hpp): no tree in memory; three passes
 // over the bytes (extent, band, planar grid), each yielding the leaves the library's
 // iterators would.
 BandInputs readStreamed(const std::string& path, const BuildParams& p) {
-  const BinaryOctreeStream stream(path);
+  const OctreeStream stream(path);
   BandInputs in;
   Bounds b;
   stream.forEachLeaf([&b](const OctreeLeaf& l) { b.add(l); });
@@ -370,9 +362,8 @@ pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& p,
                                   OctoMapReader reader) {
   const OctoMapParams& o = p.octomap;
   checkOctoMapParams(p);
-  const bool binary = octoMapIsBinary(path);
-  BandInputs in = binary && reader == OctoMapReader::Stream ? readStreamed(path, p)
-                                                            : readWithLibrary(path, p);
+  BandInputs in =
+      reader == OctoMapReader::Stream ? readStreamed(path, p) : readWithLibrary(path, p);
   const Extent& e = in.extent;
   const pm::field::GridGeometry3D& g = in.geometry;
   keepRobotClear(in.plane, o.robot_radius_m);

@@ -1,6 +1,7 @@
 #include "pm/mapbuild/octree_stream.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <utility>
@@ -14,6 +15,19 @@ namespace {
 constexpr unsigned kTreeDepth = 16;
 constexpr int kTreeMaxVal = 32768;
 
+using Key = std::array<std::uint16_t, 3>;
+
+// computeChildKey: child i's key is its centre key at its depth.
+Key childKey(const Key& key, unsigned i, unsigned child_depth) {
+  const int off = kTreeMaxVal >> child_depth;
+  Key child{};
+  for (unsigned a = 0; a < 3; ++a) {
+    const int k = (i & (1u << a)) ? key[a] + off : key[a] - off - (off ? 0 : 1);
+    child[a] = static_cast<std::uint16_t>(k);
+  }
+  return child;
+}
+
 std::string readBytes(const std::string& path) {
   pm::io::requireFile(path);
   std::ifstream in(path, std::ios::binary);
@@ -23,27 +37,24 @@ std::string readBytes(const std::string& path) {
 
 }  // namespace
 
-BinaryOctreeStream::BinaryOctreeStream(const std::string& path)
-    : BinaryOctreeStream(readBytes(path), path) {}
+OctreeStream::OctreeStream(const std::string& path)
+    : OctreeStream(readBytes(path), path) {}
 
-BinaryOctreeStream::BinaryOctreeStream(std::string bytes, std::string path)
+OctreeStream::OctreeStream(std::string bytes, std::string path)
     : bytes_(std::move(bytes)), path_(std::move(path)) {
   info_ = pm::io::checkOctoMapFile(bytes_, path_);
-  if (!info_.binary) {
-    throw pm::io::InputError(path_, "byte 0",
-                             "a full-value OctoMap (.ot), not the binary .bt format");
-  }
 }
 
-double BinaryOctreeStream::keyToCoord(std::uint16_t key, unsigned depth) const {
+double OctreeStream::keyToCoord(std::uint16_t key, unsigned depth) const {
   // OcTreeBaseImpl::keyToCoord and getNodeSize, term for term.
   const double res = info_.resolution;
+  if (depth == 0) return 0.0;  // the root is centred on 0
   if (depth == kTreeDepth) return (double(int(key) - kTreeMaxVal) + 0.5) * res;
   const double cells = double(1 << (kTreeDepth - depth));
   return (std::floor((double(key) - double(kTreeMaxVal)) / cells) + 0.5) * (res * cells);
 }
 
-bool BinaryOctreeStream::coordToKey(double coordinate, std::uint16_t* key) const {
+bool OctreeStream::coordToKey(double coordinate, std::uint16_t* key) const {
   const double factor = 1. / info_.resolution;
   const int scaled = static_cast<int>(std::floor(factor * coordinate)) + kTreeMaxVal;
   if (scaled < 0 || scaled >= 2 * kTreeMaxVal) return false;
@@ -51,47 +62,56 @@ bool BinaryOctreeStream::coordToKey(double coordinate, std::uint16_t* key) const
   return true;
 }
 
-void BinaryOctreeStream::forEachLeaf(const std::function<void(const OctreeLeaf&)>& visit) const {
+void OctreeStream::forEachLeaf(const Visit& visit) const {
   std::size_t offset = info_.data_offset;
   const std::uint16_t root = kTreeMaxVal;
-  walk(&offset, {root, root, root}, 0, visit);
+  const Key key{root, root, root};
+  info_.binary ? walkBinary(&offset, key, 0, visit) : walkFull(&offset, key, 0, visit);
+}
+
+OctreeLeaf OctreeStream::leafAt(const Key& key, unsigned depth, bool occupied) const {
+  OctreeLeaf leaf;
+  leaf.key = key;
+  leaf.depth = depth;
+  leaf.occupied = occupied;
+  leaf.size = info_.resolution * double(1 << (kTreeDepth - depth));
+  leaf.x = keyToCoord(key[0], depth);
+  leaf.y = keyToCoord(key[1], depth);
+  leaf.z = keyToCoord(key[2], depth);
+  return leaf;
 }
 
 // The structure was checked in the constructor (every node's bytes are there, no inner
-// node below depth 15), so the walk reads without bounds checks of its own.
-void BinaryOctreeStream::walk(std::size_t* offset, const std::array<std::uint16_t, 3>& key,
-                              unsigned depth,
-                              const std::function<void(const OctreeLeaf&)>& visit) const {
+// node below depth 15), so the walks read without bounds checks of their own.
+void OctreeStream::walkBinary(std::size_t* offset, const Key& key, unsigned depth,
+                              const Visit& visit) const {
   const auto lo = static_cast<unsigned char>(bytes_[*offset]);
   const auto hi = static_cast<unsigned char>(bytes_[*offset + 1]);
   *offset += 2;
-  const unsigned child_depth = depth + 1;
-  // computeChildKey: the child's key is its centre key at its depth.
-  const int off = kTreeMaxVal >> child_depth;
-  const double res = info_.resolution;
-  std::array<std::array<std::uint16_t, 3>, 8> child_keys{};
   unsigned codes[8];
   for (unsigned i = 0; i < 8; ++i) {
     codes[i] = ((i < 4 ? lo : hi) >> (2 * (i % 4))) & 3u;
-    for (unsigned a = 0; a < 3; ++a) {
-      const int k = (i & (1u << a)) ? key[a] + off : key[a] - off - (off ? 0 : 1);
-      child_keys[i][a] = static_cast<std::uint16_t>(k);
+    if (codes[i] == 1 || codes[i] == 2) {
+      visit(leafAt(childKey(key, i, depth + 1), depth + 1, codes[i] == 2));
     }
   }
-  OctreeLeaf leaf;
-  leaf.depth = child_depth;
-  leaf.size = res * double(1 << (kTreeDepth - child_depth));
   for (unsigned i = 0; i < 8; ++i) {
-    if (codes[i] != 1 && codes[i] != 2) continue;
-    leaf.key = child_keys[i];
-    leaf.occupied = codes[i] == 2;
-    leaf.x = keyToCoord(leaf.key[0], child_depth);
-    leaf.y = keyToCoord(leaf.key[1], child_depth);
-    leaf.z = keyToCoord(leaf.key[2], child_depth);
-    visit(leaf);
+    if (codes[i] == 3) walkBinary(offset, childKey(key, i, depth + 1), depth + 1, visit);
+  }
+}
+
+void OctreeStream::walkFull(std::size_t* offset, const Key& key, unsigned depth,
+                            const Visit& visit) const {
+  float log_odds;
+  std::memcpy(&log_odds, &bytes_[*offset], sizeof log_odds);
+  const auto children = static_cast<unsigned char>(bytes_[*offset + 4]);
+  *offset += 5;
+  if (children == 0) {
+    visit(leafAt(key, depth, log_odds >= 0.0f));
+    return;
   }
   for (unsigned i = 0; i < 8; ++i) {
-    if (codes[i] == 3) walk(offset, child_keys[i], child_depth, visit);
+    if (children & (1u << i)) walkFull(offset, childKey(key, i, depth + 1), depth + 1, visit);
   }
 }
 

@@ -1,12 +1,14 @@
-// The streamed .bt reader (octree_stream.hpp) against the OctoMap library's reading of the
-// same bytes: the leaves (keys, depths, occupancy, centres, sizes) and the 3D field built
-// from them, on geb079.bt and on a building generated with the library; and cut or
-// flipped files, which must either be refused naming the byte or read as the library
-// reads them.
+// The streamed OctoMap reader (octree_stream.hpp) against the OctoMap library's reading
+// of the same bytes: the leaves (keys, depths, occupancy, centres, sizes) and the 3D field
+// built from them, on geb079.bt and on a building generated with the library, each also
+// as a .ot the library writes; and cut or flipped files, which must either be refused
+// naming the byte or read as the library reads them.
 #include <gtest/gtest.h>
+#include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <tuple>
@@ -26,7 +28,7 @@ const std::string kGeb079 = std::string(PM_SHARED_DATASETS) + "/octomap/geb079.b
 
 using Leaf = std::tuple<int, int, int, unsigned, bool, double, double, double, double>;
 
-std::vector<Leaf> streamedLeaves(const BinaryOctreeStream& s) {
+std::vector<Leaf> streamedLeaves(const OctreeStream& s) {
   std::vector<Leaf> out;
   s.forEachLeaf([&](const OctreeLeaf& l) {
     out.emplace_back(l.key[0], l.key[1], l.key[2], l.depth, l.occupied, l.x, l.y, l.z, l.size);
@@ -49,7 +51,9 @@ std::vector<Leaf> libraryLeaves(octomap::OcTree& tree) {
 // A building written by the OctoMap library itself: x in [-w/2, w/2), y in [0, l), z in
 // [0, 3) m, outer walls, one inner wall with a door, floor and ceiling slabs occupied, the
 // air inside free; pruned on writing, so the file holds leaves of several depths.
-std::string libraryBuilding(double w, double l, double res) {
+enum class Format { kBt, kOt };
+
+std::string libraryBuilding(double w, double l, double res, Format format = Format::kBt) {
   octomap::OcTree tree(res);
   const int nx = int(w / res + 0.5), ny = int(l / res + 0.5), nz = int(3.0 / res + 0.5);
   for (int i = 0; i < nx; ++i)
@@ -64,8 +68,28 @@ std::string libraryBuilding(double w, double l, double res) {
       }
   tree.updateInnerOccupancy();
   std::ostringstream s;
-  EXPECT_TRUE(tree.writeBinary(s));
+  // .ot keeps the log-odds of one update (+0.85 occupied, -0.4 free), unpruned; .bt is
+  // thresholded and pruned on writing.
+  EXPECT_TRUE(format == Format::kBt ? tree.writeBinary(s) : tree.write(s));
   return s.str();
+}
+
+// geb079 as the library writes it in the full format.
+std::string geb079AsOt() {
+  octomap::OcTree tree(0.1);
+  EXPECT_TRUE(tree.readBinary(kGeb079));
+  std::ostringstream s;
+  EXPECT_TRUE(tree.write(s));
+  return s.str();
+}
+
+// The library's reading of a .ot: AbstractOcTree::read, as pm-map-build's library path.
+std::vector<Leaf> libraryOtLeaves(const std::string& bytes) {
+  std::istringstream s(bytes);
+  std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(s));
+  auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+  EXPECT_NE(tree, nullptr);
+  return tree ? libraryLeaves(*tree) : std::vector<Leaf>{};
 }
 
 octomap::OcTree libraryRead(const std::string& bytes) {
@@ -77,7 +101,7 @@ octomap::OcTree libraryRead(const std::string& bytes) {
 
 TEST(OctreeStream, Geb079LeavesAreTheLibrarysLeaves) {
   ASSERT_TRUE(pm::test::fileExists(kGeb079)) << kGeb079 << " is missing (../shared/datasets)";
-  const BinaryOctreeStream s(kGeb079);
+  const OctreeStream s(kGeb079);
   octomap::OcTree tree(0.1);
   ASSERT_TRUE(tree.readBinary(kGeb079));
   EXPECT_EQ(s.resolution(), tree.getResolution());
@@ -89,7 +113,7 @@ TEST(OctreeStream, Geb079LeavesAreTheLibrarysLeaves) {
 
 TEST(OctreeStream, GeneratedBuildingLeavesAreTheLibrarysLeaves) {
   const std::string bytes = libraryBuilding(6.0, 5.0, 0.1);
-  const BinaryOctreeStream s(bytes, "building.bt");
+  const OctreeStream s(bytes, "building.bt");
   octomap::OcTree tree = libraryRead(bytes);
   EXPECT_EQ(s.nodes(), tree.size());
   const std::vector<Leaf> ours = streamedLeaves(s);
@@ -129,13 +153,50 @@ TEST(OctreeStream, GeneratedBuildingFieldIsByteForByteTheLibraryPathsField) {
   expectSameMapBothWays(path, coarse);
 }
 
+TEST(OctreeStream, OtLeavesAreTheLibrarysLeaves) {
+  ASSERT_TRUE(pm::test::fileExists(kGeb079)) << kGeb079 << " is missing (../shared/datasets)";
+  for (const std::string& bytes : {geb079AsOt(), libraryBuilding(6.0, 5.0, 0.1, Format::kOt)}) {
+    const OctreeStream s(bytes, "map.ot");
+    EXPECT_FALSE(s.binary());
+    const std::vector<Leaf> ours = streamedLeaves(s);
+    ASSERT_GT(ours.size(), 10000u);
+    // Both kinds of leaf are there (the occupancy comes from the stored log-odds).
+    const auto occupied = [](const Leaf& l) { return std::get<4>(l); };
+    EXPECT_TRUE(std::any_of(ours.begin(), ours.end(), occupied));
+    EXPECT_FALSE(std::all_of(ours.begin(), ours.end(), occupied));
+    EXPECT_TRUE(ours == libraryOtLeaves(bytes));
+  }
+}
+
+TEST(OctreeStream, OtFieldIsByteForByteTheLibraryPathsField) {
+  ASSERT_TRUE(pm::test::fileExists(kGeb079)) << kGeb079 << " is missing (../shared/datasets)";
+  const std::string dir = pm::test::makeTempDir("octree_stream_ot");
+  pm::test::writeFile(dir + "/geb079.ot", geb079AsOt());
+  expectSameMapBothWays(dir + "/geb079.ot", BuildParams{});
+  pm::test::writeFile(dir + "/building.ot", libraryBuilding(6.0, 5.0, 0.1, Format::kOt));
+  expectSameMapBothWays(dir + "/building.ot", BuildParams{});
+}
+
+TEST(OctreeStream, CutOtFilesAreRefusedNamingTheByte) {
+  const std::string bytes = libraryBuilding(2.0, 2.0, 0.2, Format::kOt);
+  for (std::size_t n = 0; n < bytes.size(); n += 7) {  // every 7th length: 5-byte nodes
+    try {
+      const OctreeStream s(bytes.substr(0, n), "cut.ot");
+      ADD_FAILURE() << "a file cut to " << n << " of " << bytes.size() << " bytes was read";
+    } catch (const pm::io::InputError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind("cut.ot:byte ", 0), 0u) << n << ": " << m;
+    }
+  }
+}
+
 // What a damaged file must give: an InputError naming the file and a byte, or, where the
 // damage still leaves a well-formed tree (a free leaf flipped to occupied), the leaves the
 // library reads from the same bytes.
 // Returns whether it was read.
 bool expectRefusedOrAsTheLibrary(const std::string& bytes, const std::string& what) {
   try {
-    const BinaryOctreeStream s(bytes, "damaged.bt");
+    const OctreeStream s(bytes, "damaged.bt");
     octomap::OcTree tree = libraryRead(bytes);
     EXPECT_TRUE(streamedLeaves(s) == libraryLeaves(tree)) << what;
     return true;
@@ -151,7 +212,7 @@ TEST(OctreeStream, CutFilesAreRefusedNamingTheByte) {
   ASSERT_GT(bytes.size(), 200u);
   for (std::size_t n = 0; n < bytes.size(); ++n) {
     try {
-      const BinaryOctreeStream s(bytes.substr(0, n), "cut.bt");
+      const OctreeStream s(bytes.substr(0, n), "cut.bt");
       ADD_FAILURE() << "a file cut to " << n << " of " << bytes.size() << " bytes was read";
     } catch (const pm::io::InputError& e) {
       const std::string m = e.what();
@@ -194,10 +255,10 @@ TEST(OctreeStream, FlippedBitsAreRefusedOrReadAsTheLibraryReadsThem) {
   std::string s = bytes;
   s[2] = 'X';
   expectRefusedOrAsTheLibrary(s, "first line");
-  EXPECT_THROW(BinaryOctreeStream(s, "damaged.bt"), pm::io::InputError);
+  EXPECT_THROW(OctreeStream(s, "damaged.bt"), pm::io::InputError);
   s = bytes;
   s.replace(bytes.find("res "), 4, "rez ");
-  EXPECT_THROW(BinaryOctreeStream(s, "damaged.bt"), pm::io::InputError);
+  EXPECT_THROW(OctreeStream(s, "damaged.bt"), pm::io::InputError);
 }
 
 }  // namespace

@@ -25,10 +25,10 @@ struct OctoMapParams {
   double robot_radius_m = 0.3;
 };
 
-// How a .bt is read. Stream (the default): the file's 2-bit node stream walked leaf by leaf
-// (octree_stream.hpp), no tree in memory. Library: the OctoMap library's OcTree, the
-// stream's test oracle (the same field byte for byte). A .ot (full node values) is always
-// read by the library.
+// How the OctoMap is read. Stream (the default): the file's node stream walked leaf by
+// leaf (octree_stream.hpp), no tree in memory, for .bt and .ot alike. Library: the OctoMap
+// library's OcTree (readBinary, or AbstractOcTree::read for .ot), the stream's test oracle
+// (the same field byte for byte).
 enum class OctoMapReader { Stream, Library };
 
 // Reads the OctoMap after checking its structure byte by byte (a truncated or corrupt
@@ -39,7 +39,8 @@ pm::mapfile::MapData buildOctoMap(const std::string& path, const BuildParams& pa
                                   OctoMapReader reader = OctoMapReader::Stream);
 
 // Bytes the 3D build needs at its peak for a grid of this size (the field, the planar
-// grids, the occupied-voxel list), without the OctoMap library's tree (the .ot path's).
+// grids, the occupied-voxel list), without an OctoMap library tree (only the Library
+// reader holds one).
 double estimatedOctoMapBuildBytes(std::size_t cells3d, std::size_t cells2d,
                                   std::size_t occupied_voxels);
 

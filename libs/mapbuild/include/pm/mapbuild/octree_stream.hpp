@@ -1,5 +1,5 @@
 #pragma once
-// OctoMap's binary .bt format read as a stream of leaves, without building an OcTree: the
+// OctoMap files (.bt and .ot) read as a stream of leaves, without building an OcTree: the
 // library's tree of a 100 x 100 m building at 0.05 m is 21.5 M heap nodes (900 MB), the
 // .bt file that describes it 5.8 MB (docs/performance.md, "RobVigil: the 3D field").
 //
@@ -8,7 +8,11 @@
 // child (children 0-3 in the first byte, 4-7 in the second, child i at bits 2i, 2i+1):
 // 0 no child (unknown), 1 free leaf, 2 occupied leaf, 3 inner node, whose own two bytes
 // follow, after those of its earlier inner siblings' subtrees. Child i lies in the upper
-// half of its parent along x if bit 0 of i is set, y for bit 1, z for bit 2.
+// half of its parent along x if bit 0 of i is set, y for bit 1, z for bit 2. A .ot
+// (OcTreeBaseImpl::readNodesRecurs) holds every node in the same depth-first order as its
+// float log-odds then one byte whose bit i says child i follows; a node without children
+// is a leaf, occupied at log-odds >= 0 (the library's default threshold, probability 0.5:
+// the file does not store one).
 //
 // The leaves come with the keys, centres and sizes the library's leaf iterator gives
 // them (the same formulas, so the same doubles), so a consumer gets the same numbers from
@@ -32,15 +36,17 @@ struct OctreeLeaf {
   double size = 0.0;                   // its edge (m)
 };
 
-class BinaryOctreeStream {
+class OctreeStream {
  public:
-  // Reads the whole file (the 2-bit stream is small) and checks its structure byte by byte
-  // (pm::io::checkOctoMapFile): a file that is not a .bt, is cut short or corrupt is an
-  // InputError naming the file and the byte. No tree is built.
-  explicit BinaryOctreeStream(const std::string& path);
+  // Reads the whole file (the 2-bit stream is small; a .ot is 5 bytes a node) and checks
+  // its structure byte by byte (pm::io::checkOctoMapFile): a file that is not an OcTree
+  // OctoMap, is cut short or corrupt is an InputError naming the file and the byte. No
+  // tree is built.
+  explicit OctreeStream(const std::string& path);
   // The same on bytes already read; `path` names them in errors.
-  BinaryOctreeStream(std::string bytes, std::string path);
+  OctreeStream(std::string bytes, std::string path);
 
+  bool binary() const { return info_.binary; }
   double resolution() const { return info_.resolution; }
   std::size_t nodes() const { return info_.nodes; }
   const std::string& path() const { return path_; }
@@ -55,8 +61,11 @@ class BinaryOctreeStream {
   bool coordToKey(double coordinate, std::uint16_t* key) const;
 
  private:
-  void walk(std::size_t* offset, const std::array<std::uint16_t, 3>& key, unsigned depth,
-            const std::function<void(const OctreeLeaf&)>& visit) const;
+  using Key = std::array<std::uint16_t, 3>;
+  using Visit = std::function<void(const OctreeLeaf&)>;
+  void walkBinary(std::size_t* offset, const Key& key, unsigned depth, const Visit& visit) const;
+  void walkFull(std::size_t* offset, const Key& key, unsigned depth, const Visit& visit) const;
+  OctreeLeaf leafAt(const Key& key, unsigned depth, bool occupied) const;
 
   std::string bytes_;
   std::string path_;
