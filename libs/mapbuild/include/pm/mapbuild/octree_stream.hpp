@@ -16,7 +16,10 @@
 //
 // The leaves come with the keys, centres and sizes the library's leaf iterator gives
 // them (the same formulas, so the same doubles), so a consumer gets the same numbers from
-// either reader; the test compares the two on geb079.bt and a generated building.
+// either reader; the test compares the two on geb079 and a generated building, as .bt
+// and .ot. One difference, on a degenerate file only: a .bt whose root has no child codes
+// at all yields no leaf here, where the library reports the root itself (a cube 65536
+// voxels wide around the origin) as one occupied leaf.
 
 #include <array>
 #include <cstddef>
