@@ -1,10 +1,14 @@
 // The OctoMap file check and build (pm-map-build MAP.bt / MAP.ot): buildOctoMap on the
 // bytes, written to a file as the reader takes a path. The byte-by-byte structure check
-// must stop every input the OctoMap library would misread before that library sees it;
-// a tree that passes is built into the 3D field under a small memory limit. Only
-// io::InputError and MemoryLimitError may escape.
+// must stop every input the streamed reader (octree_stream.hpp) or the OctoMap library
+// would misread; a tree that passes is built into the 3D field under a small memory
+// limit, by the stream and by the library (the stream's oracle), which must give the
+// same .pmmap bytes or both refuse it. Only io::InputError and MemoryLimitError may
+// escape a build; a disagreement aborts.
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,6 +17,24 @@
 #include "pm/io/error.hpp"
 #include "pm/mapbuild/build.hpp"
 #include "pm/mapbuild/octomap_build.hpp"
+#include "pm/mapfile/pmmap.hpp"
+
+namespace {
+
+// The encoded .pmmap, or "refused" for the errors a bad or too large file may give (which
+// of them, and its message, may differ: the library path reads the bytes in another
+// order).
+std::string build(const std::string& path, const pm::mapbuild::BuildParams& p,
+                  pm::mapbuild::OctoMapReader reader) {
+  try {
+    return pm::mapfile::encodePmMap(pm::mapbuild::buildOctoMap(path, p, reader));
+  } catch (const pm::io::InputError&) {
+  } catch (const pm::mapbuild::MemoryLimitError&) {
+  }
+  return "refused";
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes = pm::fuzz::asString(data, size);
@@ -30,11 +52,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // before the limit is looked at). At 64 MB one input built a legal 5.9 M-cell band.
   p.max_memory_mb = 2.0;
   p.octomap.z_min_m = -100.0;  // keep every voxel: the whole tree goes through the build
-  try {
-    const pm::mapfile::MapData map = pm::mapbuild::buildOctoMap(path, p);
-    (void)map.field3d.memoryBytes();
-  } catch (const pm::io::InputError&) {
-  } catch (const pm::mapbuild::MemoryLimitError&) {
+  using pm::mapbuild::OctoMapReader;
+  const std::string streamed = build(path, p, OctoMapReader::Stream);
+  const std::string library = build(path, p, OctoMapReader::Library);
+  if (streamed != library) {
+    std::fprintf(stderr,
+                 "octomap_fuzz: the stream and the OctoMap library disagree (%zu / %zu bytes of "
+                 ".pmmap, 7 = refused)\n",
+                 streamed.size(), library.size());
+    std::abort();
   }
   return 0;
 }

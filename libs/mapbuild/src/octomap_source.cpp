@@ -53,6 +53,7 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
   if (!in) throw InputError(path, "", "cannot open the file for reading");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const pm::io::OctoMapFileInfo h = pm::io::checkOctoMapFile(bytes, path);
+  checkHeaderReadsAlike(bytes, h, path);  // as the stream: the same tree from the same bytes
   std::istringstream s(bytes);
   // The OctoMap library reports progress on std::cout / std::cerr; keep the tool's
   // output to what it says itself.

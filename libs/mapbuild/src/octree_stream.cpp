@@ -4,6 +4,8 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <sstream>
+#include <string>
 #include <utility>
 
 #include "pm/io/error.hpp"
@@ -43,6 +45,73 @@ OctreeStream::OctreeStream(const std::string& path)
 OctreeStream::OctreeStream(std::string bytes, std::string path)
     : bytes_(std::move(bytes)), path_(std::move(path)) {
   info_ = pm::io::checkOctoMapFile(bytes_, path_);
+  checkHeaderReadsAlike(bytes_, info_, path_);
+}
+
+namespace {
+
+// The header as OctoMap's AbstractOcTree::readHeader reads it: whitespace-separated
+// tokens, not lines; a token starting with '#' or an unknown keyword skips to the end of
+// its line; "data" ends the header at the end of its line.
+struct TokenHeader {
+  bool read = false;  // a "data" token was reached
+  std::string id;
+  unsigned size = 0;
+  double res = 0.0;
+  std::size_t data_offset = 0;
+};
+
+TokenHeader tokenHeader(const std::string& bytes) {
+  std::istringstream s(bytes);
+  std::string first;
+  std::getline(s, first);  // the "# Octomap OcTree ..." line, checked already
+  TokenHeader h;
+  auto skipLine = [&s] {
+    char c;
+    do {
+      c = static_cast<char>(s.get());
+    } while (s.good() && c != '\n');
+  };
+  std::string token;
+  while (s.good() && !h.read) {
+    s >> token;
+    if (token == "id") {
+      s >> h.id;
+    } else if (token == "res") {
+      s >> h.res;
+    } else if (token == "size") {
+      s >> h.size;
+    } else {  // "data", a comment or an unknown keyword: the rest of the line is skipped
+      h.read = token == "data";
+      skipLine();
+    }
+  }
+  h.data_offset = s.good() ? static_cast<std::size_t>(s.tellg()) : bytes.size();
+  return h;
+}
+
+}  // namespace
+
+void checkHeaderReadsAlike(const std::string& bytes, const pm::io::OctoMapFileInfo& info,
+                           const std::string& path) {
+  const TokenHeader t = tokenHeader(bytes);
+  std::string what;
+  if (!t.read || t.data_offset != info.data_offset) {
+    what = "its \"data\" line";
+  } else if (t.id != "OcTree") {
+    what = "its id (\"" + t.id + "\")";
+  } else if (t.res != info.resolution) {
+    what = "its resolution";
+  } else if (t.size != info.nodes) {
+    what = "its node count (" + std::to_string(t.size) + " against the " +
+           std::to_string(info.nodes) + " nodes the data holds; a size line is needed)";
+  }
+  if (!what.empty()) {
+    throw pm::io::InputError(path, "byte " + std::to_string(info.data_offset),
+                             "the header is ambiguous: the OctoMap library would read " + what +
+                                 " differently (one \"key value\" a line: id OcTree, size N, "
+                                 "res R, data)");
+  }
 }
 
 double OctreeStream::keyToCoord(std::uint16_t key, unsigned depth) const {
@@ -88,6 +157,13 @@ void OctreeStream::walkBinary(std::size_t* offset, const Key& key, unsigned dept
   const auto lo = static_cast<unsigned char>(bytes_[*offset]);
   const auto hi = static_cast<unsigned char>(bytes_[*offset + 1]);
   *offset += 2;
+  if (lo == 0 && hi == 0) {
+    // A node written as inner but without a child is a leaf to the library: the root keeps
+    // the occupied value readBinaryNode gives every inner node first, any other node the
+    // maximum of its (no) children's log-odds, -FLT_MAX: free.
+    visit(leafAt(key, depth, depth == 0));
+    return;
+  }
   unsigned codes[8];
   for (unsigned i = 0; i < 8; ++i) {
     codes[i] = ((i < 4 ? lo : hi) >> (2 * (i % 4))) & 3u;

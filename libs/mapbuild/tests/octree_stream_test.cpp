@@ -190,6 +190,45 @@ TEST(OctreeStream, CutOtFilesAreRefusedNamingTheByte) {
   }
 }
 
+// Files the library reads in its own way, which the stream must read alike.
+TEST(OctreeStream, AnInnerNodeWithoutChildrenIsAFreeLeafAsInTheLibrary) {
+  // Root: child 0 inner (code 3), child 7 an occupied leaf (code 2); child 0's own two
+  // bytes hold no child. 3 nodes.
+  const std::string bytes = std::string("# Octomap OcTree binary file\nid OcTree\nsize 3\n") +
+                            "res 0.1\ndata\n" + std::string("\x03\x80\x00\x00", 4);
+  const OctreeStream s(bytes, "odd.bt");
+  const std::vector<Leaf> ours = streamedLeaves(s);
+  ASSERT_EQ(ours.size(), 2u);
+  EXPECT_EQ(std::get<3>(ours[0]), 1u);  // child 0, depth 1, free
+  EXPECT_FALSE(std::get<4>(ours[0]));
+  octomap::OcTree tree = libraryRead(bytes);
+  EXPECT_TRUE(ours == libraryLeaves(tree));
+}
+
+TEST(OctreeStream, AHeaderIsReadAsTheLibraryReadsItsTokensOrRefused) {
+  const std::string bt = libraryBuilding(2.0, 2.0, 0.2);
+  const std::size_t id = bt.find("id OcTree\n");
+  ASSERT_NE(id, std::string::npos);
+  // "id OcTree size N" on one line: the library reads the size among the tokens; the
+  // line-by-line check takes only the id, then counts the same N nodes: read alike.
+  std::string one_line = bt;
+  one_line[id + 9] = ' ';
+  const OctreeStream s(one_line, "odd.bt");
+  octomap::OcTree tree = libraryRead(one_line);
+  EXPECT_TRUE(streamedLeaves(s) == libraryLeaves(tree));
+  // No size line: the library reads 0 nodes, the data holds more: refused.
+  std::string no_size = bt;
+  no_size.replace(no_size.find("size "), 5, "#ize ");
+  try {
+    const OctreeStream refused(no_size, "odd.bt");
+    ADD_FAILURE() << "a header without a size line was read";
+  } catch (const pm::io::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("odd.bt:byte ", 0), 0u) << m;
+    EXPECT_NE(m.find("ambiguous"), std::string::npos) << m;
+  }
+}
+
 // What a damaged file must give: an InputError naming the file and a byte, or, where the
 // damage still leaves a well-formed tree (a free leaf flipped to occupied), the leaves the
 // library reads from the same bytes.

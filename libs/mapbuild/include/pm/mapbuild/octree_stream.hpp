@@ -17,9 +17,11 @@
 // The leaves come with the keys, centres and sizes the library's leaf iterator gives
 // them (the same formulas, so the same doubles), so a consumer gets the same numbers from
 // either reader; the test compares the two on geb079 and a generated building, as .bt
-// and .ot. One difference, on a degenerate file only: a .bt whose root has no child codes
-// at all yields no leaf here, where the library reports the root itself (a cube 65536
-// voxels wide around the origin) as one occupied leaf.
+// and .ot, and fuzz/octomap_fuzz.cpp on damaged files. That includes the library's reading
+// of odd files: a .bt node coded inner whose own two bytes are zero is a leaf (free; the
+// root, occupied, a cube 65536 voxels wide around the origin). A header the library would
+// read otherwise than the line-by-line check (it reads tokens: "id OcTree size 5" on one
+// line, no size line, which it takes as 0 nodes) is refused by both readers.
 
 #include <array>
 #include <cstddef>
@@ -74,5 +76,12 @@ class OctreeStream {
   std::string path_;
   pm::io::OctoMapFileInfo info_;
 };
+
+// Throws InputError (path, the byte where the data starts) unless the OctoMap library's
+// token-by-token reading of the header (AbstractOcTree::readHeader) finds the same id
+// (OcTree), resolution, node count and start of the data as the line-by-line check
+// (`info`); the stream and the library then read the same tree from the same bytes.
+void checkHeaderReadsAlike(const std::string& bytes, const pm::io::OctoMapFileInfo& info,
+                           const std::string& path);
 
 }  // namespace pm::mapbuild
