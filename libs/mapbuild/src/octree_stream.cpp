@@ -94,7 +94,9 @@ TokenHeader tokenHeader(const std::string& bytes) {
 
 void checkHeaderReadsAlike(const std::string& bytes, const pm::io::OctoMapFileInfo& info,
                            const std::string& path) {
-  const TokenHeader t = tokenHeader(bytes);
+  // The header alone (a .ot's nodes can be 100 MB): a reading that finds no "data" token
+  // before the check's data line disagrees with it anyway.
+  const TokenHeader t = tokenHeader(bytes.substr(0, info.data_offset));
   std::string what;
   if (!t.read || t.data_offset != info.data_offset) {
     what = "its \"data\" line";
