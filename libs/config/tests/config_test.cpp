@@ -42,6 +42,9 @@ const std::map<std::string, Loader>& shippedConfigs() {
       {"robot-robvigil.ini", Loader::kRobot},     {"msl-field-18x12.ini", Loader::kMslField},
       {"msl-field-lab.ini", Loader::kMslField},   {"msl-field-official.ini", Loader::kMslField},
       {"lidar3d.ini", Loader::kLocalize},
+      // pm-robot's half of a live lidar config, loaded after lidar3d.ini's stage sections
+      // (RobotVelodyne's config test, libs/robot/tests/robot_velodyne_test.cpp).
+      {"robot-velodyne.ini", Loader::kRobot},
   };
   return files;
 }
