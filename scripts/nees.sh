@@ -2,14 +2,15 @@
 # Covariance consistency (NEES) of the shipped pm-localize configs against a truth:
 # configs/radish.ini on Intel and FR079 (the SLAM-corrected keyframes, tracked from
 # 0,0,0), configs/robvigil.ini on a RobVigil simulation (the tilting laser, 60 s among
-# 20 people, seed 1) and configs/msl.ini on an MSL simulation (30 s, seed 5), both
-# tracked from the simulator's first true pose. Prints, per run, the position error and
+# 20 people, seed 1), configs/lidar3d.ini on the same building with the simulated VLP-16
+# (30 s among 25 people at 1 m/s, seed 1) and configs/msl.ini on an MSL simulation (30 s,
+# seed 5), each tracked from the simulator's first true pose. Prints, per run, the position error and
 # the NEES of [accuracy] in pm-localize's summary: joint (x, y, heading; 3 when the
 # covariance means what it says), position (2) and heading (1), mean and median.
 # docs/accuracy.md quotes it.
-#   nice -n 10 scripts/nees.sh [radish|robvigil|msl ...]    (default: all three)
-# PM_NEES_RADISH, PM_NEES_ROBVIGIL, PM_NEES_MSL replace the config of a run (to try a
-# calibration); PM_BUILD_DIR the build (build), PM_NEES_DIR the outputs (build/nees).
+#   nice -n 10 scripts/nees.sh [radish|robvigil|lidar3d|msl ...]    (default: all four)
+# PM_NEES_RADISH, PM_NEES_ROBVIGIL, PM_NEES_LIDAR3D, PM_NEES_MSL replace the config of a
+# run (to try a calibration); PM_BUILD_DIR the build (build), PM_NEES_DIR the outputs (build/nees).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -54,6 +55,18 @@ robvigil() {
   report "$(basename "$cfg") sim" "$OUT/robvigil.ini"
 }
 
+lidar3d() {
+  local cfg=${PM_NEES_LIDAR3D:-configs/lidar3d.ini} bt=$DATA/octomap/geb079.bt
+  [ -f "$OUT/geb079.pmmap" ] || "$B/pm-map-build/pm-map-build" "$bt" --out "$OUT/geb079.pmmap" --quiet
+  [ -f "$OUT/lidar3d/truth.tum" ] ||
+    "$B/pm-simulate/pm-simulate" robvigil --sensor lidar3d --no-planar --map "$bt" --out "$OUT/lidar3d" \
+      --seconds 30 --people 25 --speed 1 --seed 1 >/dev/null
+  "$B/pm-localize/pm-localize" --map "$OUT/geb079.pmmap" --log "$OUT/lidar3d/log.rawlog" \
+    --config "$cfg" --init "$OUT/lidar3d/truth.tum" --out "$OUT/lidar3d.tum" \
+    --summary "$OUT/lidar3d.ini" --reference "$OUT/lidar3d/truth.tum" --quiet
+  report "$(basename "$cfg") sim" "$OUT/lidar3d.ini"
+}
+
 msl() {
   local cfg=${PM_NEES_MSL:-configs/msl.ini} field=configs/msl-field-18x12.ini
   [ -f "$OUT/field.pmmap" ] || "$B/pm-map-build/pm-map-build" "$field" --out "$OUT/field.pmmap" --quiet
@@ -66,10 +79,10 @@ msl() {
 }
 
 runs=("$@")
-[ ${#runs[@]} -eq 0 ] && runs=(radish robvigil msl)
+[ ${#runs[@]} -eq 0 ] && runs=(radish robvigil lidar3d msl)
 for r in "${runs[@]}"; do
   case $r in
-    radish | robvigil | msl) "$r" ;;
-    *) echo "nees.sh: unknown run '$r' (radish, robvigil or msl)" >&2; exit 2 ;;
+    radish | robvigil | lidar3d | msl) "$r" ;;
+    *) echo "nees.sh: unknown run '$r' (radish, robvigil, lidar3d or msl)" >&2; exit 2 ;;
   esac
 done

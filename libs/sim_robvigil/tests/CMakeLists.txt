@@ -10,7 +10,7 @@ pm_add_test(sim_robvigil_dataset_test
 # ROS's `rosbag info`).
 find_package(octomap REQUIRED)
 pm_add_test(sim_lidar3d_dataset_test
-  SOURCES lidar3d_test.cpp
+  SOURCES lidar3d_test.cpp lidar3d_seeds.cpp
   DEPS pm::sim_robvigil pm::mapbuild pm::mrpt_io pm::rosbag pm::sensor_stage pm::localize pm::config
        pm::io ${OCTOMAP_LIBRARIES}
   LABELS dataset

@@ -90,13 +90,17 @@ struct LidarRun {
   double speed_m_s = 1.0;
   std::uint32_t seed = 1;
   sim_robvigil::SimSensor sensor = sim_robvigil::SimSensor::kLidar3D;
+  bool bag = true;  // also write the run as a ROS 1 bag
+  double tall_fraction = sim_robvigil::SimParams{}.tall_fraction;  // people above 1.8 m
 };
 
 // Simulated once per spec (rawlog and bag), kept for the test binary's lifetime.
 inline std::string simulated(const LidarRun& spec) {
-  static std::map<std::tuple<std::string, int, double, double, std::uint32_t, int>, std::string> done;
+  static std::map<std::tuple<std::string, int, double, double, std::uint32_t, int, bool, double>,
+                  std::string>
+      done;
   const auto key = std::make_tuple(spec.map, spec.people, spec.seconds, spec.speed_m_s, spec.seed,
-                                   static_cast<int>(spec.sensor));
+                                   static_cast<int>(spec.sensor), spec.bag, spec.tall_fraction);
   auto it = done.find(key);
   if (it != done.end()) return it->second;
   const std::string dir = tempDir() + "/run" + std::to_string(done.size());
@@ -106,9 +110,10 @@ inline std::string simulated(const LidarRun& spec) {
   p.planar_laser = false;
   p.seconds = spec.seconds;
   p.people = spec.people;
+  p.tall_fraction = spec.tall_fraction;
   p.seed = spec.seed;
   p.speed_m_s = spec.speed_m_s;
-  p.bag_path = dir + "/run.bag";
+  if (spec.bag) p.bag_path = dir + "/run.bag";
   sim_robvigil::simulate(spec.map, dir, p);
   return done[key] = dir;
 }
@@ -132,15 +137,17 @@ inline const config::LocalizeConfig& lidarConfig() {
 struct LidarResult {
   std::size_t sweeps = 0;
   double mean_pos_m = 0, mean_head_deg = 0, max_pos_m = 0, mean_points = 0;
+  double nees_position = 0, nees_heading = 0;  // means over the poses (2 and 1 when consistent)
   std::vector<io::TumPose> trajectory;
 };
 
 // A run's rawlog or bag through the lidar stage and the Localizer, from the true first
 // pose; errors against the truth at each sweep's stamp.
-inline LidarResult localise(const LidarRun& spec, bool from_bag, bool deskew = true) {
+inline LidarResult localise(const LidarRun& spec, bool from_bag, bool deskew = true,
+                            const config::LocalizeConfig* config = nullptr) {
   const std::string dir = simulated(spec);
   const bool lidar = spec.sensor == sim_robvigil::SimSensor::kLidar3D;
-  config::LocalizeConfig cfg = lidar ? lidarConfig() : tiltingConfig();
+  config::LocalizeConfig cfg = config ? *config : lidar ? lidarConfig() : tiltingConfig();
   if (lidar) cfg.lidar->deskew = deskew;
   const std::vector<replay::ReplayEvent> events =
       from_bag ? rosbag::readRosbag(dir + "/run.bag").events : mrpt_io::readRawlog(dir + "/log.rawlog").events;
@@ -150,7 +157,7 @@ inline LidarResult localise(const LidarRun& spec, bool from_bag, bool deskew = t
   localize::Localizer loc(map.matchField(), map.occupancy, cfg.localizer);
   LidarResult res;
   std::size_t k = 0;
-  double sum_pos = 0, sum_head = 0, points = 0;
+  double sum_pos = 0, sum_head = 0, points = 0, sum_nees_pos = 0, sum_nees_head = 0;
   for (const replay::ReplayEvent& e : events) {
     if (e.type == replay::ReplayEvent::Type::kOdometry) loc.addOdometry(e.t, e.odometry);
     if (!stage->isStep(e)) continue;
@@ -167,13 +174,20 @@ inline LidarResult localise(const LidarRun& spec, bool from_bag, bool deskew = t
     const Pose2D& p = st.estimate.pose;
     const double dpos = std::hypot(p.x - gt.x, p.y - gt.y);
     sum_pos += dpos;
-    sum_head += std::abs(std::remainder(p.theta - gt.theta, 2 * kPi)) * 180 / kPi;
+    const double dhead = std::remainder(p.theta - gt.theta, 2 * kPi);
+    sum_head += std::abs(dhead) * 180 / kPi;
+    const Eigen::Matrix3d& P = st.estimate.covariance;
+    const Eigen::Vector2d exy(p.x - gt.x, p.y - gt.y);
+    sum_nees_pos += exy.dot(P.topLeftCorner<2, 2>().inverse() * exy);
+    sum_nees_head += dhead * dhead / P(2, 2);
     res.max_pos_m = std::max(res.max_pos_m, dpos);
     res.trajectory.push_back({e.t, p});
   }
   const double n = static_cast<double>(std::max<std::size_t>(res.trajectory.size(), 1));
   res.mean_pos_m = sum_pos / n;
   res.mean_head_deg = sum_head / n;
+  res.nees_position = sum_nees_pos / n;
+  res.nees_heading = sum_nees_head / n;
   res.mean_points = points / static_cast<double>(std::max<std::size_t>(res.sweeps, 1));
   return res;
 }

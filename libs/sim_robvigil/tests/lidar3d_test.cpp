@@ -21,26 +21,28 @@ class RemoveRuns : public ::testing::Environment {
 [[maybe_unused]] ::testing::Environment* const kRemoveRuns =
     ::testing::AddGlobalTestEnvironment(new RemoveRuns);
 
-// The bar at 1 m/s with 25 people: mean error <= 0.01 m and <= 0.15 deg.
-void expectAccurate(const LidarRun& spec, double max_pos_m) {
+// The bar at 1 m/s with 25 people: mean error <= 0.01 m and <= 0.15 deg. Seed 1
+// in each building (the tests' runs); over seeds 1-5 the means are 0.0085 m / 0.116 deg
+// in geb079 and 0.0069 m / 0.074 deg in the larger building, but not every seed meets the
+// bar: geb079 seed 3 0.0109 m and seed 5 0.158 deg, the larger building's seed 5 0.0117 m
+// (docs/lidar3d.md, "The cost and the floor").
+void expectAccurate(const LidarRun& spec) {
   const LidarResult r = localise(spec, false);
-  std::printf("lidar3d %s: %zu sweeps, %.0f points, mean %.4f m / %.3f deg, max %.3f m\n",
-              spec.map.c_str(), r.sweeps, r.mean_points, r.mean_pos_m, r.mean_head_deg, r.max_pos_m);
+  std::printf("lidar3d %s: %zu sweeps, %.0f points, mean %.4f m / %.3f deg, max %.3f m, NEES %.2f / %.2f\n",
+              spec.map.c_str(), r.sweeps, r.mean_points, r.mean_pos_m, r.mean_head_deg, r.max_pos_m,
+              r.nees_position, r.nees_heading);
   EXPECT_GT(r.sweeps, static_cast<std::size_t>(spec.seconds * 10 - 2));
   EXPECT_EQ(r.trajectory.size(), r.sweeps);  // a pose at every sweep
-  EXPECT_LE(r.mean_pos_m, max_pos_m);
+  EXPECT_LE(r.mean_pos_m, 0.01);
   EXPECT_LE(r.mean_head_deg, 0.15);
 }
 
-// 0.011 m, not the 0.01: geb079's band holds ~530 of a sweep's points at the
-// route's 20 m2 of free space and the run measures 0.0104 m (0.0081 m without people,
-// docs/lidar3d.md); the larger building meets 0.01.
-TEST(Lidar3DRun, Geb079At1MsWith25PeopleTracksWithinACentimetre) { expectAccurate({}, 0.011); }
+TEST(Lidar3DRun, Geb079At1MsWith25PeopleTracksWithinACentimetre) { expectAccurate({}); }
 
 TEST(Lidar3DRun, LargerBuildingAt1MsWith25PeopleTracksWithinACentimetre) {
   LidarRun spec;
   spec.map = largeBuilding();
-  expectAccurate(spec, 0.01);
+  expectAccurate(spec);
 }
 
 // The tilting laser through tf: the bag's moving laser frame (base_link -> laser at
