@@ -1,14 +1,18 @@
 // One step of the 3D lidar's stage (docs/lidar3d.md) per VLP-16 sweep, on this machine:
 // the band (range and z >= 1.8 m), deskew, the voxel selection and evenly thinning to
-// 765 points, then Perfect Match of those points in geb079's 3D field from 10 cm / 3 deg
-// off the truth. The sweep is the 20th of a simulated run (pm-simulate robvigil --sensor
-// lidar3d, 25 people, 1 m/s), as the rawlog reader delivers it (with its odometry).
+// 765 points, then Perfect Match of those points in geb079's 3D field, with
+// configs/lidar3d.ini's [lidar3d] and the tracker's match parameters (its Lc), from 3 cm /
+// 1 deg off the truth (a tracker's prediction; BM_LidarMatchLc1 from 10 cm / 3 deg with
+// METHOD's Lc = 1 m, as global localisation matches). The sweep is the 20th of a simulated
+// run (pm-simulate robvigil --sensor lidar3d, 25 people, 1 m/s), as the rawlog reader
+// delivers it (with its odometry).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "pm/config/config.hpp"
 #include "pm/io/tum.hpp"
 #include "pm/mapbuild/tool.hpp"
 #include "pm/mapfile/pmmap.hpp"
@@ -25,12 +29,20 @@ struct Scene {
   pm::mapfile::MapData map;
   pm::sensors::PointSweep sweep;
   pm::Pose2D truth;
-  pm::sensors::Lidar3DParams params;  // configs/lidar3d.ini's defaults
+  pm::sensors::Lidar3DParams params;  // configs/lidar3d.ini's [lidar3d]
+  pm::match::MatchParams match;       // its tracker's: [match] with [tracking] match_lc_m
+  pm::Pose2D start;                   // 3 cm / 1 deg off the truth
 };
 
 const Scene& scene() {
   static const Scene s = [] {
     Scene sc;
+    const pm::config::LocalizeConfig cfg =
+        pm::config::loadLocalizeConfig(std::string(PM_SOURCE_DIR) + "/configs/lidar3d.ini");
+    sc.params = *cfg.lidar;
+    sc.match = cfg.localizer.tracking.match;
+    const double tracker_lc = cfg.localizer.tracking.tracking.match_lc_m;
+    if (tracker_lc > 0) sc.match.lc_m = tracker_lc;
     const auto dir = std::filesystem::temp_directory_path() / "pm_bench_lidar3d";
     std::filesystem::create_directories(dir);
     const std::string out = (dir / "geb079.pmmap").string();
@@ -56,6 +68,7 @@ const Scene& scene() {
       }
       break;
     }
+    sc.start = {sc.truth.x + 0.03, sc.truth.y - 0.015, sc.truth.theta + 1.0 * M_PI / 180};
     return sc;
   }();
   return s;
@@ -99,8 +112,24 @@ void BM_LidarStage(benchmark::State& state) {
   counters(state, st);
 }
 
-// Perfect Match of the stage's points in the 3D field.
+// Perfect Match of the stage's points in the 3D field, as the tracker matches.
 void BM_LidarMatch(benchmark::State& state) {
+  const Scene& sc = scene();
+  const pm::PointCloud pts = pm::sensors::lidarSweepToPoints(sc.sweep, sc.params);
+  pm::match::PerfectMatcher matcher(sc.match);
+  pm::match::MatchResult r;
+  for (auto _ : state) {
+    r = matcher.match(sc.map.field3d, pts, sc.start);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = double(pts.cols());
+  state.counters["rprop_iterations"] = r.iterations;
+  state.counters["error_m"] = std::hypot(r.pose.x - sc.truth.x, r.pose.y - sc.truth.y);
+}
+
+// The same points with METHOD's Lc = 1 m from 10 cm / 3 deg off (the figure before the
+// tracker's Lc, and how global localisation's hypotheses match).
+void BM_LidarMatchLc1(benchmark::State& state) {
   const Scene& sc = scene();
   const pm::PointCloud pts = pm::sensors::lidarSweepToPoints(sc.sweep, sc.params);
   pm::match::PerfectMatcher matcher;
@@ -115,14 +144,13 @@ void BM_LidarMatch(benchmark::State& state) {
   state.counters["error_m"] = std::hypot(r.pose.x - sc.truth.x, r.pose.y - sc.truth.y);
 }
 
-// One step: the stage and the match.
+// One step: the stage and the tracker's match.
 void BM_LidarStep(benchmark::State& state) {
   const Scene& sc = scene();
-  pm::match::PerfectMatcher matcher;
-  const pm::Pose2D start{sc.truth.x + 0.1, sc.truth.y - 0.05, sc.truth.theta + 3.0 * M_PI / 180};
+  pm::match::PerfectMatcher matcher(sc.match);
   for (auto _ : state) {
     const pm::PointCloud pts = pm::sensors::lidarSweepToPoints(sc.sweep, sc.params);
-    benchmark::DoNotOptimize(matcher.match(sc.map.field3d, pts, start));
+    benchmark::DoNotOptimize(matcher.match(sc.map.field3d, pts, sc.start));
   }
 }
 
@@ -130,6 +158,7 @@ BENCHMARK(BM_LidarBand)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LidarBandDeskew)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LidarStage)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LidarMatch)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LidarMatchLc1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LidarStep)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
