@@ -68,7 +68,7 @@ TEST(Lidar3DSeeds, DISABLED_PrintsTheSeedTable) {
           if (tall) spec.tall_fraction = std::atof(tall);
           for (const auto& path : configs) {
             const config::LocalizeConfig cfg = config::loadLocalizeConfig(path);
-            const LidarResult r = localise(spec, false, true, &cfg);
+            const LidarResult r = localise(spec, false, !cfg.lidar || cfg.lidar->deskew, &cfg);
             std::printf("%s %s m/s, %s people, seed %s, %s: %zu sweeps, %zu poses, %.0f points, mean %.4f m / "
                         "%.3f deg, max %.3f m, NEES %.2f / %.2f, unexplained %.3f\n",
                         m.c_str(), speed.c_str(), people.c_str(), seed.c_str(), path.c_str(), r.sweeps,
