@@ -308,19 +308,21 @@ TEST(RobotVelodyne, Vlp16PcapThroughMrptsDriverLocalisesAlongTheTruth) {
   std::printf("pm-robot's session rawlog through the stage: %zu steps, mean %.4f m, max %.4f m, "
               "mean heading %.3f deg\n", session.steps, session.mean_m, session.max_m, session.mean_heading_deg);
   EXPECT_EQ(session.steps, r.sweeps.size());
-  EXPECT_LE(session.mean_m, 0.02);
+  EXPECT_LE(session.mean_m, 0.012);  // measured 0.0067 m (times from the azimuth, below)
   std::printf("pm-robot, VLP-16 pcap through CVelodyneScanner, geb079 4 s at 1 m/s, 25 people: %zu steps, "
               "mean %.4f m, max %.4f m, mean heading %.3f deg (cycles with two sweeps: %zu)\n",
               steps.size(), got.mean_m, got.max_m, got.mean_heading_deg, bursts);
-  // The rawlog path gives 0.0083 m, max 0.022 m, 0.048 deg on this run; through the packets
-  // 0.0131 m, max 0.028 m, 0.111 deg, because MRPT's decoder reads one of the two firings of
-  // each block (half the returns, 0.4 deg apart) and places laser k 5k/6 x 0.01 deg further
-  // on than the simulator fired it (the VLP-16's laser timing: up to 0.13 deg for the upper
-  // beams the band holds, a turn of the cloud the heading takes). The bounds leave 50 %
-  // above that for another machine's timing (a cycle with two sweeps): a tracked run.
-  EXPECT_LE(got.mean_m, 0.02);
+  // With configs/lidar3d.ini's calibrated stage the rawlog path gives 0.0051 m, max 0.0163
+  // m, 0.054 deg on this run; through the packets 0.0057 m, max 0.0118 m, 0.098 deg (before
+  // the tracker's own Lc: 0.0083 / 0.0131 m). The heading is worse through the packets
+  // because MRPT's decoder reads one of the two firings of each block (half the returns,
+  // 0.4 deg apart) and places laser k 5k/6 x 0.01 deg further on than the simulator fired
+  // it (the VLP-16's laser timing: up to 0.13 deg for the upper beams the band holds, a
+  // turn of the cloud the heading takes). The bounds leave about 75 % above that for
+  // another machine's timing (a cycle with two sweeps): a tracked run within a centimetre.
+  EXPECT_LE(got.mean_m, 0.01);
   EXPECT_LE(got.mean_heading_deg, 0.17);
-  EXPECT_LE(got.max_m, 0.045);
+  EXPECT_LE(got.max_m, 0.025);
 }
 
 // The pm-robot program (runRobot, as from the command line) with the same pcap file and no

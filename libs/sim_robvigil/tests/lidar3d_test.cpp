@@ -50,7 +50,7 @@ TEST(Lidar3DRun, LargerBuildingAt1MsWith25PeopleTracksWithinACentimetre) {
 // the ranges are the same. The trajectories agree within 5 mm, not 1 mm: the bag's
 // float32 angle_increment differs from the rawlog's double by 2e-10 rad a beam (under
 // 1 um at 5 m), and RPROP's stopping rule turns such a difference into up to 4 mm
-// (measured 3.7 mm) on a run whose own error is 28 mm.
+// (measured 1.93 mm, 3.7 mm in an earlier build) on a run whose own error is 27 mm.
 TEST(Lidar3DRun, TheTiltingLaserThroughTfGivesTheRawlogsPosesAndTrajectory) {
   LidarRun spec;
   spec.sensor = sim_robvigil::SimSensor::kTilting;
