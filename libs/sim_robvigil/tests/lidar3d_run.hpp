@@ -192,13 +192,10 @@ inline LidarResult localise(const LidarRun& spec, bool from_bag, bool deskew = t
   return res;
 }
 
-// How far each sweep's stage points lie from the map's surfaces when placed at the true
-// pose of the sweep's stamp: the median over all points of |D| (the field's distance),
-// so people and far-off clutter do not weigh; deskew or not.
-inline double medianDistanceAtTruth(const LidarRun& spec, bool deskew) {
+// |D| (the field's distance) of every stage point of the run's sweeps, each sweep placed at
+// the true pose of its stamp: how far the points lie from the map's surfaces.
+inline std::vector<float> distancesAtTruth(const LidarRun& spec, const config::LocalizeConfig& cfg) {
   const std::string dir = simulated(spec);
-  config::LocalizeConfig cfg = lidarConfig();
-  cfg.lidar->deskew = deskew;
   const auto stage = sensor_stage::makeSensorStage(cfg, {});
   const std::vector<io::TumPose> truth = io::readTum(dir + "/truth.tum");
   const mapfile::MapData& map = bandMap(spec.map);
@@ -219,6 +216,14 @@ inline double medianDistanceAtTruth(const LidarRun& spec, bool deskew) {
     map.matchField().sample(world, out.data());
     for (const field::Sample& x : out) d.push_back(std::abs(x.d));
   }
+  return d;
+}
+
+// The median of distancesAtTruth, deskew or not: people and far-off clutter do not weigh.
+inline double medianDistanceAtTruth(const LidarRun& spec, bool deskew) {
+  config::LocalizeConfig cfg = lidarConfig();
+  cfg.lidar->deskew = deskew;
+  std::vector<float> d = distancesAtTruth(spec, cfg);
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
   return d.empty() ? 0.0 : d[d.size() / 2];
 }

@@ -9,6 +9,8 @@
 //       --gtest_filter='Lidar3DSeeds.*'   (one command line)
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <sstream>
 
@@ -28,28 +30,9 @@ std::vector<std::string> listFromEnv(const char* name, const std::string& fallba
 // The fraction of a run's stage points that lie more than 0.1 m from the map's surfaces
 // at the true pose: what the map does not explain (people, and the band top's d_max).
 double unexplainedAtTruth(const LidarRun& spec, const config::LocalizeConfig& cfg) {
-  const std::string dir = simulated(spec);
-  const auto stage = sensor_stage::makeSensorStage(cfg, {});
-  const std::vector<io::TumPose> truth = io::readTum(dir + "/truth.tum");
-  const mapfile::MapData& map = bandMap(spec.map);
-  std::size_t n = 0, off = 0, k = 0;
-  for (const replay::ReplayEvent& e : mrpt_io::readRawlog(dir + "/log.rawlog").events) {
-    if (!stage->isStep(e)) continue;
-    while (k + 1 < truth.size() && truth[k].t < e.t - 1e-3) ++k;
-    const Pose2D& gt = truth[k].pose;
-    const PointCloud pts = sensor_stage::stepPoints(*stage, e, dir);
-    PointCloud world(3, pts.cols());
-    const float c = float(std::cos(gt.theta)), s = float(std::sin(gt.theta));
-    for (Eigen::Index i = 0; i < pts.cols(); ++i) {
-      world.col(i) << float(gt.x) + c * pts(0, i) - s * pts(1, i), float(gt.y) + s * pts(0, i) + c * pts(1, i),
-          pts(2, i);
-    }
-    std::vector<field::Sample> out(static_cast<std::size_t>(pts.cols()));
-    map.matchField().sample(world, out.data());
-    for (const field::Sample& x : out) off += std::abs(x.d) > 0.1 ? 1 : 0;
-    n += out.size();
-  }
-  return n ? double(off) / double(n) : 0.0;
+  const std::vector<float> d = distancesAtTruth(spec, cfg);
+  const auto off = std::count_if(d.begin(), d.end(), [](float x) { return x > 0.1f; });
+  return d.empty() ? 0.0 : double(off) / double(d.size());
 }
 
 TEST(Lidar3DSeeds, DISABLED_PrintsTheSeedTable) {
