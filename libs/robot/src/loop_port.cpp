@@ -58,6 +58,31 @@ PoseMessage LoopPort::addScan(const ShellScan& s) {
   return out;
 }
 
+PoseMessage LoopPort::addSweep(const ShellSweep& s) {
+  if (!loop_) throw std::logic_error("LoopPort::addSweep before a map");
+  // The readings across the sweep that the loop has not had yet, then the stamp's, as a
+  // bag's odometry before its cloud in pm-localize (the tracker predicts through them).
+  for (const sensors::OdometrySample& o : s.sweep.odometry) {
+    if (o.t <= last_odometry_t_ || o.t >= s.sweep.t) continue;
+    loop_->odometry(o.t, o.pose);
+    last_odometry_t_ = o.t;
+  }
+  if (s.sweep.t > last_odometry_t_) {
+    loop_->odometry(s.sweep.t, s.odometry);
+    last_odometry_t_ = s.sweep.t;
+  }
+  const double t = s.sweep.t;
+  std::optional<PoseMessage> m = loop_->sweep(s.sweep);
+  PoseMessage out = m ? *m : loop_->status(t);
+  out.sequence = loop_->published();
+  loop_->publish(out);
+  return out;
+}
+
+StepSensor LoopPort::steps() const {
+  return cfg_.localize.lidar ? StepSensor::kSweeps : StepSensor::kScans;
+}
+
 void LoopPort::addCompass(double t, double heading_rad) {
   if (loop_) loop_->compass(t, heading_rad);
 }

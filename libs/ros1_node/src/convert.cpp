@@ -70,6 +70,23 @@ PointCloud toPointCloud(const sensor_msgs::PointCloud2& msg) {
   return out;
 }
 
+sensors::PointSweep toPointSweep(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& mount,
+                                 const std::string& label) {
+  rosbag::PointCloud2View v;
+  v.stamp_s = toSeconds(msg.header.stamp);
+  v.height = msg.height;
+  v.width = msg.width;
+  v.point_step = msg.point_step;
+  v.is_bigendian = msg.is_bigendian != 0;
+  for (const sensor_msgs::PointField& f : msg.fields)
+    v.fields.push_back(rosbag::PointFieldMsg{f.name, f.offset, f.datatype, f.count});
+  v.data = std::string_view(reinterpret_cast<const char*>(msg.data.data()), msg.data.size());
+  sensors::PointSweep s = rosbag::pointCloud2ToSweep(v);
+  s.label = label;
+  s.sensor_pose = mount;
+  return s;
+}
+
 std::optional<double> compassHeading(const sensor_msgs::Imu& msg) {
   mrpt::obs::CObservationIMU imu;
   if (!mrpt::ros1bridge::fromROS(msg, imu) || !imu.has(mrpt::obs::IMU_ORI_QUAT_W)) {

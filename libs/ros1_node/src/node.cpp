@@ -91,6 +91,9 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
       tf_listener_(tf_buffer_, nh_),
       scans_(tf_buffer_, ScanTfParams{params_.odom_frame_id, params_.base_frame_id,
                                       params_.transform_tolerance}),
+      clouds_(tf_buffer_, ScanTfParams{params_.odom_frame_id, params_.base_frame_id,
+                                       params_.transform_tolerance}),
+      sweeps_(port.steps() == robot::StepSensor::kSweeps),
       smoother_(params_.smooth_corrections_s) {
   params_.validate();
   // A queue of 100 (AMCL's is 2): a consumer busy for a moment still gets every pose.
@@ -98,6 +101,8 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
   cloud_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particlecloud", 2, true);
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   scan_sub_ = nh_.subscribe("scan", 100, &Node::onScan, this);
+  // A Velodyne's 10 Hz clouds of ~1 MB: a short queue (a busy node drops the oldest).
+  if (sweeps_) cloud_sub_ = nh_.subscribe("points", 10, &Node::onCloud, this);
   initial_pose_sub_ = nh_.subscribe("initialpose", 2, &Node::onInitialPose, this);
   if (params_.use_map_topic) map_sub_ = nh_.subscribe("map", 1, &Node::onMap, this);
   if (params_.use_imu) imu_sub_ = nh_.subscribe("imu", 100, &Node::onImu, this);
@@ -106,7 +111,10 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
   // Scans waiting for tf leave on the next scan or, at the latest, on this timer.
   const double drain_s = std::clamp(params_.transform_tolerance / 4, 0.005, 0.05);
   drain_timer_ =
-      nh_.createTimer(ros::Duration(drain_s), [this](const ros::TimerEvent&) { drainScans(); });
+      nh_.createTimer(ros::Duration(drain_s), [this](const ros::TimerEvent&) {
+        drainScans();
+        drainClouds();
+      });
   if (params_.save_pose_rate > 0) {
     save_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.save_pose_rate),
                                   [this](const ros::TimerEvent&) { saveLastPose(); });
@@ -114,6 +122,14 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
 }
 
 void Node::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+  if (sweeps_) {  // the config's steps are a 3D lidar's: a scan has no stage to go through
+    if (wallThrottle(last_refuse_log_, 5.0)) {
+      ROS_WARN("pm_localize_node: scan on %s refused: the config's [lidar3d] stage takes "
+               "PointCloud2 sweeps on %s", scan_sub_.getTopic().c_str(),
+               cloud_sub_.getTopic().c_str());
+    }
+    return;
+  }
   std::string frame = msg->header.frame_id;
   if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
   scans_.push(msg, frame, msg->header.stamp,
@@ -133,14 +149,64 @@ void Node::drainScans() {
       });
 }
 
-void Node::step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransforms& tf) {
-  if (!port_.hasMap()) {
-    if (wallThrottle(last_drop_log_, 5.0)) {
-      ROS_WARN("pm_localize_node: no map yet (waiting for %s), scan dropped",
-               params_.use_map_topic ? "the map topic" : "map_file");
+void Node::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  std::string frame = msg->header.frame_id;
+  if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
+  clouds_.push(msg, frame, msg->header.stamp,
+               {ros::Time::now().toSec(), ros::WallTime::now().toSec()});
+  drainClouds();
+}
+
+void Node::drainClouds() {
+  clouds_.drain(
+      {ros::Time::now().toSec(), ros::WallTime::now().toSec()},
+      [this](sensor_msgs::PointCloud2::ConstPtr&& msg, const ScanTransforms& tf) {
+        stepSweep(msg, tf);
+      },
+      [this](sensor_msgs::PointCloud2::ConstPtr&& msg, const std::string& why) {
+        if (wallThrottle(last_drop_log_, 1.0)) {
+          ROS_WARN("pm_localize_node: cloud at %.6f dropped: %s", msg->header.stamp.toSec(),
+                   why.c_str());
+        }
+      });
+}
+
+bool Node::readyToStep(const char* what) {
+  if (port_.hasMap()) return true;
+  if (wallThrottle(last_drop_log_, 5.0)) {
+    ROS_WARN("pm_localize_node: no map yet (waiting for %s), %s dropped",
+             params_.use_map_topic ? "the map topic" : "map_file", what);
+  }
+  return false;
+}
+
+// The deskew's odometry from tf every 10 ms across the sweep: fine enough that tf2's own
+// interpolation between the robot's readings (50 Hz and slower) is what the deskew sees.
+constexpr double kSweepOdometryStepS = 0.01;
+
+void Node::stepSweep(const sensor_msgs::PointCloud2::ConstPtr& msg, const ScanTransforms& tf) {
+  if (!readyToStep("cloud")) return;
+  robot::PoseMessage m;
+  try {
+    robot::ShellSweep s{toPointSweep(*msg, tf.mount, cloud_sub_.getTopic()), tf.odometry};
+    const float oldest = s.sweep.dt_s.empty()
+                             ? 0.0f
+                             : *std::min_element(s.sweep.dt_s.begin(), s.sweep.dt_s.end());
+    s.sweep.odometry =
+        odometryAcross(tf_buffer_, ScanTfParams{params_.odom_frame_id, params_.base_frame_id, 0.0},
+                       msg->header.stamp, -std::min(0.0, double{oldest}), kSweepOdometryStepS);
+    m = port_.addSweep(s);
+  } catch (const std::exception& e) {  // a layout it cannot decode, a sweep the stage refuses
+    if (wallThrottle(last_drop_log_, 1.0)) {
+      ROS_WARN("pm_localize_node: cloud at %.6f dropped: %s", msg->header.stamp.toSec(), e.what());
     }
     return;
   }
+  publish(m, msg->header.stamp, tf.odometry);
+}
+
+void Node::step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransforms& tf) {
+  if (!readyToStep("scan")) return;
   robot::ShellScan s{toLaserScan(*msg, tf.mount, scan_sub_.getTopic()), tf.odometry};
   robot::PoseMessage m;
   try {

@@ -2,6 +2,9 @@
 
 #include <tf2/exceptions.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "pm/ros1_node/convert.hpp"
 
 namespace pm::ros1_node {
@@ -30,6 +33,25 @@ TfLookup lookupAtStamp(const tf2::BufferCore& buffer, const ScanTfParams& p,
   } catch (const tf2::TransformException& e) {
     out.status = TfLookup::Status::kFailed;
     out.why = e.what();
+  }
+  return out;
+}
+
+std::vector<sensors::OdometrySample> odometryAcross(const tf2::BufferCore& buffer,
+                                                    const ScanTfParams& p, const ros::Time& stamp,
+                                                    double span_s, double step_s) {
+  std::vector<sensors::OdometrySample> out;
+  const double span = std::clamp(span_s, 0.0, 0.5);
+  // Enough steps to reach the sweep's oldest point (one more when it falls between two).
+  const int n = static_cast<int>(std::ceil(span / step_s - 1e-9));
+  for (int k = n; k >= 0; --k) {
+    const ros::Time at = stamp - ros::Duration(k * step_s);
+    try {
+      const auto odom = buffer.lookupTransform(p.odom_frame, p.base_frame, at);
+      out.push_back({toSeconds(at), planar(toIsometry(odom.transform))});
+    } catch (const tf2::TransformException&) {
+      // Older than tf holds (the first sweeps of a run): the deskew extends the rest.
+    }
   }
   return out;
 }

@@ -90,3 +90,23 @@ pm_ros_python_tests(loop_node_ros_test LoopNodeThroughRos ${CMAKE_CURRENT_SOURCE
         test_the_installed_launch_file_starts_the_node
   ENV "PM_BUILD_DIR=${PROJECT_BINARY_DIR};PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_MAP_BUILD=$<TARGET_FILE:pm-map-build>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_INTEL_BAG600=${PM_ROS1_BAGS}/intel-600.bag;PM_INTEL_MAP=${PM_ROS1_MAPS}/intel.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/radish.ini"
   FIXTURES ros1_intel_bag ros1_intel_map)
+
+# The real node with a 3D lidar (issue 25): pm-simulate's VLP-16 in geb079 (3 s at 1 m/s,
+# 25 people) as a ROS 1 bag, played through a real master, against pm-localize on the
+# same bag; the map is pm-map-build's band of the OctoMap, as docs/lidar3d.md builds it.
+set(PM_ROS1_LIDAR ${PROJECT_BINARY_DIR}/ros1-lidar)
+file(MAKE_DIRECTORY ${PM_ROS1_LIDAR})
+add_test(NAME ros1_make_lidar_run
+         COMMAND pm-map-build ${PM_SHARED_DATASETS}/octomap/geb079.bt
+                 --out ${PM_ROS1_LIDAR}/geb079.pmmap --quiet)
+add_test(NAME ros1_make_lidar_bag
+         COMMAND pm-simulate robvigil --sensor lidar3d --map ${PM_SHARED_DATASETS}/octomap/geb079.bt
+                 --out ${PM_ROS1_LIDAR}/run --seconds 3 --people 25 --speed 1 --no-planar
+                 --bag ${PM_ROS1_LIDAR}/run/run.bag)
+set_tests_properties(ros1_make_lidar_run ros1_make_lidar_bag PROPERTIES
+  FIXTURES_SETUP ros1_lidar_run LABELS "dataset;ros" TIMEOUT 300)
+pm_ros_python_tests(lidar_node_ros_test LidarNodeThroughRos ${CMAKE_CURRENT_SOURCE_DIR}
+  CASES test_simulated_lidar_bag_every_sweep_gives_pm_localizes_pose_within_1mm
+        test_a_scan_is_refused_and_the_node_waits_for_clouds
+  ENV "PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_LIDAR_RUN=${PM_ROS1_LIDAR}/run;PM_LIDAR_MAP=${PM_ROS1_LIDAR}/geb079.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/lidar3d.ini"
+  FIXTURES ros1_lidar_run)

@@ -30,6 +30,12 @@ class FakePort : public pm::robot::LocaliserPort {
     last_ = pm::robot::SavedPose{s.scan.t, out.pose, 0.01, 0.02, 0.003};
     return out;
   }
+  // The fake's steps are scans; a 3D lidar's sweeps are the loop port's (loop_node_ros_test).
+  pm::robot::PoseMessage addSweep(const pm::robot::ShellSweep& s) override {
+    line("SWEEP %.9f %zu", s.sweep.t, static_cast<std::size_t>(s.sweep.points.cols()));
+    return {};
+  }
+  pm::robot::StepSensor steps() const override { return pm::robot::StepSensor::kScans; }
   void addCompass(double t, double h) override { line("COMPASS %.9f %.9f", t, h); }
   pm::robot::CommandOutcome apply(const pm::command::Command& c) override {
     if (const auto* s = std::get_if<pm::command::SetPose>(&c)) {

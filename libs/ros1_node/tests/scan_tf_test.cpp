@@ -55,6 +55,27 @@ TEST_F(ScanTf, FutureStampWaitsPastStampFails) {
   EXPECT_NE(past.why.find("past"), std::string::npos) << past.why;
 }
 
+// A 3D lidar sweep's deskew odometry: every step from the stamp back over the span, oldest
+// first, each the straight line between the two hand-set samples (x from 1 to 2, yaw from
+// 0 to 0.2 over 10 s to 11 s); a time before the buffer's first sample is left out.
+TEST_F(ScanTf, SweepOdometryIsSampledAcrossTheSpanOldestFirst) {
+  const auto s = odometryAcross(buffer_, params_, ros::Time(10.5), 0.1, 0.025);
+  ASSERT_EQ(s.size(), 5u);  // 10.4, 10.425, 10.45, 10.475, 10.5
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double t = 10.4 + 0.025 * static_cast<double>(i);
+    EXPECT_NEAR(s[i].t, t, 1e-9);
+    EXPECT_NEAR(s[i].pose.x, 1.0 + (t - 10.0), 1e-9);
+    EXPECT_NEAR(s[i].pose.theta, 0.2 * (t - 10.0), 1e-9);
+  }
+  EXPECT_EQ(s.back().t, 10.5);  // the stamp itself, exactly: the pose the step estimates
+  // A span reaching before 10 s: the times tf cannot give are left out; 0.5 s at most.
+  const auto early = odometryAcross(buffer_, params_, ros::Time(10.1), 2.0, 0.1);
+  ASSERT_EQ(early.size(), 2u);  // 10.0 and 10.1 (9.6 .. 9.9 are older than the buffer)
+  EXPECT_NEAR(early.front().t, 10.0, 1e-9);
+  // No span (a sweep without per-point times): the stamp alone.
+  EXPECT_EQ(odometryAcross(buffer_, params_, ros::Time(10.5), 0.0, 0.01).size(), 1u);
+}
+
 // The first scans of a run: one odometry sample in the buffer, a scan stamped after it.
 // tf2 says "only time T is in the buffer" (not "into the future"): the scan waits for the
 // second sample instead of being dropped (seen as 2 of 600 scans dropped on a loaded machine).

@@ -171,8 +171,8 @@ std::size_t fieldSize(std::uint8_t type) {
   return type <= 8 ? sizes[type] : 0;
 }
 
-const PointFieldMsg* findField(const PointCloud2Msg& m, const std::string& name) {
-  for (const PointFieldMsg& f : m.fields) {
+const PointFieldMsg* findField(const std::vector<PointFieldMsg>& fields, const std::string& name) {
+  for (const PointFieldMsg& f : fields) {
     if (f.name == name) return &f;
   }
   return nullptr;
@@ -184,10 +184,10 @@ struct TimeField {
   double scale = 1.0;     // to seconds
   bool absolute = false;  // seconds since the epoch, not after the stamp
 };
-TimeField timeField(const PointCloud2Msg& m) {
-  if (const PointFieldMsg* f = findField(m, "time")) return {f, 1.0, false};
-  if (const PointFieldMsg* f = findField(m, "t")) return {f, f->datatype >= 7 ? 1.0 : 1e-9, false};
-  if (const PointFieldMsg* f = findField(m, "timestamp")) return {f, 1.0, true};
+TimeField timeField(const std::vector<PointFieldMsg>& fields) {
+  if (const PointFieldMsg* f = findField(fields, "time")) return {f, 1.0, false};
+  if (const PointFieldMsg* f = findField(fields, "t")) return {f, f->datatype >= 7 ? 1.0 : 1e-9, false};
+  if (const PointFieldMsg* f = findField(fields, "timestamp")) return {f, 1.0, true};
   return {};
 }
 
@@ -294,8 +294,20 @@ PointCloud2Msg decodePointCloud2(std::string_view bytes, Encoding enc) {
 }
 
 sensors::PointSweep pointCloud2ToSweep(const PointCloud2Msg& m) {
-  const PointFieldMsg* f[3] = {findField(m, "x"), findField(m, "y"), findField(m, "z")};
-  const TimeField tf = timeField(m);
+  PointCloud2View v;
+  v.stamp_s = m.header.stampSeconds();
+  v.height = m.height;
+  v.width = m.width;
+  v.point_step = m.point_step;
+  v.is_bigendian = m.is_bigendian;
+  v.fields = m.fields;
+  v.data = m.data;
+  return pointCloud2ToSweep(v);
+}
+
+sensors::PointSweep pointCloud2ToSweep(const PointCloud2View& m) {
+  const PointFieldMsg* f[3] = {findField(m.fields, "x"), findField(m.fields, "y"), findField(m.fields, "z")};
+  const TimeField tf = timeField(m.fields);
   const std::uint64_t n = std::uint64_t{m.width} * m.height;
   if (!f[0] || !f[1] || !f[2]) throw DecodeError(0, "PointCloud2 without x, y, z fields");
   if (m.is_bigendian) throw DecodeError(0, "big-endian PointCloud2 data is not supported");
@@ -308,7 +320,7 @@ sensors::PointSweep pointCloud2ToSweep(const PointCloud2Msg& m) {
       throw DecodeError(0, "PointCloud2 field '" + p->name + "' lies outside the point");
   }
   sensors::PointSweep s;
-  s.t = m.header.stampSeconds();
+  s.t = m.stamp_s;
   s.points.resize(3, static_cast<Eigen::Index>(n));
   Eigen::Index k = 0;
   for (std::uint64_t i = 0; i < n; ++i) {

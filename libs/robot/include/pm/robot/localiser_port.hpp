@@ -15,6 +15,7 @@
 #include "pm/robot/last_pose.hpp"
 #include "pm/robot/pose_message.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::robot {
 
@@ -22,6 +23,18 @@ struct ShellScan {
   sensors::LaserScan scan;  // t = the header stamp; sensor_pose = the mounting at that stamp
   Pose2D odometry;          // odometry frame -> base frame at the scan's stamp
 };
+
+// A 3D lidar's sweep (issue 25): its points and per-point times, sensor_pose = the mounting
+// at its stamp, odometry = the readings across the sweep for its deskew (oldest first, the
+// newest at the stamp: the pose the step estimates).
+struct ShellSweep {
+  sensors::PointSweep sweep;
+  Pose2D odometry;  // odometry frame -> base frame at the sweep's stamp
+};
+
+// What the localiser's steps are, so the shell subscribes to the right sensor: a 2D or
+// tilting laser's scans, or a 3D lidar's sweeps (a config with [lidar3d]).
+enum class StepSensor { kScans, kSweeps };
 
 // A map that arrived as an occupancy grid (the `map` topic, the set_map service), its
 // cells classified and placed as pm-map-build does for a map_server map.
@@ -41,6 +54,9 @@ class LocaliserPort {
 
   // One localiser step on a scan: the message to publish (pose_t_s = the scan's time).
   virtual PoseMessage addScan(const ShellScan& s) = 0;
+  // One localiser step on a 3D lidar's sweep (only when steps() is kSweeps).
+  virtual PoseMessage addSweep(const ShellSweep& s) = 0;
+  virtual StepSensor steps() const = 0;
   virtual void addCompass(double t, double heading_rad) = 0;
   // Set pose, relocalise, switch map by name or path (the same three as pm-robot's
   // command datagram); the pose in a command has passed command::checkPose.

@@ -41,6 +41,8 @@ class LoopPort : public LocaliserPort {
   ~LoopPort() override;
 
   PoseMessage addScan(const ShellScan& s) override;
+  PoseMessage addSweep(const ShellSweep& s) override;
+  StepSensor steps() const override;
   void addCompass(double t, double heading_rad) override;
   CommandOutcome apply(const command::Command& c) override;
   CommandOutcome setMap(ShellMap map, std::optional<command::PoseWithCovariance> pose) override;
@@ -60,6 +62,7 @@ class LoopPort : public LocaliserPort {
   LoopPortOptions opt_;
   std::ostream& log_;
   std::unique_ptr<RobotLoop> loop_;
+  double last_odometry_t_ = -1e300;  // the newest odometry handed to the loop
 };
 
 // A RobotConfig for a shell from a pm-localize INI (configs/radish.ini): its stage

@@ -30,6 +30,7 @@
 #include "pm/common/pose.hpp"
 #include "pm/mapbuild/build.hpp"
 #include "pm/sensors/laser_scan.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::ros1_node {
 
@@ -43,6 +44,13 @@ sensors::LaserScan toLaserScan(const sensor_msgs::LaserScan& msg, const Eigen::I
 
 // The points (x, y, z) of a PointCloud2 in its own frame; empty for a cloud without x, y, z.
 PointCloud toPointCloud(const sensor_msgs::PointCloud2& msg);
+
+// A 3D lidar's cloud as a sweep, decoded as the bag reader decodes a bag's (libs/rosbag's
+// pointCloud2ToSweep: x, y, z, NaN points dropped, the per-point `time`, `t` or
+// `timestamp`); t = the header stamp, sensor_pose = mount, odometry left to the caller.
+// Throws rosbag::DecodeError for a layout it cannot read.
+sensors::PointSweep toPointSweep(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& mount,
+                                 const std::string& label);
 
 // The yaw of the orientation, none when the Imu says it has none (covariance[0] = -1).
 std::optional<double> compassHeading(const sensor_msgs::Imu& msg);

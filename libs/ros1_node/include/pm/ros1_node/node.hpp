@@ -2,7 +2,8 @@
 // pm_localize_node's ROS shell (docs/ros.md, "Running on a ROS robot"): AMCL's topics,
 // services and tf, converted to the project's types and handed to a LocaliserPort (the
 // loop object pm-robot drives), whose answers are published back.
-//   subscribes  scan (LaserScan), initialpose (PoseWithCovarianceStamped), map
+//   subscribes  scan (LaserScan), or points (PointCloud2) when the config has the 3D
+//               lidar's [lidar3d] stage (scans are then refused), initialpose (PoseWithCovarianceStamped), map
 //               (OccupancyGrid, with use_map_topic), imu (Imu, with use_imu); tf
 //   publishes   amcl_pose (PoseWithCovarianceStamped), particlecloud (PoseArray, the
 //               hypotheses), /diagnostics (DiagnosticArray), tf global -> odom
@@ -15,6 +16,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -54,8 +56,12 @@ class Node {
   void onImu(const sensor_msgs::Imu::ConstPtr& msg);
   bool onGlobalLocalization(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool onSetMap(nav_msgs::SetMap::Request& req, nav_msgs::SetMap::Response& res);
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void drainScans();
+  void drainClouds();
+  bool readyToStep(const char* what);  // false (a throttled line) until a map is there
   void step(const sensor_msgs::LaserScan::ConstPtr& msg, const ScanTransforms& tf);
+  void stepSweep(const sensor_msgs::PointCloud2::ConstPtr& msg, const ScanTransforms& tf);
   void publish(const robot::PoseMessage& m, const ros::Time& stamp, const Pose2D& odometry);
   void publishDiagnostics(const robot::PoseMessage& m, const ros::Time& stamp);
   std::optional<command::PoseWithCovariance> checkedPose(
@@ -68,15 +74,18 @@ class Node {
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   ScanTfQueue<sensor_msgs::LaserScan::ConstPtr> scans_;
-  ros::Subscriber scan_sub_, initial_pose_sub_, map_sub_, imu_sub_;
+  ScanTfQueue<sensor_msgs::PointCloud2::ConstPtr> clouds_;  // a 3D lidar's, waiting for tf
+  bool sweeps_ = false;  // the port's steps are a 3D lidar's sweeps
+  ros::Subscriber cloud_sub_, scan_sub_, initial_pose_sub_, map_sub_, imu_sub_;
   ros::Publisher pose_pub_, cloud_pub_, diag_pub_;
   ros::ServiceServer global_srv_, set_map_srv_;
   ros::Timer drain_timer_, save_timer_;
   bool map_received_ = false;
   std::optional<robot::RobotState> last_state_;
   ros::Time last_diagnostics_;
-  double last_drop_log_ = 0.0;
-  CorrectionSmoother smoother_;  // smooth_corrections_s  // wall clock of the last "scan dropped" line
+  double last_drop_log_ = 0.0;    // wall clock of the last "scan dropped" line
+  double last_refuse_log_ = 0.0;  // ... of the last "scan refused" (a lidar config) line
+  CorrectionSmoother smoother_;   // smooth_corrections_s
 };
 
 // The node's main(): ros::init (without roscpp's SIGINT handler), the private parameters

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "pm/common/pose.hpp"
+#include "pm/sensors/lidar3d.hpp"
 
 namespace pm::ros1_node {
 
@@ -42,6 +43,15 @@ struct TfLookup {
 };
 TfLookup lookupAtStamp(const tf2::BufferCore& buffer, const ScanTfParams& p,
                        const std::string& laser_frame, const ros::Time& stamp);
+
+// A 3D lidar sweep's odometry for its deskew (pm/sensors/lidar3d.hpp): odom -> base
+// looked up in tf every `step_s` from the stamp back over `span_s` (the sweep's oldest
+// point, at most 0.5 s), oldest first, the last one at the stamp; a time tf cannot give
+// (older than its buffer) is left out. tf2 interpolates between its own samples, so these
+// lie on the odometry the robot published.
+std::vector<sensors::OdometrySample> odometryAcross(const tf2::BufferCore& buffer,
+                                                    const ScanTfParams& p, const ros::Time& stamp,
+                                                    double span_s, double step_s);
 
 // A FIFO of scans waiting for their transforms. T is whatever the node keeps per scan.
 template <typename T>

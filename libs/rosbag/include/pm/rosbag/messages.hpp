@@ -89,6 +89,18 @@ PointCloud2Msg decodePointCloud2(std::string_view bytes, Encoding enc);
 // point, data shorter than width * height * point_step, or big-endian data.
 sensors::PointSweep pointCloud2ToSweep(const PointCloud2Msg& m);
 
+// The same over a cloud's layout and its point bytes held elsewhere (a live
+// sensor_msgs::PointCloud2 in the ROS node, without copying its data into a PointCloud2Msg):
+// what both the bag reader and the node decode, so the two see the same sweep.
+struct PointCloud2View {
+  double stamp_s = 0.0;  // the header stamp (Header::stampSeconds)
+  std::uint32_t height = 0, width = 0, point_step = 0;
+  bool is_bigendian = false;
+  std::vector<PointFieldMsg> fields;
+  std::string_view data;
+};
+sensors::PointSweep pointCloud2ToSweep(const PointCloud2View& v);
+
 // The double nearest to sec + nanosec / 1e9, correctly rounded (through the decimal
 // text): a stamp split exactly from a decimal time (a CARMEN log's "976052857.337530")
 // gives back the very double that text parses to, where sec + nanosec * 1e-9 can be a
