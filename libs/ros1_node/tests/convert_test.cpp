@@ -129,6 +129,51 @@ TEST(RosConvert, PointCloud2PointsAreRead) {
   EXPECT_EQ(p(2, 1), 0.25f);
 }
 
+// A Velodyne driver's layout (x, y, z, intensity FLOAT32, ring UINT16, time FLOAT32 s
+// after the stamp), one point without a return (NaN): the sweep holds the two returns,
+// their times, the mounting, the stamp and the label; the same layout with Ouster's `t`
+// (UINT32 ns after the stamp) gives the same times.
+TEST(RosConvert, PointCloud2BecomesASweepWithItsPerPointTimes) {
+  for (const bool ouster : {false, true}) {
+    sensor_msgs::PointCloud2 c;
+    c.header.stamp = ros::Time(100, 250000000);
+    sensor_msgs::PointCloud2Modifier mod(c);
+    mod.setPointCloud2Fields(6, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
+                             sensor_msgs::PointField::FLOAT32, "z", 1,
+                             sensor_msgs::PointField::FLOAT32, "intensity", 1,
+                             sensor_msgs::PointField::FLOAT32, "ring", 1,
+                             sensor_msgs::PointField::UINT16, ouster ? "t" : "time", 1,
+                             ouster ? sensor_msgs::PointField::UINT32
+                                    : sensor_msgs::PointField::FLOAT32);
+    mod.resize(3);
+    const float xs[] = {1.0f, std::nanf(""), -4.0f}, zs[] = {3.0f, 1.0f, 0.25f};
+    const double dts[] = {-0.075, -0.05, -0.025};
+    sensor_msgs::PointCloud2Iterator<float> x(c, "x"), y(c, "y"), z(c, "z");
+    for (int i = 0; i < 3; ++i, ++x, ++y, ++z) *x = xs[i], *y = 2.0f, *z = zs[i];
+    if (ouster) {
+      sensor_msgs::PointCloud2Iterator<std::uint32_t> t(c, "t");
+      for (int i = 0; i < 3; ++i, ++t) *t = static_cast<std::uint32_t>(std::lround(-dts[i] * 1e9));
+    } else {
+      sensor_msgs::PointCloud2Iterator<float> t(c, "time");
+      for (int i = 0; i < 3; ++i, ++t) *t = static_cast<float>(dts[i]);
+    }
+    Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+    mount.translation() << 0.1, 0.0, 1.2;
+    const sensors::PointSweep s = toPointSweep(c, mount, "/points");
+    EXPECT_EQ(s.t, 100.25);
+    EXPECT_EQ(s.label, "/points");
+    EXPECT_EQ(s.sensor_pose.translation().z(), 1.2);
+    ASSERT_EQ(s.points.cols(), 2);  // the NaN point dropped
+    EXPECT_EQ(s.points(0, 0), 1.0f);
+    EXPECT_EQ(s.points(0, 1), -4.0f);
+    EXPECT_EQ(s.points(2, 1), 0.25f);
+    ASSERT_EQ(s.dt_s.size(), 2u);
+    // Ouster's nanoseconds count from the stamp forward: written here as 75 ms and 25 ms.
+    EXPECT_NEAR(s.dt_s[0], ouster ? 0.075 : -0.075, 1e-7);
+    EXPECT_NEAR(s.dt_s[1], ouster ? 0.025 : -0.025, 1e-7);
+  }
+}
+
 TEST(RosConvert, OccupancyGridCellsByAmclsRule) {
   nav_msgs::OccupancyGrid g;
   g.info.resolution = 0.1f;
