@@ -103,10 +103,17 @@ add_test(NAME ros1_make_lidar_bag
          COMMAND pm-simulate robvigil --sensor lidar3d --map ${PM_SHARED_DATASETS}/octomap/geb079.bt
                  --out ${PM_ROS1_LIDAR}/run --seconds 3 --people 25 --speed 1 --no-planar
                  --bag ${PM_ROS1_LIDAR}/run/run.bag)
-set_tests_properties(ros1_make_lidar_run ros1_make_lidar_bag PROPERTIES
+# The tilting laser (METHOD 5): the simulator's run (3 s at 0.4 m/s, as the lidar3d
+# dataset test's tilting run but shorter) with its moving laser frame in tf.
+add_test(NAME ros1_make_tilting_bag
+         COMMAND pm-simulate robvigil --sensor tilting --map ${PM_SHARED_DATASETS}/octomap/geb079.bt
+                 --out ${PM_ROS1_LIDAR}/tilt --seconds 3 --people 25 --speed 0.4 --no-planar
+                 --bag ${PM_ROS1_LIDAR}/tilt/run.bag)
+set_tests_properties(ros1_make_lidar_run ros1_make_lidar_bag ros1_make_tilting_bag PROPERTIES
   FIXTURES_SETUP ros1_lidar_run LABELS "dataset;ros" TIMEOUT 300)
 pm_ros_python_tests(lidar_node_ros_test LidarNodeThroughRos ${CMAKE_CURRENT_SOURCE_DIR}
   CASES test_simulated_lidar_bag_every_sweep_gives_pm_localizes_pose_within_1mm
         test_a_scan_is_refused_and_the_node_waits_for_clouds
-  ENV "PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_LIDAR_RUN=${PM_ROS1_LIDAR}/run;PM_LIDAR_MAP=${PM_ROS1_LIDAR}/geb079.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/lidar3d.ini"
+        test_simulated_tilting_laser_bag_every_scan_gives_pm_localizes_pose_within_1mm
+  ENV "PM_NODE=$<TARGET_FILE:pm_localize_node>;PM_LOCALIZE=$<TARGET_FILE:pm-localize>;PM_LIDAR_RUN=${PM_ROS1_LIDAR}/run;PM_TILTING_RUN=${PM_ROS1_LIDAR}/tilt;PM_TILTING_CONFIG=${PROJECT_SOURCE_DIR}/configs/robvigil.ini;PM_LIDAR_MAP=${PM_ROS1_LIDAR}/geb079.pmmap;PM_CONFIG=${PROJECT_SOURCE_DIR}/configs/lidar3d.ini"
   FIXTURES ros1_lidar_run)

@@ -5,9 +5,16 @@ sweeps on `points`, each with its per-point times, its mounting from tf at its s
 the odometry from tf across it. pm-simulate's VLP-16 run in geb079 (3 s at 1 m/s, 25
 people) played with `rosbag play --clock`: every sweep gives a pose, equal to pm-localize's
 on the same bag within 1 mm. A scan on `scan` with the lidar config is refused with a log
-line, and the node waits for clouds. Inputs from the environment: PM_NODE, PM_LOCALIZE,
-PM_LIDAR_RUN (pm-simulate's output folder, with run.bag and truth.tum), PM_LIDAR_MAP,
-PM_CONFIG."""
+line, and the node waits for clouds.
+
+The tilting laser (METHOD 5) the same way: pm-simulate's tilting run (3 s at 0.4 m/s) with
+its moving laser frame in tf (base_link -> laser at 100 Hz), looked up at each scan's stamp
+as the laser's 6-DoF mounting; configs/robvigil.ini's stages without its rawlog labels
+(sensor_label, compass_label), which the bag does not have.
+
+Inputs from the environment: PM_NODE, PM_LOCALIZE, PM_LIDAR_RUN and PM_TILTING_RUN
+(pm-simulate's output folders, each with run.bag and truth.tum), PM_LIDAR_MAP (geb079's
+band), PM_CONFIG (lidar3d.ini), PM_TILTING_CONFIG (robvigil.ini)."""
 
 import math
 import os
@@ -22,17 +29,18 @@ from pm_ros_harness import RosMaster, play_bag, stop_process  # noqa: E402
 NODE = os.environ['PM_NODE']
 PM_LOCALIZE = os.environ['PM_LOCALIZE']
 RUN = os.environ['PM_LIDAR_RUN']
-BAG = os.path.join(RUN, 'run.bag')
+TILT_RUN = os.environ['PM_TILTING_RUN']
 MAP = os.environ['PM_LIDAR_MAP']
 CONFIG = os.environ['PM_CONFIG']
+TILT_CONFIG = os.environ['PM_TILTING_CONFIG']
 HARNESS = os.environ['PM_ROS_HARNESS']
 
 
-def bag_sweeps():
-    """The clouds in the bag, counted by ROS's own rosbag API (30 for the 3 s run)."""
+def bag_count(run, topic):
+    """A topic's messages in a run's bag, counted by ROS's own rosbag API."""
     import rosbag
-    with rosbag.Bag(BAG) as b:
-        return b.get_message_count('/points')
+    with rosbag.Bag(os.path.join(run, 'run.bag')) as b:
+        return b.get_message_count(topic)
 
 
 def tum(path):
@@ -44,10 +52,10 @@ def tum(path):
     return out
 
 
-def start_pose():
+def start_pose(run):
     """The simulator's first true pose, where both pm-localize and the node start (with
-    lidar3d.ini's [tracking] init_sigma_xy_m = 0.2 and init_sigma_theta_deg = 5)."""
-    _, x, y, a = tum(os.path.join(RUN, 'truth.tum'))[0]
+    the configs' [tracking] init_sigma_xy_m = 0.2 and init_sigma_theta_deg = 5)."""
+    _, x, y, a = tum(os.path.join(run, 'truth.tum'))[0]
     return x, y, a
 
 
@@ -84,18 +92,18 @@ class LidarNodeThroughRos(unittest.TestCase):
     def log(self, name):
         return open(os.path.join(self.master.home, name)).read()
 
-    def start_node(self, log='node.log'):
-        x, y, a = start_pose()
-        p = self.master.start([NODE, f'_config:={CONFIG}', f'_map_file:={MAP}',
+    def start_node(self, run, config):
+        x, y, a = start_pose(run)
+        p = self.master.start([NODE, f'_config:={config}', f'_map_file:={MAP}',
                                f'_initial_pose_x:={x!r}', f'_initial_pose_y:={y!r}',
                                f'_initial_pose_a:={a!r}', '_initial_cov_xx:=0.04',
                                '_initial_cov_yy:=0.04',
-                               f'_initial_cov_aa:={math.radians(5.0) ** 2!r}'], log)
+                               f'_initial_cov_aa:={math.radians(5.0) ** 2!r}'], 'node.log')
         self.procs.append(p)
         self.master.wait_for(lambda: '/global_localization' in self.master.services()
                              or p.poll() is not None, timeout=60,
                              what='the node to advertise its services')
-        self.assertIsNone(p.poll(), self.log(log))
+        self.assertIsNone(p.poll(), self.log('node.log'))
         return p
 
     def start_recorder(self, out):
@@ -105,43 +113,57 @@ class LidarNodeThroughRos(unittest.TestCase):
         self.master.wait_for(lambda: 'ready' in self.log('rec.log'), what='record_pose.py')
         return rec
 
-    def pm_localize(self, out):
-        r = subprocess.run([PM_LOCALIZE, '--map', MAP, '--log', BAG, '--config', CONFIG,
-                            '--odom-frame', 'odom', '--init', os.path.join(RUN, 'truth.tum'),
-                            '--out', out,
-                            '--quiet'], capture_output=True, text=True, timeout=120)
+    def pm_localize(self, run, config):
+        out = os.path.join(self.master.home, 'ref.tum')
+        r = subprocess.run([PM_LOCALIZE, '--map', MAP, '--log', os.path.join(run, 'run.bag'),
+                            '--config', config, '--odom-frame', 'odom',
+                            '--init', os.path.join(run, 'truth.tum'), '--out', out, '--quiet'],
+                           capture_output=True, text=True, timeout=120)
         self.assertEqual(r.returncode, 0, r.stderr)
         return tum(out)
 
-    def test_simulated_lidar_bag_every_sweep_gives_pm_localizes_pose_within_1mm(self):
-        node = self.start_node()
+    def run_bag(self, run, config):
+        """The node on a run's bag and pm-localize on the same bag: (poses, reference)."""
+        node = self.start_node(run, config)
         out = os.path.join(self.master.home, 'recorded.txt')
         rec = self.start_recorder(out)
         # Half the real rate: a sweep of ~28,000 points is decoded, banded and matched well
         # within its 0.2 s of play on the loaded test machine, so none waits in the queue.
-        play_bag(self.master, BAG, '-r', '0.5', timeout=120)
+        play_bag(self.master, os.path.join(run, 'run.bag'), '-r', '0.5', timeout=120)
         time.sleep(2.0)  # the node's queue drains
         stop_process(rec)
         stop_process(node)
         poses = [(float(r[1]), *map(float, r[2:5]))
                  for r in (l.split() for l in open(out).read().splitlines()) if r[0] == 'pose']
-        ref = self.pm_localize(os.path.join(self.master.home, 'ref.tum'))
-        sweeps = bag_sweeps()
-        self.assertEqual(len(ref), sweeps)
-        self.assertEqual(len(poses), sweeps, self.log('node.log')[-3000:])  # a pose every sweep
+        return poses, self.pm_localize(run, config)
+
+    def expect_equal(self, poses, ref, steps, what):
+        self.assertEqual(len(ref), steps)
+        self.assertEqual(len(poses), steps, self.log('node.log')[-3000:])  # a pose every step
         worst = worst_yaw = 0.0
         for p, r in zip(poses, ref):
-            self.assertAlmostEqual(p[0], r[0], places=5)  # the same sweep
+            self.assertAlmostEqual(p[0], r[0], places=5)  # the same step
             worst = max(worst, math.hypot(p[1] - r[1], p[2] - r[2]))
             worst_yaw = max(worst_yaw, abs(math.remainder(p[3] - r[3], 2 * math.pi)))
         self.assertLess(worst, 1e-3)
         self.assertLess(worst_yaw, 1e-3)
-        self.assertIn(f'localizer steps {sweeps},', self.log('node.log'))
-        print(f'node vs pm-localize, {sweeps} simulated lidar sweeps: max difference {worst:.3g} m, '
+        self.assertIn(f'localizer steps {steps},', self.log('node.log'))
+        print(f'node vs pm-localize, {steps} {what}: max difference {worst:.3g} m, '
               f'{worst_yaw:.3g} rad')
 
+    def test_simulated_lidar_bag_every_sweep_gives_pm_localizes_pose_within_1mm(self):
+        poses, ref = self.run_bag(RUN, CONFIG)
+        self.expect_equal(poses, ref, bag_count(RUN, '/points'), 'simulated lidar sweeps')
+
+    def test_simulated_tilting_laser_bag_every_scan_gives_pm_localizes_pose_within_1mm(self):
+        config = os.path.join(self.master.home, 'tilting.ini')
+        with open(TILT_CONFIG) as f, open(config, 'w') as g:
+            g.writelines(l for l in f if not l.startswith(('sensor_label', 'compass_label')))
+        poses, ref = self.run_bag(TILT_RUN, config)
+        self.expect_equal(poses, ref, bag_count(TILT_RUN, '/scan'), 'simulated tilting laser scans')
+
     def test_a_scan_is_refused_and_the_node_waits_for_clouds(self):
-        node = self.start_node()
+        node = self.start_node(RUN, CONFIG)
         out = os.path.join(self.master.home, 'recorded.txt')
         rec = self.start_recorder(out)
         r = self.master.run([sys.executable, '-c', SCAN], timeout=60)
