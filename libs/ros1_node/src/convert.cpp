@@ -70,8 +70,8 @@ PointCloud toPointCloud(const sensor_msgs::PointCloud2& msg) {
   return out;
 }
 
-sensors::PointSweep toPointSweep(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& mount,
-                                 const std::string& label) {
+sensors::PointSweep toPointSweep(const sensor_msgs::PointCloud2& msg,
+                                 const Eigen::Isometry3d& mount, const std::string& label) {
   rosbag::PointCloud2View v;
   v.stamp_s = toSeconds(msg.header.stamp);
   v.height = msg.height;

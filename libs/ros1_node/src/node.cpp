@@ -183,18 +183,22 @@ bool Node::readyToStep(const char* what) {
 // The deskew's odometry from tf every 10 ms across the sweep: fine enough that tf2's own
 // interpolation between the robot's readings (50 Hz and slower) is what the deskew sees.
 constexpr double kSweepOdometryStepS = 0.01;
+// A cloud without per-point times: the stage derives them from the azimuth over [lidar3d]
+// sweep_period_s, so the odometry covers the longest span odometryAcross gives (0.5 s),
+// as a bag's reader hands such a sweep its last readings.
+constexpr double kUntimedSweepSpanS = 0.5;
 
 void Node::stepSweep(const sensor_msgs::PointCloud2::ConstPtr& msg, const ScanTransforms& tf) {
   if (!readyToStep("cloud")) return;
   robot::PoseMessage m;
   try {
     robot::ShellSweep s{toPointSweep(*msg, tf.mount, cloud_sub_.getTopic()), tf.odometry};
-    const float oldest = s.sweep.dt_s.empty()
-                             ? 0.0f
-                             : *std::min_element(s.sweep.dt_s.begin(), s.sweep.dt_s.end());
+    const std::vector<float>& dt = s.sweep.dt_s;
+    const double oldest = dt.empty() ? 0.0 : double{*std::min_element(dt.begin(), dt.end())};
+    const double span = dt.empty() ? kUntimedSweepSpanS : -std::min(0.0, oldest);
     s.sweep.odometry =
         odometryAcross(tf_buffer_, ScanTfParams{params_.odom_frame_id, params_.base_frame_id, 0.0},
-                       msg->header.stamp, -std::min(0.0, double{oldest}), kSweepOdometryStepS);
+                       msg->header.stamp, span, kSweepOdometryStepS);
     m = port_.addSweep(s);
   } catch (const std::exception& e) {  // a layout it cannot decode, a sweep the stage refuses
     if (wallThrottle(last_drop_log_, 1.0)) {

@@ -186,7 +186,8 @@ struct TimeField {
 };
 TimeField timeField(const std::vector<PointFieldMsg>& fields) {
   if (const PointFieldMsg* f = findField(fields, "time")) return {f, 1.0, false};
-  if (const PointFieldMsg* f = findField(fields, "t")) return {f, f->datatype >= 7 ? 1.0 : 1e-9, false};
+  if (const PointFieldMsg* f = findField(fields, "t"))
+    return {f, f->datatype >= 7 ? 1.0 : 1e-9, false};
   if (const PointFieldMsg* f = findField(fields, "timestamp")) return {f, 1.0, true};
   return {};
 }
@@ -306,7 +307,8 @@ sensors::PointSweep pointCloud2ToSweep(const PointCloud2Msg& m) {
 }
 
 sensors::PointSweep pointCloud2ToSweep(const PointCloud2View& m) {
-  const PointFieldMsg* f[3] = {findField(m.fields, "x"), findField(m.fields, "y"), findField(m.fields, "z")};
+  const PointFieldMsg* f[3] = {findField(m.fields, "x"), findField(m.fields, "y"),
+                               findField(m.fields, "z")};
   const TimeField tf = timeField(m.fields);
   const std::uint64_t n = std::uint64_t{m.width} * m.height;
   if (!f[0] || !f[1] || !f[2]) throw DecodeError(0, "PointCloud2 without x, y, z fields");

@@ -49,8 +49,8 @@ PointCloud toPointCloud(const sensor_msgs::PointCloud2& msg);
 // pointCloud2ToSweep: x, y, z, NaN points dropped, the per-point `time`, `t` or
 // `timestamp`); t = the header stamp, sensor_pose = mount, odometry left to the caller.
 // Throws rosbag::DecodeError for a layout it cannot read.
-sensors::PointSweep toPointSweep(const sensor_msgs::PointCloud2& msg, const Eigen::Isometry3d& mount,
-                                 const std::string& label);
+sensors::PointSweep toPointSweep(const sensor_msgs::PointCloud2& msg,
+                                 const Eigen::Isometry3d& mount, const std::string& label);
 
 // The yaw of the orientation, none when the Imu says it has none (covariance[0] = -1).
 std::optional<double> compassHeading(const sensor_msgs::Imu& msg);

@@ -3,8 +3,9 @@
 // services and tf, converted to the project's types and handed to a LocaliserPort (the
 // loop object pm-robot drives), whose answers are published back.
 //   subscribes  scan (LaserScan), or points (PointCloud2) when the config has the 3D
-//               lidar's [lidar3d] stage (scans are then refused), initialpose (PoseWithCovarianceStamped), map
-//               (OccupancyGrid, with use_map_topic), imu (Imu, with use_imu); tf
+//               lidar's [lidar3d] stage (scans are then refused), initialpose
+//               (PoseWithCovarianceStamped), map (OccupancyGrid, with use_map_topic), imu
+//               (Imu, with use_imu); tf
 //   publishes   amcl_pose (PoseWithCovarianceStamped), particlecloud (PoseArray, the
 //               hypotheses), /diagnostics (DiagnosticArray), tf global -> odom
 //   services    global_localization (std_srvs/Empty), set_map (nav_msgs/SetMap)
