@@ -127,8 +127,8 @@ class LidarNodeThroughRos(unittest.TestCase):
         node = self.start_node(run, config)
         out = os.path.join(self.master.home, 'recorded.txt')
         rec = self.start_recorder(out)
-        # Half the real rate: a sweep of ~28,000 points is decoded, banded and matched well
-        # within its 0.2 s of play on the loaded test machine, so none waits in the queue.
+        # Half the real rate: a sweep holds ~28,000 points, and on the loaded test machine
+        # the node's queue of 10 clouds must never overflow (a dropped cloud is a lost pose).
         play_bag(self.master, os.path.join(run, 'run.bag'), '-r', '0.5', timeout=120)
         time.sleep(2.0)  # the node's queue drains
         stop_process(rec)
