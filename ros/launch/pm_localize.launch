@@ -11,6 +11,7 @@
   <arg name="use_map_topic" default="false"/>
   <arg name="config" default="$(find pm_localize)/../pm-localize/configs/radish.ini"/>
   <arg name="scan" default="scan"/>
+  <arg name="points" default="points"/>  <!-- a 3D lidar's PointCloud2, with a [lidar3d] config -->
   <arg name="global_frame_id" default="map"/>
   <arg name="odom_frame_id" default="odom"/>
   <arg name="base_frame_id" default="base_link"/>
@@ -19,6 +20,7 @@
 
   <node pkg="pm_localize" type="pm_localize_node" name="$(arg node_name)" output="screen">
     <remap from="scan" to="$(arg scan)"/>
+    <remap from="points" to="$(arg points)"/>
     <param name="config" value="$(arg config)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="use_map_topic" value="$(arg use_map_topic)"/>
