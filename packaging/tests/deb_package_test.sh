@@ -41,7 +41,7 @@ grep -q '/src/' <<<"$devcontents" && fail "$(basename "$dev") carries private he
 # belongs to a Debian package that its .deb declares.
 # checkDeclared DEB DIR: the executables of DIR inside DEB.
 checkDeclared() {
-  local deb=$1 dir=$2 depends declared unpacked exe so path pkg
+  local deb=$1 dir=$2 depends declared unpacked exe so path pkg provides
   depends=$(dpkg-deb -f "$deb" Depends)
   declared=$(tr ',' '\n' <<<"$depends" | sed 's/(.*//; s/ //g')  # package names only
   unpacked="$out/unpacked-$(basename "$deb")"
@@ -54,7 +54,10 @@ checkDeclared() {
       pkg=$(dpkg -S "$(readlink -f "$path")" 2>/dev/null | awk -F: 'NR == 1 {print $1}') || true
       [ -n "$pkg" ] || pkg=$(dpkg -S "$path" 2>/dev/null | awk -F: 'NR == 1 {print $1}') || true
       [ -n "$pkg" ] || fail "no Debian package owns $path ($so, needed by $(basename "$exe"))"
-      grep -qxF "$pkg" <<<"$declared" ||
+      # dpkg-shlibdeps may declare a virtual package the owner provides (libboost-regex1.74.0
+      # provides libboost-regex1.74.0-icu72): either name counts.
+      provides=$(dpkg-query -W -f='${Provides}' "$pkg" 2>/dev/null | tr ',' '\n' | sed 's/(.*//; s/ //g')
+      grep -qxF -f <(printf '%s\n' "$pkg" $provides) <<<"$declared" ||
         fail "$(basename "$exe") needs $so from $pkg, which $(basename "$deb") does not declare: $depends"
     done
   done
