@@ -5,6 +5,7 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "pm/io/error.hpp"
 #include "pm/mapbuild/build.hpp"
@@ -129,33 +130,53 @@ TEST(RosConvert, PointCloud2PointsAreRead) {
   EXPECT_EQ(p(2, 1), 0.25f);
 }
 
-// A Velodyne driver's layout (x, y, z, intensity FLOAT32, ring UINT16, time FLOAT32 s
-// after the stamp), one point without a return (NaN): the sweep holds the two returns,
-// their times, the mounting, the stamp and the label; the same layout with Ouster's `t`
-// (UINT32 ns after the stamp) gives the same times.
+// A field of a PointCloud2 laid out by hand, as a driver's struct lays it out.
+sensor_msgs::PointField field(const std::string& name, std::uint32_t offset, std::uint8_t type) {
+  sensor_msgs::PointField f;
+  f.name = name;
+  f.offset = offset;
+  f.datatype = type;
+  f.count = 1;
+  return f;
+}
+
+template <typename T>
+void put(sensor_msgs::PointCloud2& c, int point, std::uint32_t offset, T value) {
+  std::memcpy(&c.data[point * c.point_step + offset], &value, sizeof value);
+}
+
+// A Velodyne driver's layout (velodyne_pointcloud's PointXYZIRT: x, y, z, intensity
+// FLOAT32, ring UINT16 at 16, time FLOAT32 s after the stamp at 20, padded to 4 bytes as
+// the driver's struct is; the ROS modifier would pack `time` at 18, misaligned), one
+// point without a return (NaN): the sweep holds the two returns, their times, the
+// mounting, the stamp and the label; the same layout with Ouster's `t` (UINT32 ns after
+// the stamp) gives the same times.
 TEST(RosConvert, PointCloud2BecomesASweepWithItsPerPointTimes) {
+  using sensor_msgs::PointField;
   for (const bool ouster : {false, true}) {
     sensor_msgs::PointCloud2 c;
     c.header.stamp = ros::Time(100, 250000000);
-    sensor_msgs::PointCloud2Modifier mod(c);
-    mod.setPointCloud2Fields(6, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
-                             sensor_msgs::PointField::FLOAT32, "z", 1,
-                             sensor_msgs::PointField::FLOAT32, "intensity", 1,
-                             sensor_msgs::PointField::FLOAT32, "ring", 1,
-                             sensor_msgs::PointField::UINT16, ouster ? "t" : "time", 1,
-                             ouster ? sensor_msgs::PointField::UINT32
-                                    : sensor_msgs::PointField::FLOAT32);
-    mod.resize(3);
+    c.fields = {field("x", 0, PointField::FLOAT32), field("y", 4, PointField::FLOAT32),
+                field("z", 8, PointField::FLOAT32), field("intensity", 12, PointField::FLOAT32),
+                field("ring", 16, PointField::UINT16),
+                field(ouster ? "t" : "time", 20, ouster ? PointField::UINT32 : PointField::FLOAT32)};
+    c.point_step = 24;
+    c.height = 1;
+    c.width = 3;
+    c.row_step = c.point_step * c.width;
+    c.is_dense = false;
+    c.data.assign(c.row_step, 0);
     const float xs[] = {1.0f, std::nanf(""), -4.0f}, zs[] = {3.0f, 1.0f, 0.25f};
     const double dts[] = {-0.075, -0.05, -0.025};
-    sensor_msgs::PointCloud2Iterator<float> x(c, "x"), y(c, "y"), z(c, "z");
-    for (int i = 0; i < 3; ++i, ++x, ++y, ++z) *x = xs[i], *y = 2.0f, *z = zs[i];
-    if (ouster) {
-      sensor_msgs::PointCloud2Iterator<std::uint32_t> t(c, "t");
-      for (int i = 0; i < 3; ++i, ++t) *t = static_cast<std::uint32_t>(std::lround(-dts[i] * 1e9));
-    } else {
-      sensor_msgs::PointCloud2Iterator<float> t(c, "time");
-      for (int i = 0; i < 3; ++i, ++t) *t = static_cast<float>(dts[i]);
+    for (int i = 0; i < 3; ++i) {
+      put(c, i, 0, xs[i]);
+      put(c, i, 4, 2.0f);
+      put(c, i, 8, zs[i]);
+      if (ouster) {
+        put(c, i, 20, static_cast<std::uint32_t>(std::lround(-dts[i] * 1e9)));
+      } else {
+        put(c, i, 20, static_cast<float>(dts[i]));
+      }
     }
     Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
     mount.translation() << 0.1, 0.0, 1.2;
