@@ -108,10 +108,12 @@ Node::Node(ros::NodeHandle nh, ros::NodeHandle private_nh, NodeParams params,
   if (params_.use_imu) imu_sub_ = nh_.subscribe("imu", 100, &Node::onImu, this);
   global_srv_ = nh_.advertiseService("global_localization", &Node::onGlobalLocalization, this);
   set_map_srv_ = nh_.advertiseService("set_map", &Node::onSetMap, this);
-  // Scans waiting for tf leave on the next scan or, at the latest, on this timer.
+  // Scans waiting for tf leave on the next scan or, at the latest, on this timer. On the
+  // wall clock: under `rosbag play --clock` sim time stops with the bag, and a timer on it
+  // would leave the last scan waiting for good (1 of 600 on a loaded machine).
   const double drain_s = std::clamp(params_.transform_tolerance / 4, 0.005, 0.05);
   drain_timer_ =
-      nh_.createTimer(ros::Duration(drain_s), [this](const ros::TimerEvent&) {
+      nh_.createWallTimer(ros::WallDuration(drain_s), [this](const ros::WallTimerEvent&) {
         drainScans();
         drainClouds();
       });

@@ -80,7 +80,8 @@ class Node {
   ros::Subscriber cloud_sub_, scan_sub_, initial_pose_sub_, map_sub_, imu_sub_;
   ros::Publisher pose_pub_, cloud_pub_, diag_pub_;
   ros::ServiceServer global_srv_, set_map_srv_;
-  ros::Timer drain_timer_, save_timer_;
+  ros::WallTimer drain_timer_;  // wall clock: sim time stops when a bag ends
+  ros::Timer save_timer_;
   bool map_received_ = false;
   std::optional<robot::RobotState> last_state_;
   ros::Time last_diagnostics_;
