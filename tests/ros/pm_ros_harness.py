@@ -17,6 +17,7 @@ import socket
 import subprocess
 import tempfile
 import time
+import unittest
 import xmlrpc.client
 
 DEFAULT_PORT = 11311  # the machine's master: never used here
@@ -219,6 +220,58 @@ def play_bag(master, bag, *args, timeout=120.0):
                 os.path.join(master.home, 'play.log')).read()[-2000:])
     finally:
         stop_process(p)
+
+
+def write_lines_atomically(path, lines):
+    """A client's recorded lines, one per line, written whole or not at all (a test reading
+    the file never sees half of it)."""
+    tmp = path + '.tmp'
+    with open(tmp, 'w') as f:
+        f.write(''.join(line + '\n' for line in lines))
+    os.replace(tmp, path)
+
+
+class MasterTestCase(unittest.TestCase):
+    """A test with a master of its own: its processes stopped and the master with them at
+    the end; `sim_time` sets /use_sim_time before the test (for `rosbag play --clock`)."""
+    sim_time = False
+
+    def setUp(self):
+        self.master = RosMaster().__enter__()
+        self.procs = []
+        if self.sim_time:
+            self.assertEqual(
+                self.master.run(['rosparam', 'set', '/use_sim_time', 'true']).returncode, 0)
+
+    def tearDown(self):
+        for p in self.procs:
+            stop_process(p)
+        self.master.__exit__(None, None, None)
+
+    def log(self, name):
+        return open(os.path.join(self.master.home, name)).read()
+
+    def start_node(self, cmd, log='node.log', timeout=30.0):
+        """A pm_localize_node (real or fake) command, waited for until it advertises its
+        services; a node that exits instead fails the test with its log."""
+        p = self.master.start(cmd, log)
+        self.procs.append(p)
+        self.master.wait_for(lambda: '/global_localization' in self.master.services()
+                             or p.poll() is not None, timeout=timeout,
+                             what='the node to advertise its services')
+        self.assertIsNone(p.poll(), self.log(log))
+        return p
+
+    def start_client(self, script, out, log):
+        """One of the harness's client scripts (record_pose.py, tf_consumer.py), waited for
+        until it says it is ready; its log starts empty."""
+        if os.path.exists(os.path.join(self.master.home, log)):
+            os.remove(os.path.join(self.master.home, log))
+        rec = self.master.start([sys.executable, os.path.join(os.path.dirname(__file__), script),
+                                 out], log)
+        self.procs.append(rec)
+        self.master.wait_for(lambda: 'ready' in self.log(log), what=script)
+        return rec
 
 
 RESUME = '''

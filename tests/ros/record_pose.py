@@ -13,7 +13,6 @@ subscribed, so a test knows when to start the bag)."""
 
 import argparse
 import math
-import os
 import sys
 import threading
 
@@ -21,6 +20,8 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from tf2_msgs.msg import TFMessage
+
+from pm_ros_harness import write_lines_atomically  # beside this script
 
 
 def yaw(q):
@@ -68,10 +69,8 @@ def main():
     rospy.Subscriber('/tf', TFMessage, on_tf, queue_size=10000)
     print('ready', flush=True)
     rospy.spin()
-    tmp = args.out + '.tmp'
-    with lock, open(tmp, 'w') as f:
-        f.write(''.join(line + '\n' for line in lines))
-    os.replace(tmp, args.out)
+    with lock:
+        write_lines_atomically(args.out, lines)
     return 0
 
 

@@ -16,7 +16,6 @@ extrapolation into the past: no transform to the map exists that early."""
 
 import argparse
 import math
-import os
 import sys
 import threading
 import time
@@ -24,6 +23,8 @@ import time
 import rospy
 import tf2_ros
 from sensor_msgs.msg import LaserScan
+
+from pm_ros_harness import write_lines_atomically  # beside this script
 
 
 def yaw(q):
@@ -66,10 +67,8 @@ def main():
     rospy.Subscriber(args.scan, LaserScan, on_scan, queue_size=10000)
     print('ready', flush=True)
     rospy.spin()
-    tmp = args.out + '.tmp'
-    with lock, open(tmp, 'w') as f:
-        f.write(''.join(line + '\n' for line in lines))
-    os.replace(tmp, args.out)
+    with lock:
+        write_lines_atomically(args.out, lines)
     return 0
 
 

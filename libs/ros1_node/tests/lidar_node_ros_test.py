@@ -24,7 +24,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.environ['PM_ROS_HARNESS'])
-from pm_ros_harness import RosMaster, play_bag, stop_process  # noqa: E402
+from pm_ros_harness import MasterTestCase, play_bag, stop_process  # noqa: E402
 
 NODE = os.environ['PM_NODE']
 PM_LOCALIZE = os.environ['PM_LOCALIZE']
@@ -33,7 +33,6 @@ TILT_RUN = os.environ['PM_TILTING_RUN']
 MAP = os.environ['PM_LIDAR_MAP']
 CONFIG = os.environ['PM_CONFIG']
 TILT_CONFIG = os.environ['PM_TILTING_CONFIG']
-HARNESS = os.environ['PM_ROS_HARNESS']
 
 
 def bag_count(run, topic):
@@ -78,40 +77,19 @@ rospy.rostime.wallsleep(1.0)
 '''
 
 
-class LidarNodeThroughRos(unittest.TestCase):
-    def setUp(self):
-        self.master = RosMaster().__enter__()
-        self.procs = []
-        self.assertEqual(self.master.run(['rosparam', 'set', '/use_sim_time', 'true']).returncode, 0)
-
-    def tearDown(self):
-        for p in self.procs:
-            stop_process(p)
-        self.master.__exit__(None, None, None)
-
-    def log(self, name):
-        return open(os.path.join(self.master.home, name)).read()
+class LidarNodeThroughRos(MasterTestCase):
+    sim_time = True
 
     def start_node(self, run, config):
         x, y, a = start_pose(run)
-        p = self.master.start([NODE, f'_config:={config}', f'_map_file:={MAP}',
-                               f'_initial_pose_x:={x!r}', f'_initial_pose_y:={y!r}',
-                               f'_initial_pose_a:={a!r}', '_initial_cov_xx:=0.04',
-                               '_initial_cov_yy:=0.04',
-                               f'_initial_cov_aa:={math.radians(5.0) ** 2!r}'], 'node.log')
-        self.procs.append(p)
-        self.master.wait_for(lambda: '/global_localization' in self.master.services()
-                             or p.poll() is not None, timeout=60,
-                             what='the node to advertise its services')
-        self.assertIsNone(p.poll(), self.log('node.log'))
-        return p
+        return super().start_node([NODE, f'_config:={config}', f'_map_file:={MAP}',
+                                   f'_initial_pose_x:={x!r}', f'_initial_pose_y:={y!r}',
+                                   f'_initial_pose_a:={a!r}', '_initial_cov_xx:=0.04',
+                                   '_initial_cov_yy:=0.04',
+                                   f'_initial_cov_aa:={math.radians(5.0) ** 2!r}'], timeout=60)
 
     def start_recorder(self, out):
-        rec = self.master.start([sys.executable, os.path.join(HARNESS, 'record_pose.py'), out],
-                                'rec.log')
-        self.procs.append(rec)
-        self.master.wait_for(lambda: 'ready' in self.log('rec.log'), what='record_pose.py')
-        return rec
+        return self.start_client('record_pose.py', out, 'rec.log')
 
     def pm_localize(self, run, config):
         out = os.path.join(self.master.home, 'ref.tum')

@@ -21,7 +21,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.environ['PM_ROS_HARNESS'])
-from pm_ros_harness import RosMaster, play_bag, stop_process  # noqa: E402
+from pm_ros_harness import MasterTestCase, play_bag, stop_process  # noqa: E402
 
 NODE = os.environ['PM_NODE']
 PM_LOCALIZE = os.environ['PM_LOCALIZE']
@@ -99,39 +99,14 @@ def tum(path):
     return out
 
 
-class LoopNodeThroughRos(unittest.TestCase):
-    def setUp(self):
-        self.master = RosMaster().__enter__()
-        self.procs = []
-        self.assertEqual(self.master.run(['rosparam', 'set', '/use_sim_time', 'true']).returncode, 0)
-
-    def tearDown(self):
-        for p in self.procs:
-            stop_process(p)
-        self.master.__exit__(None, None, None)
-
-    def log(self, name):
-        return open(os.path.join(self.master.home, name)).read()
+class LoopNodeThroughRos(MasterTestCase):
+    sim_time = True
 
     def start_node(self, *args, log='node.log'):
-        p = self.master.start([NODE, f'_config:={CONFIG}', 'scan:=/base_scan', *args], log)
-        self.procs.append(p)
-        self.master.wait_for(lambda: '/global_localization' in self.master.services()
-                             or p.poll() is not None, timeout=60,
-                             what='the node to advertise its services')
-        self.assertIsNone(p.poll(), self.log(log))
-        return p
-
-    def start_client(self, script, out, log):
-        rec = self.master.start([sys.executable, os.path.join(os.environ['PM_ROS_HARNESS'], script),
-                                 out], log)
-        self.procs.append(rec)
-        self.master.wait_for(lambda: 'ready' in self.log(log), what=script)
-        return rec
+        return super().start_node([NODE, f'_config:={CONFIG}', 'scan:=/base_scan', *args], log,
+                                  timeout=60)
 
     def start_recorder(self, out):
-        if os.path.exists(os.path.join(self.master.home, 'rec.log')):
-            os.remove(os.path.join(self.master.home, 'rec.log'))
         return self.start_client('record_pose.py', out, 'rec.log')
 
     def play(self, *args):

@@ -15,7 +15,7 @@ import sys
 import unittest
 
 sys.path.insert(0, os.environ['PM_ROS_HARNESS'])
-from pm_ros_harness import RosMaster, play_bag, stop_process  # noqa: E402
+from pm_ros_harness import MasterTestCase, play_bag, stop_process  # noqa: E402
 
 NODE = os.environ['PM_FAKE_NODE']
 BAG = os.environ['PM_INTEL_BAG']
@@ -104,27 +104,16 @@ rospy.sleep(3.0)
 '''
 
 
-class NodeThroughRos(unittest.TestCase):
+class NodeThroughRos(MasterTestCase):
     def setUp(self):
-        self.master = RosMaster().__enter__()
+        super().setUp()
         self.port_log = os.path.join(self.master.home, 'port.log')
-        self.procs = []
-
-    def tearDown(self):
-        for p in self.procs:
-            stop_process(p)
-        self.master.__exit__(None, None, None)
 
     def start_node(self, *args):
-        p = self.master.start([NODE, self.port_log, *args], 'node.log')
-        self.procs.append(p)
-        self.master.wait_for(lambda: '/global_localization' in self.master.services()
-                             or p.poll() is not None, what='the node to advertise its services')
-        self.assertIsNone(p.poll(), self.node_output())
-        return p
+        return super().start_node([NODE, self.port_log, *args])
 
     def node_output(self):
-        return open(os.path.join(self.master.home, 'node.log')).read()
+        return self.log('node.log')
 
     def port_calls(self, verb=None):
         if not os.path.exists(self.port_log):
@@ -140,11 +129,7 @@ class NodeThroughRos(unittest.TestCase):
         self.assertEqual(self.master.run(['rosparam', 'set', '/use_sim_time', 'true']).returncode, 0)
         node = self.start_node(*PARAMS, 'scan:=/base_scan')
         out = os.path.join(self.master.home, 'recorded.txt')
-        rec = self.master.start([sys.executable, os.path.join(os.environ['PM_ROS_HARNESS'],
-                                                              'record_pose.py'), out], 'rec.log')
-        self.procs.append(rec)
-        self.master.wait_for(lambda: 'ready' in open(os.path.join(self.master.home, 'rec.log')).read(),
-                             what='the recorder')
+        rec = self.start_client('record_pose.py', out, 'rec.log')
         # Resumed once the node and the recorder are connected to every topic they listen to
         # (a fixed delay after advertising only guesses how long that takes).
         play_bag(self.master, BAG, '-r', '10', '-u', '30')
