@@ -112,28 +112,12 @@ void BM_LidarStage(benchmark::State& state) {
   counters(state, st);
 }
 
-// Perfect Match of the stage's points in the 3D field, as the tracker matches.
-void BM_LidarMatch(benchmark::State& state) {
+// The stage's points matched in the 3D field by `matcher` from `start`, with the points,
+// RPROP's iterations and the error against the truth as counters.
+void runMatch(benchmark::State& state, pm::match::PerfectMatcher matcher,
+              const pm::Pose2D& start) {
   const Scene& sc = scene();
   const pm::PointCloud pts = pm::sensors::lidarSweepToPoints(sc.sweep, sc.params);
-  pm::match::PerfectMatcher matcher(sc.match);
-  pm::match::MatchResult r;
-  for (auto _ : state) {
-    r = matcher.match(sc.map.field3d, pts, sc.start);
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["points"] = double(pts.cols());
-  state.counters["rprop_iterations"] = r.iterations;
-  state.counters["error_m"] = std::hypot(r.pose.x - sc.truth.x, r.pose.y - sc.truth.y);
-}
-
-// The same points with METHOD's Lc = 1 m from 10 cm / 3 deg off (the figure before the
-// tracker's Lc, and how global localisation's hypotheses match).
-void BM_LidarMatchLc1(benchmark::State& state) {
-  const Scene& sc = scene();
-  const pm::PointCloud pts = pm::sensors::lidarSweepToPoints(sc.sweep, sc.params);
-  pm::match::PerfectMatcher matcher;
-  const pm::Pose2D start{sc.truth.x + 0.1, sc.truth.y - 0.05, sc.truth.theta + 3.0 * M_PI / 180};
   pm::match::MatchResult r;
   for (auto _ : state) {
     r = matcher.match(sc.map.field3d, pts, start);
@@ -142,6 +126,20 @@ void BM_LidarMatchLc1(benchmark::State& state) {
   state.counters["points"] = double(pts.cols());
   state.counters["rprop_iterations"] = r.iterations;
   state.counters["error_m"] = std::hypot(r.pose.x - sc.truth.x, r.pose.y - sc.truth.y);
+}
+
+// Perfect Match of the stage's points in the 3D field, as the tracker matches.
+void BM_LidarMatch(benchmark::State& state) {
+  const Scene& sc = scene();
+  runMatch(state, pm::match::PerfectMatcher(sc.match), sc.start);
+}
+
+// The same points with METHOD's Lc = 1 m from 10 cm / 3 deg off (the figure before the
+// tracker's Lc, and how global localisation's hypotheses match).
+void BM_LidarMatchLc1(benchmark::State& state) {
+  const Scene& sc = scene();
+  runMatch(state, pm::match::PerfectMatcher(),
+           {sc.truth.x + 0.1, sc.truth.y - 0.05, sc.truth.theta + 3.0 * M_PI / 180});
 }
 
 // One step: the stage and the tracker's match.
