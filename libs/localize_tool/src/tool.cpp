@@ -192,6 +192,8 @@ class Replay {
 
   RunRecord run(bool bar_allowed);
   const localize::Localizer& localizer() const { return *localizer_; }
+  // The map in use: the last SWITCH_MAP's, else the one --map named.
+  const mapfile::MapData& map() const { return switched_map_ ? *switched_map_ : in_.map; }
 
  private:
   bool feed(const ReplayEvent& e, bool before_start);
@@ -209,7 +211,6 @@ class Replay {
   // The map a SWITCH_MAP loaded (in.map until then), kept at a fixed address because the
   // localiser holds its field by reference.
   std::unique_ptr<mapfile::MapData> switched_map_;
-  const mapfile::MapData* map_ = &in_.map;
   std::unique_ptr<localize::Localizer> localizer_;
   RunRecord rec_;
   std::optional<Pose2D> odometry_before_start_;
@@ -310,7 +311,6 @@ void Replay::switchMap(const ReplayEvent& e, const command::SwitchMap& sm) {
   }
   localizer_ = std::move(next);  // the old localiser goes before its map
   switched_map_ = std::move(next_map);
-  map_ = switched_map_.get();
   rec_.events.push_back(fmt("t = %.2f: ", e.t) + "map switched by command to " + file +
                         (sm.pose ? ", tracking from the pose given" : ", global localisation"));
 }
@@ -354,7 +354,7 @@ void Replay::step(const ReplayEvent& e, std::size_t this_scan) {
 void Replay::noteSymmetry(localize::LocalizerStep& st, const PointCloud& pts) {
   if (!in_.camera || !st.global || !st.global->decision || st.global->with_compass) return;
   const msl::SymmetryCheck sym =
-      msl::checkSymmetry(map_->field, pts, st.global->decision->pose,
+      msl::checkSymmetry(map().field, pts, st.global->decision->pose,
                          in_.cfg.localizer.global.score_ratio, in_.cfg.localizer.tracking.match);
   if (!sym.ambiguous) return;
   ++rec_.symmetry_ambiguous;
