@@ -225,6 +225,21 @@ void readLost(io::ConfigReader& r, localize::LostParams& l) {
   r.validate(s, [&] { l.validate(); });
 }
 
+void readBackground(io::ConfigReader& r, localize::BackgroundParams& b) {
+  const std::string s = "background";
+  r.get(s, "enabled", b.enabled);
+  r.get(s, "suspect_fit", b.suspect_fit);
+  r.get(s, "calm_s", b.calm_s);
+  r.get(s, "retry_s", b.retry_s);
+  r.get(s, "fit_gain", b.fit_gain);
+  r.get(s, "min_fit", b.min_fit);
+  r.get(s, "max_ratio", b.max_ratio);
+  r.get(s, "confirm_scans", b.confirm_scans);
+  r.get(s, "min_distance_m", b.min_distance_m);
+  r.getDegrees(s, "min_angle_deg", b.min_angle_rad);
+  r.validate(s, [&] { b.validate(); });
+}
+
 // [lut], [mirror], [scan]: an MSL camera (docs/msl.md), present with a [mirror] section.
 void readCamera(io::ConfigReader& r, LocalizeConfig& c) {
   const io::IniDocument& doc = r.document();
@@ -254,6 +269,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   readMatch(r, c.localizer.tracking.match);
   readGlobal(r, c.localizer.global);
   readLost(r, c.localizer.lost);
+  readBackground(r, c.localizer.background);
   readCamera(r, c);
 }
 

@@ -110,6 +110,33 @@ TEST(Config, ThePriorRegionIsReadAndChecked) {
   EXPECT_NE(msg.find("prior_x_max_m"), std::string::npos) << msg;
 }
 
+// Issue 27: the background search's [background] keys are read (the angle in degrees), a
+// value out of range is an error naming the key, an unknown key one naming the section.
+TEST(Config, TheBackgroundSearchSectionIsReadAndChecked) {
+  EXPECT_TRUE(fromText("").localizer.background.enabled);
+  const LocalizeConfig c = fromText(
+      "[background]\nenabled = false\nsuspect_fit = 0.6\ncalm_s = 2\nretry_s = 5\n"
+      "fit_gain = 0.25\nmin_fit = 0.8\nmax_ratio = 0.4\nconfirm_scans = 4\n"
+      "min_distance_m = 2\nmin_angle_deg = 30\n");
+  const localize::BackgroundParams& b = c.localizer.background;
+  EXPECT_FALSE(b.enabled);
+  EXPECT_DOUBLE_EQ(b.suspect_fit, 0.6);
+  EXPECT_DOUBLE_EQ(b.calm_s, 2.0);
+  EXPECT_DOUBLE_EQ(b.retry_s, 5.0);
+  EXPECT_DOUBLE_EQ(b.fit_gain, 0.25);
+  EXPECT_DOUBLE_EQ(b.min_fit, 0.8);
+  EXPECT_DOUBLE_EQ(b.max_ratio, 0.4);
+  EXPECT_EQ(b.confirm_scans, 4);
+  EXPECT_DOUBLE_EQ(b.min_distance_m, 2.0);
+  EXPECT_NEAR(b.min_angle_rad, deg2rad(30.0), 1e-12);
+  std::string msg = test::thrownMessage<io::ConfigError>(
+      [] { fromText("[background]\nconfirm_scans = 0\n"); });
+  EXPECT_NE(msg.find("confirm_scans"), std::string::npos) << msg;
+  msg = test::thrownMessage<io::ConfigError>([] { fromText("[background]\nfit_gian = 0.3\n"); });
+  EXPECT_NE(msg.find("fit_gian"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[background]"), std::string::npos) << msg;
+}
+
 // The reference compass is not the localiser's: readConfig leaves [compass] to its own
 // loader (evaluation), and loadLocalizeConfig lets it be.
 TEST(Config, TheReferenceCompassSectionIsNotTheLocalisersOwn) {

@@ -26,6 +26,7 @@ void LocalizerParams::validate() const {
   tracking.validate();  // names its sections itself
   inSection("global", [&] { global.validate(); });
   inSection("lost", [&] { lost.validate(); });
+  inSection("background", [&] { background.validate(); });
 }
 
 const char* toString(LocalizerState s) {
@@ -53,7 +54,9 @@ Localizer::Localizer(const field::DistanceField& field, const field::OccupancyGr
       params_(validated(std::move(params))),
       checker_(params_.tracking.match),
       tracker_(field, params_.tracking),
-      global_(field, params_.global, params_.tracking.match, params_.tracking.odometry) {}
+      global_(field, params_.global, params_.tracking.match, params_.tracking.odometry),
+      search_(field, occupancy, params_.background, params_.global, params_.tracking.match,
+              params_.tracking.odometry) {}
 
 void Localizer::startTracking(const Pose2D& pose, bool use_compass) {
   use_compass_ = use_compass;
@@ -65,6 +68,7 @@ void Localizer::startTracking(const Pose2D& pose, bool use_compass) {
   last_t_.reset();
   compass_trust_.reset();
   good_pose_.set(pose, odom_latest_);
+  search_.stop();
 }
 
 void Localizer::startTracking(const Pose2D& pose, const Eigen::Matrix3d& covariance,
@@ -82,15 +86,20 @@ void Localizer::startGlobal(std::optional<Pose2D> seed, bool use_compass) {
   state_ = LocalizerState::kInitialising;
   started_ = true;
   window_.clearBadRun();
+  search_.stop();
 }
 
 void Localizer::addOdometry(double t, const Pose2D& odometry) {
   odom_latest_ = odometry;
   tracker_.addOdometry(t, odometry);
   global_.addOdometry(t, odometry);
+  search_.addOdometry(t, odometry);
 }
 
-void Localizer::addCompass(double t, double heading_rad) { global_.addCompass(t, heading_rad); }
+void Localizer::addCompass(double t, double heading_rad) {
+  global_.addCompass(t, heading_rad);
+  search_.addCompass(t, heading_rad);
+}
 
 LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
   if (!started_) startGlobal({}, use_compass_);
@@ -100,7 +109,8 @@ LocalizerStep Localizer::addScan(double t, const PointCloud& points) {
 
 // One tracker step, then the LOST rules ([lost]): the window rule on the filtered inlier
 // fraction and the fast rule on the fit at the estimate. A step that keeps both quiet, and
-// whose match was used with no evidence pending, is the new good pose.
+// whose match was used with no evidence pending, is the new good pose. Then the background
+// search ([background]), which may find the robot elsewhere.
 LocalizerStep Localizer::trackingStep(double t, const PointCloud& points) {
   LocalizerStep out;
   out.t = t;
@@ -119,11 +129,19 @@ LocalizerStep Localizer::trackingStep(double t, const PointCloud& points) {
     if (r.step_state == track::StepState::kTracking && evidence_.sum() == 0.0) {
       good_pose_.set(r.state.pose, odom_latest_);
     }
+  } else if (const bool window_lost = window_.lost(t, lp);
+             lp.enabled && (window_lost || evidence_lost)) {
+    lose(t, window_lost, out);
     return out;
   }
-  const bool window_lost = window_.lost(t, lp);
-  if (lp.enabled && (window_lost || evidence_lost)) lose(t, window_lost, out);
+  if (!lp.enabled) return out;  // the search's verdict is a LOST step
+  const BackgroundVerdict v = search_.step(t, points, r.state.pose, compassAt(t));
+  if (v.kidnap) kidnapped(t, v, out);
   return out;
+}
+
+bool Localizer::compassAt(double t) const {
+  return use_compass_ && !compass_trust_.distrusted(t, params_.lost);
 }
 
 bool Localizer::weighEvidence(const PointCloud& points, const track::StepResult& r, double dt) {
@@ -155,13 +173,48 @@ void Localizer::lose(double t, bool window_lost, LocalizerStep& out) {
     note << ", without the compass (the decision made with it " << compass_trust_.since(t)
          << " s ago did not hold)";
   }
-  global_.start(*occupancy_, seed, use_compass_ && !distrust);
+  if (search_.running()) {
+    // The background search's hypotheses have been matched to the last scans already,
+    // and hold the last good pose as their seed: they go on as the restart.
+    std::swap(global_, search_.handOver());
+    note << " (from the background search's hypotheses)";
+  } else {
+    global_.start(*occupancy_, seed, use_compass_ && !distrust);
+  }
+  leaveTracking(out);
+  out.note = note.str();
+}
+
+void Localizer::leaveTracking(LocalizerStep& out) {
   ++restarts_;
   window_.clearBadRun();
   evidence_.reset();
   state_ = LocalizerState::kInitialising;
   out.state = LocalizerState::kLost;
   out.pose_valid = false;
+}
+
+void Localizer::kidnapped(double t, const BackgroundVerdict& v, LocalizerStep& out) {
+  std::ostringstream note;
+  note.precision(3);
+  note << "the background search found a place " << v.candidate.x << " " << v.candidate.y
+       << " that explains " << v.candidate_fit << " of the scan, the tracked pose "
+       << v.tracked_fit << ": lost";
+  if (use_compass_ && !search_.withCompass()) {
+    note << " (searched without the compass: the decision made with it "
+         << compass_trust_.since(t) << " s ago did not hold)";
+  }
+  ++kidnaps_;
+  if (v.decision) {
+    leaveTracking(out);
+    LocalizerStep resumed;
+    beginTracking(t, *v.decision, compassAt(t), resumed);
+    note << "; " << resumed.note;
+  } else {
+    std::swap(global_, search_.handOver());
+    leaveTracking(out);
+    note << "; global localisation carries on from the search's hypotheses";
+  }
   out.note = note.str();
 }
 
@@ -172,7 +225,7 @@ LocalizerStep Localizer::initialisingStep(double t, const PointCloud& points) {
   global::GlobalCycle c = global_.addScan(t, points);
   out.state = LocalizerState::kInitialising;
   if (c.decision) {
-    beginTracking(t, c, out);
+    beginTracking(t, *c.decision, c.with_compass, out);
   } else if (c.restarted) {
     out.note = c.note;
   }
@@ -180,23 +233,25 @@ LocalizerStep Localizer::initialisingStep(double t, const PointCloud& points) {
   return out;
 }
 
-void Localizer::beginTracking(double t, const global::GlobalCycle& c, LocalizerStep& out) {
+void Localizer::beginTracking(double t, const global::GlobalDecision& d, bool with_compass,
+                              LocalizerStep& out) {
   track::EkfState s;
-  s.pose = c.decision->pose;
-  s.covariance = c.decision->covariance;
+  s.pose = d.pose;
+  s.covariance = d.covariance;
   tracker_.reset(s);
   state_ = LocalizerState::kTracking;
   good_pose_.set(s.pose, odom_latest_);
-  window_.reset(c.decision->inlier_fraction);
+  window_.reset(d.inlier_fraction);
   evidence_.reset();
   last_t_ = t;
-  compass_trust_.decided(t, c.with_compass);
+  compass_trust_.decided(t, with_compass);
+  search_.stop();
   out.state = LocalizerState::kTracking;
   out.pose_valid = true;
   out.estimate = s;
   std::ostringstream note;
-  note << "hypothesis " << c.decision->hypothesis_id << " chosen (score " << c.decision->score
-       << ", " << c.decision->survivors << " survivors): tracking";
+  note << "hypothesis " << d.hypothesis_id << " chosen (score " << d.score << ", "
+       << d.survivors << " survivors): tracking";
   out.note = note.str();
 }
 

@@ -1,6 +1,7 @@
 // The Localizer state machine on the simulator: no pose while initialising, a kidnapped
-// robot that goes LOST and finds itself again, and a compass wrong by 90 degrees, on a
-// robot driving a loop through the rooms world.
+// robot that goes LOST and finds itself again (by the LOST rules alone, and noticed by the
+// background search), a robot among unmapped clutter that the search leaves alone, and a
+// compass wrong by 90 degrees, on a robot driving a loop through the rooms world.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,10 +27,11 @@ struct LocalizerRun {
 };
 
 // `kidnap_at` (s) teleports the robot: from then on the truth comes from `kidnap_to`
-// steps further along the loop while the odometry carries on without a jump.
+// steps further along the loop while the odometry carries on without a jump. The scans
+// are of `world` (the map's by default).
 LocalizerRun runLocalizer(Localizer& loc, std::size_t from, double seconds,
                           std::optional<double> compass_bias, double kidnap_at = INFINITY,
-                          std::size_t kidnap_to = 0) {
+                          std::size_t kidnap_to = 0, const sim::World& world = rooms().world) {
   LocalizerRun run;
   Compass compass{compass_bias};
   const auto& p = path();
@@ -50,7 +52,7 @@ LocalizerRun runLocalizer(Localizer& loc, std::size_t from, double seconds,
     loc.addOdometry(t, compose(odom_offset, s.odometry));
     if (const auto c = compass.read(s.truth)) loc.addCompass(t, *c);
     run.steps.push_back(
-        loc.addScan(t, sim::simulateScan(rooms().world, s.truth,
+        loc.addScan(t, sim::simulateScan(world, s.truth,
                                          test::scanParams(static_cast<std::uint32_t>(i)))));
     run.truth.push_back(s.truth);
   }
@@ -87,43 +89,115 @@ TEST(LocalizerSim, NoPoseWhileInitialisingThenTracking) {
   EXPECT_STREQ(toString(LocalizerState::kLost), "LOST");
 }
 
+// Tracking from step 100 for 20 s, then carried 600 steps further along the loop (another
+// room): when the localiser went LOST (relative to the jump), when it tracked again, its
+// notes; every step before the jump tracks the truth, every step after the recovery too.
+struct KidnapOutcome {
+  std::optional<double> lost_at, back_at;
+  std::string lost_note, restart_note;
+  int restarts = 0, kidnaps = 0;
+};
+
+KidnapOutcome runKidnap(const LocalizerParams& params, bool use_compass) {
+  Localizer loc(rooms().field, rooms().occ, params);
+  loc.startTracking(path()[100].truth, use_compass);
+  const double jump = 20.0;
+  const LocalizerRun r = runLocalizer(
+      loc, 100, 70.0, use_compass ? std::optional<double>(0.0) : std::nullopt, jump, 600);
+  EXPECT_GT(positionError(r.truth[static_cast<std::size_t>(jump * 10)], r.truth[199]), 3.0);
+  const double t0 = path()[100].t;
+  KidnapOutcome o;
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const LocalizerStep& s = r.steps[i];
+    const double t = s.t - t0;
+    if (t < jump) {
+      EXPECT_EQ(s.state, LocalizerState::kTracking) << t;
+      EXPECT_LT(positionError(s.estimate.pose, r.truth[i]), 0.1) << t;
+      continue;
+    }
+    if (!o.lost_at && s.state == LocalizerState::kLost) {
+      o.lost_at = t - jump;
+      o.lost_note = s.note;
+    }
+    // The first cycle after LOST that lays hypotheses.
+    if (o.lost_at && s.global && s.global->restarted && o.restart_note.empty()) {
+      o.restart_note = s.global->note;
+    }
+    if (o.lost_at && !o.back_at && s.state == LocalizerState::kTracking) o.back_at = t - jump;
+    if (o.back_at) {
+      EXPECT_EQ(s.state, LocalizerState::kTracking) << t;
+      EXPECT_LT(positionError(s.estimate.pose, r.truth[i]), 0.1) << t;
+    }
+  }
+  o.restarts = loc.restarts();
+  o.kidnaps = loc.kidnaps();
+  return o;
+}
+
+// The LOST rules alone (the background search off): LOST, global localisation seeded with
+// the last good pose, tracking the truth again.
 TEST(LocalizerSim, AKidnappedRobotFindsItselfAgain) {
+  LocalizerParams params;
+  params.background.enabled = false;
+  for (bool use_compass : {true, false}) {
+    const KidnapOutcome o = runKidnap(params, use_compass);
+    ASSERT_TRUE(o.lost_at) << "compass " << use_compass;
+    ASSERT_TRUE(o.back_at) << "compass " << use_compass;
+    EXPECT_NE(o.lost_note.find("seeded with the last good pose"), std::string::npos) << o.lost_note;
+    EXPECT_NE(o.restart_note.find("plus the seed"), std::string::npos) << o.restart_note;
+    EXPECT_LT(*o.back_at, 20.0) << "compass " << use_compass;
+    EXPECT_EQ(o.restarts, 1);
+    EXPECT_EQ(o.kidnaps, 0);
+  }
+}
+
+// The default: the background search sees the scan fit the other room far better than the
+// tracked pose and says so within a second (10 scans); tracking the truth again within
+// 5 s (the figures), one LOST, declared by the search.
+TEST(LocalizerSim, TheBackgroundSearchNoticesAKidnapWithinASecond) {
+  for (bool use_compass : {true, false}) {
+    const KidnapOutcome o = runKidnap(LocalizerParams{}, use_compass);
+    ASSERT_TRUE(o.lost_at) << "compass " << use_compass;
+    ASSERT_TRUE(o.back_at) << "compass " << use_compass;
+    EXPECT_NE(o.lost_note.find("the background search found a place"), std::string::npos)
+        << o.lost_note;
+    EXPECT_LE(*o.lost_at, 1.0) << "compass " << use_compass;
+    EXPECT_LE(*o.back_at, 5.0) << "compass " << use_compass;
+    EXPECT_EQ(o.restarts, 1);
+    EXPECT_EQ(o.kidnaps, 1);
+  }
+}
+
+// A located robot among clutter the map does not hold (posts 0.1 m thick every 0.8 m off
+// the robot's way, as table and chair legs are): the tracked pose explains little of the scan, so the search runs, but no
+// place explains it clearly better, so nothing is declared and the track goes on.
+TEST(LocalizerSim, TheBackgroundSearchLeavesAPoorlyFittingTrackAlone) {
+  sim::World cluttered = rooms().world;
+  for (double x = 0.8; x < 11.6; x += 0.8) {
+    for (double y = 0.8; y < 7.6; y += 0.8) {
+      const Eigen::Vector2d c(x, y);
+      bool on_path = false;  // keep the loop's way clear
+      for (const test::DriveStep& s : path()) {
+        on_path = on_path || std::hypot(s.truth.x - c.x(), s.truth.y - c.y()) < 0.8;
+      }
+      if (!on_path) cluttered.addBox(x - 0.05, y - 0.05, x + 0.05, y + 0.05, true);
+    }
+  }
   for (bool use_compass : {true, false}) {
     Localizer loc(rooms().field, rooms().occ, LocalizerParams{});
     loc.startTracking(path()[100].truth, use_compass);
-    // Tracking for 20 s, then carried 600 steps further along the loop (another room).
-    const double jump = 20.0;
     const LocalizerRun r = runLocalizer(
-        loc, 100, 70.0, use_compass ? std::optional<double>(0.0) : std::nullopt, jump, 600);
-    const double t0 = path()[100].t;
-    std::optional<double> lost_at, back_at;
+        loc, 100, 60.0, use_compass ? std::optional<double>(0.0) : std::nullopt, INFINITY, 0,
+        cluttered);
+    EXPECT_GE(loc.backgroundStarts(), 1) << "the clutter must make the search look";
     for (std::size_t i = 0; i < r.steps.size(); ++i) {
-      const LocalizerStep& s = r.steps[i];
-      const double t = s.t - t0;
-      if (t < jump) {
-        EXPECT_EQ(s.state, LocalizerState::kTracking) << t;
-        EXPECT_LT(positionError(s.estimate.pose, r.truth[i]), 0.1) << t;
-        continue;
-      }
-      if (!lost_at && s.state == LocalizerState::kLost) {
-        lost_at = t;
-        EXPECT_NE(s.note.find("seeded with the last good pose"), std::string::npos) << s.note;
-      }
-      // The first cycle after LOST lays the grid plus the seed.
-      if (lost_at && s.global && s.global->restarted) {
-        EXPECT_NE(s.global->note.find("plus the seed"), std::string::npos) << s.global->note;
-      }
-      if (lost_at && !back_at && s.state == LocalizerState::kTracking) back_at = t;
-      if (back_at) {
-        EXPECT_EQ(s.state, LocalizerState::kTracking) << t;
-        EXPECT_LT(positionError(s.estimate.pose, r.truth[i]), 0.1) << t;
-      }
+      ASSERT_EQ(r.steps[i].state, LocalizerState::kTracking) << r.steps[i].note;
+      // The clutter pulls the match (0.11 m measured at the start), so "the right pose" is
+      // the global tests' 0.3 m here, not the clean runs' 0.1 m.
+      EXPECT_LT(positionError(r.steps[i].estimate.pose, r.truth[i]), 0.3) << i;
     }
-    ASSERT_TRUE(lost_at) << "compass " << use_compass;
-    ASSERT_TRUE(back_at) << "compass " << use_compass;
-    EXPECT_GT(positionError(r.truth[static_cast<std::size_t>(jump * 10)], r.truth[199]), 3.0);
-    EXPECT_LT(*back_at - jump, 20.0) << "compass " << use_compass;
-    EXPECT_EQ(loc.restarts(), 1);
+    EXPECT_EQ(loc.restarts(), 0);
+    EXPECT_EQ(loc.kidnaps(), 0);
   }
 }
 

@@ -129,6 +129,9 @@ TEST(LocalizerParams, EachPartOutOfRangeThrowsFromTheConstructorWithItsSectionAn
   p.lost.min_inlier_fraction = 1.5;
   EXPECT_EQ(constructorError(p), "[lost] min_inlier_fraction = 1.5: expected a value in [0, 1]");
   p = {};
+  p.background.max_ratio = 2.0;
+  EXPECT_EQ(constructorError(p), "[background] max_ratio = 2: expected a value in [0, 1]");
+  p = {};
   p.global.h_score = -1;
   EXPECT_EQ(constructorError(p), "[global] h_score = -1: expected an integer in [0, 1000000]");
   p = {};

@@ -12,6 +12,7 @@
 #include "pm/field/grid2d.hpp"
 #include "pm/global/global_localizer.hpp"
 #include "pm/match/perfect_match.hpp"
+#include "pm/localize/background_search.hpp"
 #include "pm/localize/lost_rules.hpp"
 #include "pm/track/tracker.hpp"
 
@@ -58,6 +59,7 @@ struct LocalizerParams {
   track::TrackerParams tracking;  // [tracking], [odometry], [odometry_check], [match], [rprop]
   global::GlobalParams global;    // [global]
   LostParams lost;                // [lost]
+  BackgroundParams background;    // [background]
 
   // Each part's validate(), its error naming the part's section.
   void validate() const;
@@ -102,6 +104,9 @@ class Localizer {
   const track::Tracker& tracker() const { return tracker_; }
   const LocalizerParams& params() const { return params_; }
   int restarts() const { return restarts_; }  // LOST -> INITIALISING transitions
+  // The background search's starts, and the kidnaps it declared.
+  int backgroundStarts() const { return search_.starts(); }
+  int kidnaps() const { return kidnaps_; }
   double inlierFiltered() const { return window_.filtered(); }
   double lostEvidence() const { return evidence_.sum(); }
   double lastFit() const { return last_fit_; }  // f of the last tracking step
@@ -114,10 +119,17 @@ class Localizer {
   // scan has too few points to say anything).
   bool weighEvidence(const PointCloud& points, const track::StepResult& r, double dt);
   // LOST: global localisation restarts, seeded with the last good pose carried by the
-  // odometry since.
+  // odometry since (or carries on from the background search's hypotheses).
   void lose(double t, bool window_lost, LocalizerStep& out);
+  // The background search found a place that explains the scan clearly better.
+  void kidnapped(double t, const BackgroundVerdict& v, LocalizerStep& out);
+  // Leaves TRACKING: this step outputs no pose.
+  void leaveTracking(LocalizerStep& out);
+  // The compass for a global localisation that starts at t (CompassTrust).
+  bool compassAt(double t) const;
   // METHOD §4.2.5: Position Tracking starts from the chosen hypothesis.
-  void beginTracking(double t, const global::GlobalCycle& c, LocalizerStep& out);
+  void beginTracking(double t, const global::GlobalDecision& d, bool with_compass,
+                     LocalizerStep& out);
 
   const field::DistanceField* field_;
   const field::OccupancyGrid2D* occupancy_;
@@ -125,6 +137,7 @@ class Localizer {
   match::PerfectMatcher checker_;  // the scan-only check at the estimate
   track::Tracker tracker_;
   global::GlobalLocalizer global_;
+  BackgroundSearch search_;
   LocalizerState state_ = LocalizerState::kInitialising;
   bool use_compass_ = true;
   bool started_ = false;
@@ -136,6 +149,7 @@ class Localizer {
   GoodPose good_pose_;
   std::optional<Pose2D> odom_latest_;
   int restarts_ = 0;
+  int kidnaps_ = 0;
 };
 
 }  // namespace pm::localize
