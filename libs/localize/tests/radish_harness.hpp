@@ -294,6 +294,17 @@ inline StartOutcome runGlobalFrom(const RadishData& d, std::size_t start, bool u
   return o;
 }
 
+// Whether the robot is under way at scan i: its odometry travels at least min_motion_m in
+// the next window_s of log.
+inline bool underWay(const RadishData& d, std::size_t i, double min_motion_m = 0.3,
+                     double window_s = 3.0) {
+  std::size_t j = i;
+  while (j + 1 < d.scans.size() && d.scans[j].t - d.scans[i].t < window_s) ++j;
+  const Pose2D& a = d.scans[i].odometry;
+  const Pose2D& b = d.scans[j].odometry;
+  return std::hypot(b.x - a.x, b.y - a.y) >= min_motion_m;
+}
+
 // `n` start scans spread evenly over the log (leaving max_log_s at the end), each moved
 // forward to the first scan where the robot is under way: the method needs motion
 // (METHOD §4: the robot moves while the hypotheses are tracked).
@@ -304,13 +315,7 @@ inline std::vector<std::size_t> spreadStarts(const RadishData& d, int n, double 
   while (last > 0 && d.scans.back().t - d.scans[last - 1].t < max_log_s) --last;
   for (int k = 0; k < n; ++k) {
     std::size_t i = static_cast<std::size_t>((k + 0.5) * last / n);
-    for (; i < last; ++i) {
-      std::size_t j = i;
-      while (j + 1 < d.scans.size() && d.scans[j].t - d.scans[i].t < window_s) ++j;
-      const Pose2D& a = d.scans[i].odometry;
-      const Pose2D& b = d.scans[j].odometry;
-      if (std::hypot(b.x - a.x, b.y - a.y) >= min_motion_m) break;
-    }
+    while (i < last && !underWay(d, i, min_motion_m, window_s)) ++i;
     if (i < last) out.push_back(i);
   }
   return out;
@@ -333,6 +338,92 @@ inline std::vector<Item> splice(const RadishData& d, std::size_t a0, std::size_t
     out.push_back(it);
   }
   return out;
+}
+
+// A kidnap (splice): tracked from scan a0 up to a1 (exclusive), carried to b0.
+struct SpliceScans {
+  std::size_t a0 = 0, a1 = 0, b0 = 0;
+};
+
+// What spreadSplices asks of a splice (the "carry the robot elsewhere").
+struct SpliceRules {
+  double lead_s = 30.0;       // of log tracked before the jump (a0 -> a1)
+  double after_s = 60.0;      // of log left after a1 and after b0
+  double min_jump_m = 10.0;   // between the reference poses at a1 - 1 and b0
+  double min_apart_m = 5.0;   // between b0's place and every other splice's b0
+  double min_motion_m = 0.3;  // underWay at a1 and b0 (spreadStarts' motion test)
+  double window_s = 3.0;
+};
+
+// The first scan at or after log time t (scans are in file order, times non-decreasing
+// up to the log's jitter).
+inline std::size_t firstScanAt(const RadishData& d, double t) {
+  std::size_t i = 0;
+  while (i < d.scans.size() && d.scans[i].t < t) ++i;
+  return i;
+}
+
+// Whether b is a usable landing scan for a jump from before a1 (the rules), its place
+// apart from the landings already chosen.
+inline bool goodLanding(const RadishData& d, std::size_t a1, std::size_t b, const SpliceRules& r,
+                        const std::vector<SpliceScans>& chosen) {
+  if (!d.scans[b].truth || !underWay(d, b, r.min_motion_m, r.window_s)) return false;
+  const Pose2D& from = *d.scans[a1 - 1].truth;
+  const Pose2D& to = *d.scans[b].truth;
+  if (std::hypot(to.x - from.x, to.y - from.y) <= r.min_jump_m) return false;
+  for (const SpliceScans& c : chosen) {
+    const Pose2D& o = *d.scans[c.b0].truth;
+    if (std::hypot(to.x - o.x, to.y - o.y) < r.min_apart_m) return false;
+  }
+  return true;
+}
+
+// `n` kidnaps spread over the log, deterministic (no randomness): the k-th jump a1 sits at
+// (k + 0.5) / n of the scans that have lead_s of log before them and after_s after, moved
+// forward to where the robot is under way; a0 is lead_s of log before it. Its landing b0
+// is looked for from half a log further on (wrapping round), moved forward to the first
+// scan under way, more than min_jump_m from the pose left and at least min_apart_m from
+// every earlier landing, with after_s of log after it. A splice with no such landing is
+// left out (fewer than n returned).
+inline std::vector<SpliceScans> spreadSplices(const RadishData& d, int n,
+                                              const SpliceRules& r = SpliceRules{}) {
+  std::vector<SpliceScans> out;
+  if (d.scans.empty() || n <= 0) return out;
+  const std::size_t first = std::max<std::size_t>(1, firstScanAt(d, d.scans.front().t + r.lead_s));
+  std::size_t last = d.scans.size();  // scans from here on have less than after_s after them
+  while (last > 0 && d.scans.back().t - d.scans[last - 1].t < r.after_s) --last;
+  if (last <= first) return out;
+  const std::size_t span = last - first;
+  for (int k = 0; k < n; ++k) {
+    SpliceScans s;
+    s.a1 = first + static_cast<std::size_t>((k + 0.5) * static_cast<double>(span) / n);
+    while (s.a1 < last && !(underWay(d, s.a1, r.min_motion_m, r.window_s) &&
+                            d.scans[s.a1 - 1].truth)) {
+      ++s.a1;
+    }
+    if (s.a1 >= last) continue;
+    s.a0 = s.a1;
+    while (s.a0 > 0 && d.scans[s.a1].t - d.scans[s.a0].t < r.lead_s) --s.a0;
+    if (!d.scans[s.a0].truth) continue;
+    const std::size_t b_start = (s.a1 + last / 2) % last;
+    bool found = false;
+    for (std::size_t m = 0; m < last && !found; ++m) {
+      s.b0 = (b_start + m) % last;
+      found = goodLanding(d, s.a1, s.b0, r, out);
+    }
+    if (found) out.push_back(s);
+  }
+  return out;
+}
+
+// The log time of the jump in splice(d, a0, a1, b0): its first scan after part one (b0's;
+// b0 may also lie in part one).
+inline double spliceTime(const RadishData& d, const std::vector<Item>& items, std::size_t a0,
+                         std::size_t a1) {
+  for (std::size_t i = d.first_item[a1] - d.first_item[a0]; i < items.size(); ++i) {
+    if (items[i].type == Item::Type::kScan) return items[i].t;
+  }
+  return items.empty() ? 0.0 : items.back().t;
 }
 
 }  // namespace pm::test
