@@ -6,3 +6,10 @@ pm_add_benchmark(decision_times SOURCES decision_times.cpp
   DEPS pm::localize pm::config pm::evaluation pm::carmen pm::io pm::mapbuild pm::mapfile pm::replay
        pm::sensors)
 target_include_directories(decision_times PRIVATE ${PROJECT_SOURCE_DIR}/libs/localize/tests)
+
+# The kidnapped robot over splices spread over the Radish logs (docs/global-localisation.md,
+# "Kidnapped robot: >= 10 splices per log"): the same harness, run by hand.
+pm_add_benchmark(kidnap_times SOURCES kidnap_times.cpp
+  DEPS pm::localize pm::config pm::evaluation pm::carmen pm::io pm::mapbuild pm::mapfile pm::replay
+       pm::sensors)
+target_include_directories(kidnap_times PRIVATE ${PROJECT_SOURCE_DIR}/libs/localize/tests)
