@@ -171,6 +171,11 @@ struct KidnapOutcome {
   bool tracked_before = true;
   std::optional<double> detect_s, recover_s;
   int wrong_before = 0, wrong_after = 0;  // published wrong poses: before / after detection
+  // Tracker steps between the jump and the detection: matches it used and rejected, and
+  // the best fraction of a used match's points near the map (why the fast LOST rule,
+  // which weighs rejected matches only, was slow: the new place's scan still fit).
+  int used_before = 0, rejected_before = 0;
+  double best_used_inlier = 0.0;
   double longest_wrong_after_s = 0.0;     // tracking a wrong pose, after the detection
   int lost_after_recovery = 0;
   Cpu cpu;
@@ -200,6 +205,11 @@ struct AfterJump {
     if (!o.detect_s && lost) o.detect_s = dt;
     if (!o.recover_s && tracking && j.right) o.recover_s = dt;
     if (j.wrong) (o.detect_s ? o.wrong_after : o.wrong_before) += 1;
+    if (!o.detect_s && s.tracking) {
+      const bool used = s.tracking->step_state == pm::track::StepState::kTracking;
+      (used ? o.used_before : o.rejected_before) += 1;
+      if (used) o.best_used_inlier = std::max(o.best_used_inlier, s.tracking->match.inlier_fraction);
+    }
     if (o.detect_s && tracking && j.wrong) {
       if (!in_wrong) wrong_since = dt;
       in_wrong = true;
@@ -255,11 +265,13 @@ std::string seconds(const std::optional<double>& s) {
 void printOutcome(const RadishData& d, bool use_compass, const KidnapOutcome& o) {
   std::printf(
       "  %s %s splice %5zu,%5zu -> %5zu (%4.1f m): %s before; LOST %-7s right %-7s "
-      "wrong poses %3d before / %3d after; wrong tracking after %.1f s; LOST after "
-      "recovery %d; cpu %.3f / %.2f ms (process %.3f ms)\n",
+      "wrong poses %3d before / %3d after; matches before it %2d used (best inliers %.2f) / "
+      "%2d rejected; wrong tracking after %.1f s; LOST after recovery %d; cpu %.3f / %.2f ms "
+      "(process %.3f ms)\n",
       d.name.c_str(), use_compass ? "compass" : "none", o.s.a0, o.s.a1, o.s.b0, o.jump_m,
       o.tracked_before ? "right" : "NOT RIGHT", seconds(o.detect_s).c_str(),
-      seconds(o.recover_s).c_str(), o.wrong_before, o.wrong_after, o.longest_wrong_after_s,
+      seconds(o.recover_s).c_str(), o.wrong_before, o.wrong_after, o.used_before,
+      o.best_used_inlier, o.rejected_before, o.longest_wrong_after_s,
       o.lost_after_recovery, 1e3 * o.cpu.mean(), 1e3 * o.cpu.max, 1e3 * o.cpu.processMean());
 }
 
