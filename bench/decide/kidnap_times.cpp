@@ -181,17 +181,29 @@ struct KidnapOutcome {
   Cpu cpu;
 };
 
-void printTrace(double dt, const pm::localize::Localizer& loc,
-                const pm::localize::LocalizerStep& s, const Judged& j) {
+// A global cycle's view in a trace line: live hypotheses, attempt, the margin rule's best
+// (its ratio to the next, its error against the reference) and the cycle's note.
+std::string globalView(const RadishData& d, const pm::test::Item& it,
+                       const pm::global::GlobalCycle& g) {
+  char buf[160];
+  double dist = 0.0, dth = 0.0;
+  if (g.margin) pm::test::poseError(d.scans[it.scan], g.margin->best_pose, &dist, &dth);
+  std::snprintf(buf, sizeof buf, " | global attempt %d%s, %zu live, best ratio %.2f at %.2f m "
+                "%.1f deg", g.attempt, g.with_compass ? " (compass)" : "", g.live,
+                g.margin ? g.margin->ratio : -1.0, dist, dth);
+  return buf + (g.note.empty() ? "" : " | " + g.note);
+}
+
+void printTrace(const RadishData& d, const pm::test::Item& it, double dt,
+                const pm::localize::Localizer& loc, const pm::localize::LocalizerStep& s,
+                const Judged& j) {
   const bool tr = s.tracking.has_value();
-  std::printf("    %+6.2f s %-12s %-12s match %.2f fit %.2f sum %.3f filtered %.2f  %s\n", dt,
+  char pose[48] = "no pose";
+  if (j.valid) std::snprintf(pose, sizeof pose, "%.3f m %.2f deg", j.dist_m, j.dth_deg);
+  std::printf("    %+6.2f s %-12s %-12s match %.2f fit %.2f sum %.3f filtered %.2f  %s%s\n", dt,
               toString(s.state), tr ? toString(s.tracking->step_state) : "-",
               tr ? s.tracking->match.inlier_fraction : 0.0, loc.lastFit(), loc.lostEvidence(),
-              loc.inlierFiltered(),
-              j.valid ? (std::to_string(j.dist_m).substr(0, 6) + " m " +
-                         std::to_string(j.dth_deg).substr(0, 5) + " deg")
-                            .c_str()
-                      : "no pose");
+              loc.inlierFiltered(), pose, s.global ? globalView(d, it, *s.global).c_str() : "");
 }
 
 // One step after the jump (dt = log time since it) into the outcome.
@@ -241,7 +253,7 @@ KidnapOutcome runSplice(const RadishData& d, const SpliceScans& k, bool use_comp
         o.cpu.add(scan_cpu);
         const Judged j = judge(d, it, s);
         const double dt = it.t - t_jump;
-        if (trace && dt >= -2.0 && !o.recover_s) printTrace(dt, loc, s, j);
+        if (trace && dt >= -2.0 && !o.recover_s) printTrace(d, it, dt, loc, s, j);
         if (scan_steps++ < k.a1 - k.a0) {
           o.tracked_before = o.tracked_before &&
                              s.state == pm::localize::LocalizerState::kTracking && j.right;
