@@ -25,12 +25,11 @@
 // state, the tracker's step, its match's inlier fraction, the fit at the estimate
 // (Localizer::lastFit), the fast rule's sum and the filtered inlier fraction, the error.
 // Exit 0 when it ran; the figures are for reading, nothing is asserted here.
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -288,7 +287,7 @@ void printOutcome(const RadishData& d, bool use_compass, const KidnapOutcome& o)
 }
 
 // Median / max of times with "never" as infinity (printed as such).
-std::string medianMax(std::vector<double> v) {
+std::string medianMax(const std::vector<double>& v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "median %.1f s, max %.1f s", pm::evaluation::quantile(v, 0.5),
                 pm::evaluation::quantile(v, 1.0));
@@ -335,11 +334,13 @@ std::vector<SpliceScans> splicesFor(const RadishData& d, const Options& o) {
   if (!o.fixed.empty()) {
     for (const SpliceScans& s : o.fixed) {
       const std::size_t n = d.scans.size();
-      if (s.a1 >= n || s.b0 >= n || !d.scans[s.a0].truth || !d.scans[s.a1 - 1].truth ||
-          !d.scans[s.b0].truth) {
-        throw std::invalid_argument("--splice " + std::to_string(s.a0) + "," +
-                                    std::to_string(s.a1) + "," + std::to_string(s.b0) + ": " +
-                                    d.name + " has " + std::to_string(n) + " scans");
+      const std::string what = "--splice " + std::to_string(s.a0) + "," + std::to_string(s.a1) +
+                               "," + std::to_string(s.b0) + ": ";
+      if (s.a1 >= n || s.b0 >= n) {
+        throw std::invalid_argument(what + d.name + " has " + std::to_string(n) + " scans");
+      }
+      if (!d.scans[s.a0].truth || !d.scans[s.a1 - 1].truth || !d.scans[s.b0].truth) {
+        throw std::invalid_argument(what + "no reference pose at a0, a1 - 1 or b0");
       }
     }
     return o.fixed;
