@@ -94,7 +94,7 @@ void parseValue(Options& o, const std::string& a, const std::string& v) {
   } else if (a == "--splices") {
     o.splices = static_cast<int>(number(a, v, 1, 200));
   } else if (a == "--after-s") {
-    o.after_s = number(a, v, 5, 600);
+    o.after_s = number(a, v, 5, 3600);
   } else if (a == "--config") {
     o.config = v;
   } else if (a == "--splice") {
@@ -245,15 +245,20 @@ KidnapOutcome runSplice(const RadishData& d, const SpliceScans& k, bool use_comp
   AfterJump after;
   double scan_cpu = 0.0;
   std::size_t scan_steps = 0;  // part one holds scans a0 .. a1 - 1
+  double t_after = t_jump;
   const double p0 = processCpuSeconds();
   pm::test::replay(
       d, items, 0, loc, use_compass,
       [&](const pm::test::Item& it, const pm::localize::LocalizerStep& s) {
         o.cpu.add(scan_cpu);
         const Judged j = judge(d, it, s);
-        const double dt = it.t - t_jump;
+        // After the jump, time since it on a clock that never runs back: the raw logs'
+        // stamps step back now and then (Intel's bursts), which made a detection "-0.2 s".
+        const bool before = scan_steps++ < k.a1 - k.a0;
+        if (!before) t_after = std::max(t_after, it.t);
+        const double dt = (before ? it.t : t_after) - t_jump;
         if (trace && dt >= -2.0 && !o.recover_s) printTrace(d, it, dt, loc, s, j);
-        if (scan_steps++ < k.a1 - k.a0) {
+        if (before) {
           o.tracked_before = o.tracked_before &&
                              s.state == pm::localize::LocalizerState::kTracking && j.right;
           return true;
