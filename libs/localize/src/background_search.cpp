@@ -96,12 +96,6 @@ BackgroundVerdict BackgroundSearch::step(double t, const PointCloud& points, con
   return v;
 }
 
-global::GlobalLocalizer& BackgroundSearch::handOver() {
-  running_ = false;
-  confirmed_ = 0;
-  return global_;
-}
-
 void BackgroundSearch::stop() {
   running_ = false;
   confirmed_ = 0;

@@ -173,19 +173,13 @@ void Localizer::lose(double t, bool window_lost, LocalizerStep& out) {
     note << ", without the compass (the decision made with it " << compass_trust_.since(t)
          << " s ago did not hold)";
   }
-  if (search_.running()) {
-    // The background search's hypotheses have been matched to the last scans already,
-    // and hold the last good pose as their seed: they go on as the restart.
-    std::swap(global_, search_.handOver());
-    note << " (from the background search's hypotheses)";
-  } else {
-    global_.start(*occupancy_, seed, use_compass_ && !distrust);
-  }
+  global_.start(*occupancy_, seed, use_compass_ && !distrust);
   leaveTracking(out);
   out.note = note.str();
 }
 
 void Localizer::leaveTracking(LocalizerStep& out) {
+  search_.stop();
   ++restarts_;
   window_.clearBadRun();
   evidence_.reset();
@@ -211,9 +205,12 @@ void Localizer::kidnapped(double t, const BackgroundVerdict& v, LocalizerStep& o
     beginTracking(t, *v.decision, compassAt(t), resumed);
     note << "; " << resumed.note;
   } else {
-    std::swap(global_, search_.handOver());
+    // A fresh start seeded with the place found: carrying on with the search's own
+    // hypotheses recovered 0.3-1.6 s sooner on the Radish splices but once chose a wrong
+    // place late, among three survivors (docs/global-localisation.md).
+    global_.start(*occupancy_, v.candidate, compassAt(t));
     leaveTracking(out);
-    note << "; global localisation carries on from the search's hypotheses";
+    note << "; global localisation restarts seeded with the place found";
   }
   out.note = note.str();
 }

@@ -5,9 +5,13 @@
 // Missing data is a failure (CONVENTIONS §5). Thresholds are the issue's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "radish_harness.hpp"
 
@@ -117,67 +121,120 @@ TEST(RadishGlobal, Fr079WithoutCompass) {
   checkStarts(*d, false, 0.90);
 }
 
-// Tracking from the reference pose at a0 until a1, then the robot is carried to b0 (more
-// than 10 m away) with its odometry continuing: LOST, global localisation, and TRACKING
-// at the right pose again within 20 s of log time after the jump.
+// Tracking from the reference pose at a0 until a1, then the robot is carried to b0 with its
+// odometry continuing (splice): when it went LOST and when it tracked the right pose
+// again (log time after the jump, on a clock that never runs back: the raw stamps now and
+// then do), whether it tracked right before, and the wrong poses it published after the
+// LOST (a wrong recovery).
+struct KidnapRun {
+  bool tracked_before = true;
+  std::optional<double> lost_at, back_at;
+  int wrong_after_lost = 0;
+};
+
+KidnapRun runKidnap(const RadishData& d, const SpliceScans& k, bool use_compass,
+                    const localize::LocalizerParams& params) {
+  localize::Localizer loc(d.map.field, d.map.occupancy, params);
+  loc.startTracking(*d.scans[k.a0].truth, use_compass);
+  const std::vector<Item> items = splice(d, k.a0, k.a1, k.b0);
+  const double t_jump = spliceTime(d, items, k.a0, k.a1);
+  KidnapRun o;
+  double clock = -INFINITY;  // log time, never back
+  replay(d, items, 0, loc, use_compass, [&](const Item& it, const localize::LocalizerStep& s) {
+    clock = std::max(clock, it.t);
+    double dist = 0.0, dth = 0.0;
+    if (s.pose_valid) poseError(d.scans[it.scan], s.estimate.pose, &dist, &dth);
+    const bool right = dist < 0.3 && dth < 10.0;
+    if (clock < t_jump) {
+      o.tracked_before = o.tracked_before && s.state == localize::LocalizerState::kTracking && right;
+      return true;
+    }
+    if (!o.lost_at && s.state == localize::LocalizerState::kLost) o.lost_at = clock - t_jump;
+    if (o.lost_at && s.pose_valid && (dist > 1.0 || dth > 20.0)) ++o.wrong_after_lost;
+    if (o.lost_at && !o.back_at && s.state == localize::LocalizerState::kTracking && right) {
+      o.back_at = clock - t_jump;
+    }
+    return clock - t_jump < 60.0;
+  });
+  return o;
+}
+
+// The four splices of the docs (more than 10 m each): LOST, global localisation, and
+// TRACKING at the right pose again within 20 s of log time after the jump.
 TEST(RadishGlobal, IntelKidnappedRobotRecoversWithin20s) {
   const auto d = load("intel");
   ASSERT_TRUE(d);
-  struct Kidnap {
-    std::size_t a0, a1, b0;
-  };
-  for (const Kidnap k : {Kidnap{3000, 3300, 11000}, Kidnap{9000, 9300, 5000},
-                         Kidnap{7500, 7800, 2500}, Kidnap{10500, 10800, 4000}}) {
+  for (const SpliceScans k : {SpliceScans{3000, 3300, 11000}, SpliceScans{9000, 9300, 5000},
+                              SpliceScans{7500, 7800, 2500}, SpliceScans{10500, 10800, 4000}}) {
     const Pose2D& from = *d->scans[k.a1 - 1].truth;
     const Pose2D& to = *d->scans[k.b0].truth;
     ASSERT_GT(std::hypot(from.x - to.x, from.y - to.y), 10.0);
     for (bool use_compass : {true, false}) {
-      localize::Localizer loc(d->map.field, d->map.occupancy,
-                            localizerParams(*d, global::GlobalParams{}));
-      loc.startTracking(*d->scans[k.a0].truth, use_compass);
-      const std::vector<Item> items = splice(*d, k.a0, k.a1, k.b0);
-      double t_jump = 0.0;
-      for (const Item& it : items) {
-        if (it.type == Item::Type::kScan && it.scan == k.b0) {
-          t_jump = it.t;
-          break;
-        }
-      }
-      std::optional<double> lost_at, back_at;
-      bool tracked_before = true;
-      replay(*d, items, 0, loc, use_compass, [&](const Item& it, const localize::LocalizerStep& s) {
-        double dist = 0.0, dth = 0.0;
-        if (s.pose_valid) poseError(d->scans[it.scan], s.estimate.pose, &dist, &dth);
-        if (it.t < t_jump) {
-          tracked_before = tracked_before && s.state == localize::LocalizerState::kTracking &&
-                           dist < 0.3 && dth < 10.0;
-          return true;
-        }
-        if (!lost_at && s.state == localize::LocalizerState::kLost) lost_at = it.t - t_jump;
-        if (lost_at && s.state == localize::LocalizerState::kTracking && dist < 0.3 && dth < 10.0) {
-          back_at = it.t - t_jump;
-          return false;
-        }
-        return it.t - t_jump < 60.0;
-      });
+      const KidnapRun r =
+          runKidnap(*d, k, use_compass, localizerParams(*d, global::GlobalParams{}));
       std::printf(
           "kidnap scan %zu -> %zu (%.1f m), %s: LOST after %.1f s, tracking the right "
           "pose after %.1f s\n",
           k.a1, k.b0, std::hypot(from.x - to.x, from.y - to.y),
-          use_compass ? "reference compass" : "no compass", lost_at.value_or(-1.0),
-          back_at.value_or(-1.0));
-      EXPECT_TRUE(tracked_before);
-      ASSERT_TRUE(lost_at) << k.a1 << " -> " << k.b0;
-      ASSERT_TRUE(back_at) << k.a1 << " -> " << k.b0;
-      if (use_compass) {
-        EXPECT_LE(*back_at, 20.0) << k.a1 << " -> " << k.b0;
-      } else {
-        // Measured 10.6 - 20.6 s without a compass (docs/global-localisation.md); the
-        // issue's 20 s is asserted with the compass, here only a bound that says "found".
-        EXPECT_LE(*back_at, 30.0) << k.a1 << " -> " << k.b0;
-      }
+          use_compass ? "reference compass" : "no compass", r.lost_at.value_or(-1.0),
+          r.back_at.value_or(-1.0));
+      EXPECT_TRUE(r.tracked_before);
+      ASSERT_TRUE(r.lost_at) << k.a1 << " -> " << k.b0;
+      ASSERT_TRUE(r.back_at) << k.a1 << " -> " << k.b0;
+      EXPECT_LE(*r.back_at, 20.0) << k.a1 << " -> " << k.b0;
     }
   }
+}
+
+// Issue 27's kidnap figures on 10 splices spread over each log (spreadSplices; the same
+// as bench/decide/kidnap_times): with the background search (the default) the LOST comes
+// within 1 s in at least 9 of 10 with the compass and 8 of 10 without (measured 10 and 8
+// on both logs: without a compass the search's hypotheses need more cycles before one is
+// clearly the best, docs/global-localisation.md), never later than with the LOST rules
+// alone (the oracle: until the first LOST the tracker does not see the search), the right
+// pose again within a median of 5 s, and no wrong pose published after the LOST.
+void checkKidnaps(const RadishData& d) {
+  const std::vector<SpliceScans> splices = spreadSplices(d, 10);
+  ASSERT_EQ(splices.size(), 10u);
+  localize::LocalizerParams with = localizerParams(d, global::GlobalParams{});
+  with.lost = d.config.localizer.lost;
+  with.background = d.config.localizer.background;
+  ASSERT_TRUE(with.background.enabled);
+  localize::LocalizerParams rules_alone = with;
+  rules_alone.background.enabled = false;
+  for (bool use_compass : {true, false}) {
+    int within_1s = 0;
+    std::vector<double> back;
+    for (const SpliceScans& k : splices) {
+      const KidnapRun r = runKidnap(d, k, use_compass, with);
+      const KidnapRun base = runKidnap(d, k, use_compass, rules_alone);
+      EXPECT_TRUE(r.tracked_before) << k.a1 << " -> " << k.b0;
+      ASSERT_TRUE(r.lost_at && r.back_at && base.lost_at) << k.a1 << " -> " << k.b0;
+      EXPECT_LE(*r.lost_at, *base.lost_at) << k.a1 << " -> " << k.b0;
+      EXPECT_EQ(r.wrong_after_lost, 0) << k.a1 << " -> " << k.b0;
+      within_1s += *r.lost_at <= 1.0;
+      back.push_back(*r.back_at);
+    }
+    std::sort(back.begin(), back.end());
+    const double median = 0.5 * (back[4] + back[5]);
+    std::printf("%s, %s: LOST within 1 s in %d of 10, right again after a median %.1f s\n",
+                d.name.c_str(), use_compass ? "reference compass" : "no compass", within_1s,
+                median);
+    EXPECT_GE(within_1s, use_compass ? 9 : 8);
+    EXPECT_LE(median, 5.0);
+  }
+}
+
+TEST(RadishGlobal, IntelTheBackgroundSearchNoticesKidnapsWithinASecond) {
+  const auto d = load("intel");
+  ASSERT_TRUE(d);
+  checkKidnaps(*d);
+}
+
+TEST(RadishGlobal, Fr079TheBackgroundSearchNoticesKidnapsWithinASecond) {
+  const auto d = load("fr079");
+  ASSERT_TRUE(d);
+  checkKidnaps(*d);
 }
 
 // A compass wrong by 90 degrees all the time on FR079 (orthogonal corridors, where a

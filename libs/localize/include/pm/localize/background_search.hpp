@@ -16,6 +16,8 @@
 // every other hypothesis'; a look-alike among many is not a place found); or
 // when the search decides (its own rules) for such a place. Where it decides for the tracked
 // pose, or the fit recovers for calm_s, it stops, and starts again no sooner than retry_s.
+// After a kidnap, tracking resumes from the search's decision, or global localisation
+// restarts seeded with the place the search found.
 // No I/O, no clock.
 
 #include <optional>
@@ -49,7 +51,7 @@ struct BackgroundParams {
 struct BackgroundVerdict {
   bool kidnap = false;
   // With a kidnap: the search's decision when it made one (tracking resumes from it at
-  // once), else empty (its hypotheses carry on as the recovery).
+  // once), else empty (global localisation restarts, seeded with `candidate`).
   std::optional<global::GlobalDecision> decision;
   double tracked_fit = 0.0;    // of the tracked pose, all points
   double candidate_fit = 0.0;  // of the search's best hypothesis, all points
@@ -79,9 +81,6 @@ class BackgroundSearch {
   bool running() const { return running_; }
   // Whether the search (the one running or the last) was asked for the compass.
   bool withCompass() const { return with_compass_; }
-  // Stops the search and hands over its global localiser, hypotheses and all (the recovery
-  // after a LOST starts from them: "the candidates the background search holds go first").
-  global::GlobalLocalizer& handOver();
   // Stops it (a new track: a decision, a pose given).
   void stop();
   int starts() const { return starts_; }  // how often it started

@@ -119,7 +119,7 @@ class Localizer {
   // scan has too few points to say anything).
   bool weighEvidence(const PointCloud& points, const track::StepResult& r, double dt);
   // LOST: global localisation restarts, seeded with the last good pose carried by the
-  // odometry since (or carries on from the background search's hypotheses).
+  // odometry since.
   void lose(double t, bool window_lost, LocalizerStep& out);
   // The background search found a place that explains the scan clearly better.
   void kidnapped(double t, const BackgroundVerdict& v, LocalizerStep& out);
