@@ -74,6 +74,7 @@ BackgroundVerdict BackgroundSearch::step(double t, const PointCloud& points, con
     ++starts_;
   }
   const global::GlobalCycle c = global_.addScan(t, points);
+  ++cycles_;
   if (c.decision) {
     // Its own rules chose: a place away from the tracked pose that beats it is the kidnap;
     // anything else confirms the tracked pose for now.

@@ -46,6 +46,10 @@ void writeSummaryText(std::ostream& out, const RunSummary& s) {
         << " times\n";
   }
   for (const std::string& ev : s.events) out << "    " << ev << "\n";
+  if (s.background_searches > 0) {
+    out << "  background search: " << s.background_searches << " times, on "
+        << s.background_scans << " of " << s.steps << " steps, " << s.kidnaps << " kidnaps\n";
+  }
   out << "  time per step: median " << fmt("%.1f", s.step_median_us) << " us, p99 "
       << fmt("%.1f", s.step_p99_us) << " us\n";
   if (s.final_pose) {
@@ -85,7 +89,9 @@ std::string summaryIni(const RunSummary& s) {
         << "\nfinal_theta_deg = " << rad2deg(f.theta) << "\n";
   }
   ini << "initialising = " << s.initialising << "\nlost = " << s.lost
-      << "\nrestarts = " << s.restarts << "\nposes = " << s.poses
+      << "\nrestarts = " << s.restarts << "\nbackground_searches = " << s.background_searches
+      << "\nbackground_scans = " << s.background_scans << "\nkidnaps = " << s.kidnaps
+      << "\nposes = " << s.poses
       << "\nodometry_doubted = " << s.odometry_doubted
       << "\nodometry_distrusted = " << s.odometry_distrusted << "\n";
   if (s.global) {

@@ -454,6 +454,9 @@ RunSummary summarize(const Options& o, const Inputs& in, const RunRecord& rec,
   s.odometry_doubted = rec.odometry_doubted;
   s.odometry_distrusted = rec.odometry_distrusted;
   s.restarts = localizer.restarts();
+  s.background_searches = localizer.backgroundStarts();
+  s.background_scans = localizer.backgroundCycles();
+  s.kidnaps = localizer.kidnaps();
   s.start_scan = o.start_scan;
   s.has_odometry = in.log.has_odometry;
   s.backwards = in.log.backwards;

@@ -84,6 +84,7 @@ class BackgroundSearch {
   // Stops it (a new track: a decision, a pose given).
   void stop();
   int starts() const { return starts_; }  // how often it started
+  long cycles() const { return cycles_; }  // the scans it ran on
 
  private:
   bool far(const Pose2D& a, const Pose2D& b) const;
@@ -102,6 +103,7 @@ class BackgroundSearch {
   std::optional<double> calm_since_;
   std::optional<double> quiet_until_;
   int starts_ = 0;
+  long cycles_ = 0;
 };
 
 }  // namespace pm::localize

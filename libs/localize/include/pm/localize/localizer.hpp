@@ -104,8 +104,9 @@ class Localizer {
   const track::Tracker& tracker() const { return tracker_; }
   const LocalizerParams& params() const { return params_; }
   int restarts() const { return restarts_; }  // LOST -> INITIALISING transitions
-  // The background search's starts, and the kidnaps it declared.
+  // The background search's starts, the scans it ran on, and the kidnaps it declared.
   int backgroundStarts() const { return search_.starts(); }
+  long backgroundCycles() const { return search_.cycles(); }
   int kidnaps() const { return kidnaps_; }
   double inlierFiltered() const { return window_.filtered(); }
   double lostEvidence() const { return evidence_.sum(); }

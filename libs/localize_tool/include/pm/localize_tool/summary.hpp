@@ -24,6 +24,10 @@ struct RunSummary {
   // pose (docs/odometry-faults.md).
   std::size_t odometry_doubted = 0, odometry_distrusted = 0;
   int restarts = 0;
+  // The background search ([background]): its starts, the scans it ran on, its kidnaps.
+  int background_searches = 0;
+  long background_scans = 0;
+  int kidnaps = 0;
   long start_scan = 0;
   bool has_odometry = true;
   std::size_t backwards = 0;  // scans stamped earlier than a line above them (replayed in file order)
