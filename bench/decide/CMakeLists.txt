@@ -6,3 +6,8 @@ pm_add_benchmark(decision_times SOURCES decision_times.cpp
   DEPS pm::localize pm::config pm::evaluation pm::carmen pm::io pm::mapbuild pm::mapfile pm::replay
        pm::sensors)
 target_include_directories(decision_times PRIVATE ${PROJECT_SOURCE_DIR}/libs/localize/tests)
+# The same on the RobVigil and MSL simulators (docs/global-localisation.md, "Deciding
+# sooner"): simulated runs with their truth, no dataset harness.
+pm_add_benchmark(sim_decision_times SOURCES sim_decision_times.cpp
+  DEPS pm::localize pm::config pm::evaluation pm::io pm::mapbuild pm::mapfile pm::mrpt_io pm::msl
+       pm::vision pm::sensors pm::sim_msl pm::sim_robvigil)
