@@ -22,7 +22,17 @@
 // check pm-localize runs (pm/msl/symmetry.hpp) reports as ambiguous.
 //
 //   nice -n 10 build/bench/decide/sim_decision_times [--sim robvigil|msl|both]
-//       [--compass with|none|both] [--starts 50] [--max-log-s 60] [--quiet]
+//       [--compass with|none|both] [--starts 50] [--max-log-s 60] [--quiet] [--trace]
+//       [--config INI]
+//
+// --config (with --sim robvigil or msl) replaces configs/robvigil.ini or configs/msl.ini:
+// its [global] and [lost] are the rules measured.
+//
+// --trace: before each start's line, one line per cycle until the decision: the live
+// hypotheses, whether METHOD's convergence holds, and the margin rule's view (its best's
+// windowed-cost ratio to the next, inlier fraction, and distance from the truth), and
+// the hypotheses killed within 0.5 m and 15 deg of the truth with the rule that killed
+// them: why a decision waits, or why it went wrong.
 //
 // CPU: the Localizer's calls only (not the simulator, the camera or the tilting stage), on
 // one thread (the decision is the same bit for bit on any number). Exit 0 when it ran;
@@ -73,12 +83,15 @@ struct Options {
   int starts = 50;
   double max_log_s = 60.0;
   bool quiet = false;
+  bool trace = false;
+  std::string config;  // empty: configs/robvigil.ini or configs/msl.ini
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "sim_decision_times: %s\nusage: sim_decision_times [--sim robvigil|msl|both] "
-               "[--compass with|none|both] [--starts N] [--max-log-s S] [--quiet]\n",
+               "[--compass with|none|both] [--starts N] [--max-log-s S] [--quiet]\n"
+               "       [--trace] [--config INI]\n",
                why.c_str());
   std::exit(2);
 }
@@ -97,8 +110,8 @@ Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--quiet") {
-      o.quiet = true;
+    if (a == "--quiet" || a == "--trace") {
+      (a == "--quiet" ? o.quiet : o.trace) = true;
       continue;
     }
     if (i + 1 >= argc) usage(a + " needs a value (or is not an option)");
@@ -115,10 +128,13 @@ Options parse(int argc, char** argv) {
       o.starts = static_cast<int>(number(a, v, 1, 1000));
     } else if (a == "--max-log-s") {
       o.max_log_s = number(a, v, 1, 3600);
+    } else if (a == "--config") {
+      o.config = v;
     } else {
       usage("unknown option " + a);
     }
   }
+  if (!o.config.empty() && o.sims.size() != 1) usage("--config needs --sim robvigil or msl");
   return o;
 }
 
@@ -141,6 +157,8 @@ struct Outcome {
   bool flagged = false;  // MSL without the compass: the twin check calls it ambiguous
   bool with_compass = false;  // the deciding attempt used the compass
   bool symmetric = false;     // MSL: the twin is counted
+  double hyp_pos_m = 0, hyp_head_deg = 0;  // the chosen hypothesis before the polish
+  int score = 0, held = 0;                 // GlobalDecision's: METHOD's points, held cycles
   double log_s = 0, cpu_s = 0;
   bool correct() const { return decided && pos_m <= kTolM && head_deg <= kTolDeg; }
   bool twinCorrect() const {
@@ -200,8 +218,13 @@ void printStart(const std::string& what, const Outcome& r) {
                         : r.correct() ? "correct"
                         : r.twinCorrect() ? "TWIN"
                                           : "WRONG";
-  std::printf("  %s: %-9s %7.3f m %6.2f deg  log %5.1f s  cpu %.3f s%s%s\n", what.c_str(),
-              verdict, r.pos_m, r.head_deg, r.log_s, r.cpu_s,
+  std::printf("  %s: %-9s %7.3f m %6.2f deg  log %5.1f s  cpu %.3f s", what.c_str(), verdict,
+              r.pos_m, r.head_deg, r.log_s, r.cpu_s);
+  if (r.decided) {
+    std::printf("  (hypothesis %.3f m %.2f deg, score %d, held %d)", r.hyp_pos_m, r.hyp_head_deg,
+                r.score, r.held);
+  }
+  std::printf("%s%s\n",
               r.decided && !r.with_compass ? "  (decided without the compass)" : "",
               r.flagged ? "  (flagged ambiguous)" : "");
 }
@@ -217,8 +240,9 @@ pm::localize::LocalizerParams oneThread(pm::localize::LocalizerParams p) {
 class StartRun {
  public:
   StartRun(const pm::field::DistanceField& field, const pm::field::OccupancyGrid2D& occ,
-           const pm::localize::LocalizerParams& p, bool use_compass, bool symmetric)
-      : loc_(field, occ, oneThread(p)), use_compass_(use_compass) {
+           const pm::localize::LocalizerParams& p, bool use_compass, bool symmetric,
+           bool trace)
+      : loc_(field, occ, oneThread(p)), use_compass_(use_compass), trace_(trace) {
     out_.symmetric = symmetric;
     counted([&] { loc_.startGlobal({}, use_compass_); });
   }
@@ -234,10 +258,18 @@ class StartRun {
     pm::localize::LocalizerStep st;
     counted([&] { st = loc_.addScan(t, pts); });
     out_.log_s = t - *t0_;
+    if (trace_ && st.global) traceCycle(*st.global, truth);
     if (st.state == pm::localize::LocalizerState::kTracking) {
       out_.decided = true;
       out_.with_compass = st.global && st.global->with_compass;
       decided_pose_ = st.estimate.pose;
+      if (st.global && st.global->decision) {
+        const pm::global::GlobalDecision& d = *st.global->decision;
+        out_.hyp_pos_m = posErr(d.hypothesis_pose, truth);
+        out_.hyp_head_deg = headErrDeg(d.hypothesis_pose, truth);
+        out_.score = d.score;
+        out_.held = d.held;
+      }
       out_.pos_m = posErr(decided_pose_, truth);
       out_.head_deg = headErrDeg(decided_pose_, truth);
       const pm::Pose2D twin = pm::msl::twinPose(truth);
@@ -258,8 +290,27 @@ class StartRun {
     out_.cpu_s += threadCpuSeconds() - c0;
   }
 
+  void traceCycle(const pm::global::GlobalCycle& g, const pm::Pose2D& truth) const {
+    std::printf("    t %5.1f s attempt %d live %3zu%s", out_.log_s, g.attempt, g.live,
+                g.converged ? " converged" : "");
+    if (g.margin) {
+      std::printf("  margin ratio %.3f inlier %.2f best %.2f m %.1f deg", g.margin->ratio,
+                  g.margin->inlier_fraction, posErr(g.margin->best_pose, truth),
+                  headErrDeg(g.margin->best_pose, truth));
+    }
+    for (const pm::global::HypothesisSnapshot& h : g.hypotheses) {
+      if (h.state == pm::global::HypothesisState::kKilled && posErr(h.pose, truth) <= 0.5 &&
+          headErrDeg(h.pose, truth) <= 15.0) {
+        std::printf("  killed near the truth: %u (%s, %.2f m)", h.id, pm::global::toString(h.reason),
+                    posErr(h.pose, truth));
+      }
+    }
+    std::printf("%s%s\n", g.note.empty() ? "" : "  ", g.note.c_str());
+  }
+
   pm::localize::Localizer loc_;
   bool use_compass_;
+  bool trace_;
   std::optional<double> t0_;
   Outcome out_;
   pm::Pose2D decided_pose_;
@@ -351,7 +402,7 @@ RobvigilRun simulateRobvigil(const std::string& dir, std::uint32_t seed, double 
 // on knows where its wheels and its compass are).
 Outcome robvigilStart(const RobvigilRun& run, const pm::mapfile::MapData& map,
                       const pm::config::LocalizeConfig& cfg, double start_s, bool use_compass,
-                      double max_log_s) {
+                      double max_log_s, bool trace) {
   using Type = pm::mrpt_io::LogEvent::Type;
   const double t_run = run.events.front().t;
   std::size_t first = 0;
@@ -361,7 +412,7 @@ Outcome robvigilStart(const RobvigilRun& run, const pm::mapfile::MapData& map,
     ++first;
   }
   if (first == run.events.size()) throw std::runtime_error("a start past the end of the run");
-  StartRun sr(map.matchField(), map.occupancy, cfg.localizer, use_compass, false);
+  StartRun sr(map.matchField(), map.occupancy, cfg.localizer, use_compass, false, trace);
   for (const Type type : {Type::kOdometry, Type::kCompass}) {
     for (std::size_t i = first; i-- > 0;) {
       const pm::mrpt_io::LogEvent& e = run.events[i];
@@ -375,7 +426,7 @@ Outcome robvigilStart(const RobvigilRun& run, const pm::mapfile::MapData& map,
     const pm::mrpt_io::LogEvent& e = run.events[i];
     if (e.type == Type::kOdometry) sr.odometry(e.t, e.odometry);
     else if (e.type == Type::kCompass) sr.compass(e.t, e.compass_heading_rad);
-    else if (run.usable[i] && sr.scan(e.t, run.points[i], run.truth[i], max_log_s)) {
+    else if (run.usable[i] && sr.scan(e.scan.t, run.points[i], run.truth[i], max_log_s)) {
       return sr.outcome();
     }
   }
@@ -384,9 +435,9 @@ Outcome robvigilStart(const RobvigilRun& run, const pm::mapfile::MapData& map,
 
 void runRobvigil(const Options& o) {
   const TempDir tmp;
-  const pm::config::LocalizeConfig cfg =
-      pm::config::loadLocalizeConfig(PM_SOURCE_DIR "/configs/robvigil.ini");
-  if (!cfg.tilting) throw std::runtime_error("configs/robvigil.ini has no [tilting_laser]");
+  const std::string ini = o.config.empty() ? PM_SOURCE_DIR "/configs/robvigil.ini" : o.config;
+  const pm::config::LocalizeConfig cfg = pm::config::loadLocalizeConfig(ini);
+  if (!cfg.tilting) throw std::runtime_error(ini + " has no [tilting_laser] section");
   const pm::mapfile::MapData map = robvigilMap(tmp.path);
   const int runs = (o.starts + kStartsPerRun - 1) / kStartsPerRun;
   const double seconds = (kStartsPerRun - 1) * kStartSpacingS + o.max_log_s + 1.0;
@@ -400,7 +451,7 @@ void runRobvigil(const Options& o) {
     for (int s = 0; s < kStartsPerRun && done < o.starts; ++s, ++done) {
       for (std::size_t c = 0; c < o.compass.size(); ++c) {
         const Outcome out =
-            robvigilStart(run, map, cfg, s * kStartSpacingS, o.compass[c], o.max_log_s);
+            robvigilStart(run, map, cfg, s * kStartSpacingS, o.compass[c], o.max_log_s, o.trace);
         tallies[c].add(out);
         if (!o.quiet) {
           char what[96];
@@ -429,13 +480,13 @@ struct MslSetup {
 
 // The field and configs/msl.ini as the MSL global test builds them, the localiser's
 // sections read through the loader pm-localize uses.
-MslSetup mslSetup() {
+MslSetup mslSetup(const std::string& ini) {
   MslSetup s;
   s.spec = pm::mapbuild::loadMslFieldIni(PM_SOURCE_DIR "/configs/msl-field-18x12.ini");
   s.occupancy = pm::mapbuild::rasteriseMslField(s.spec.field, s.spec.resolution_m);
   s.field = pm::field::GridField2D::build(s.occupancy, pm::field::FieldParams{});
-  s.cfg = pm::config::loadLocalizeConfig(PM_SOURCE_DIR "/configs/msl.ini");
-  if (!s.cfg.vision) throw std::runtime_error("configs/msl.ini has no [mirror]");
+  s.cfg = pm::config::loadLocalizeConfig(ini);
+  if (!s.cfg.vision) throw std::runtime_error(ini + " has no [mirror] section");
   return s;
 }
 
@@ -475,8 +526,9 @@ class MslFrames {
   std::vector<Frame> frames_;
 };
 
-Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double max_log_s) {
-  StartRun sr(s.field, s.occupancy, s.cfg.localizer, use_compass, true);
+Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double max_log_s,
+                 bool trace) {
+  StartRun sr(s.field, s.occupancy, s.cfg.localizer, use_compass, true, trace);
   for (std::size_t k = 0; k < frames.count(); ++k) {
     const MslFrames::Frame& f = frames.at(k);
     sr.odometry(f.t, f.odometry);
@@ -496,13 +548,13 @@ Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double 
 }
 
 void runMsl(const Options& o) {
-  const MslSetup s = mslSetup();
+  const MslSetup s = mslSetup(o.config.empty() ? PM_SOURCE_DIR "/configs/msl.ini" : o.config);
   std::vector<Tally> tallies(o.compass.size());
   for (int i = 0; i < o.starts; ++i) {
     const unsigned seed = kMslSeed0 + unsigned(i);
     MslFrames frames(s, seed, o.max_log_s + 1.0);
     for (std::size_t c = 0; c < o.compass.size(); ++c) {
-      const Outcome out = mslStart(s, frames, o.compass[c], o.max_log_s);
+      const Outcome out = mslStart(s, frames, o.compass[c], o.max_log_s, o.trace);
       tallies[c].add(out);
       if (!o.quiet) {
         char what[64];
