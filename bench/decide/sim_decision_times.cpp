@@ -19,7 +19,10 @@
 // half-turn symmetry means a decision can only be right up to it: the strict count is
 // against the truth, "up to the symmetry" also counts a decision within the tolerance of
 // the truth's twin (-x, -y, theta + 180 deg), and "flagged" counts the decisions the twin
-// check pm-localize runs (pm/msl/symmetry.hpp) reports as ambiguous.
+// check pm-localize runs (pm/msl/symmetry.hpp) reports as ambiguous. Each start's line
+// also gives the chosen hypothesis before the polish, METHOD's score (0: the margin rule
+// chose), and the tracker's error 2 s after the decision; the summary counts the wrong
+// decisions the tracker had corrected by then (a near miss, not a wrong place).
 //
 //   nice -n 10 build/bench/decide/sim_decision_times [--sim robvigil|msl|both]
 //       [--compass with|none|both] [--starts 50] [--max-log-s 60] [--quiet] [--trace]
@@ -76,6 +79,7 @@ constexpr int kStartsPerRun = 5;
 constexpr double kStartSpacingS = 10.0;
 constexpr unsigned kMslSeed0 = 101;  // the MSL global test's first seed
 constexpr double kMslFrameRateHz = 10.0;
+constexpr double kSettleS = 2.0;  // tracking after the decision, then its error is taken
 
 struct Options {
   std::vector<std::string> sims = {"robvigil", "msl"};
@@ -159,6 +163,11 @@ struct Outcome {
   bool symmetric = false;     // MSL: the twin is counted
   double hyp_pos_m = 0, hyp_head_deg = 0;  // the chosen hypothesis before the polish
   int score = 0, held = 0;                 // GlobalDecision's: METHOD's points, held cycles
+  bool settled = false, lost_after = false;  // a pose kSettleS after the decision; LOST meanwhile
+  double settled_pos_m = 0, settled_head_deg = 0;
+  bool settledRight() const {
+    return settled && settled_pos_m <= kTolM && settled_head_deg <= kTolDeg;
+  }
   double log_s = 0, cpu_s = 0;
   bool correct() const { return decided && pos_m <= kTolM && head_deg <= kTolDeg; }
   bool twinCorrect() const {
@@ -182,6 +191,7 @@ class Tally {
     } else {
       ++wrong_;
       twin_ += o.twinCorrect();
+      wrong_settled_ += o.settledRight();
     }
     flagged_ += o.flagged;
     log_s_.push_back(o.log_s);
@@ -191,8 +201,8 @@ class Tally {
 
   void print(const std::string& what, bool symmetric) const {
     using pm::evaluation::quantile;
-    std::printf("%s: %zu starts: %zu correct, %zu wrong, %zu undecided", what.c_str(), n_,
-                correct_, wrong_, none_);
+    std::printf("%s: %zu starts: %zu correct, %zu wrong (%zu of them right %.0f s later), %zu "
+                "undecided", what.c_str(), n_, correct_, wrong_, wrong_settled_, kSettleS, none_);
     if (symmetric) {
       std::printf(" (up to the half-turn symmetry: %zu correct, %zu wrong; %zu decisions flagged "
                   "ambiguous by the twin check)",
@@ -208,7 +218,7 @@ class Tally {
 
  private:
   std::size_t n_ = 0, correct_ = 0, wrong_ = 0, none_ = 0, twin_ = 0, flagged_ = 0,
-              within15_ = 0;
+              within15_ = 0, wrong_settled_ = 0;
   std::vector<double> log_s_, cpu_s_;
   double max_pos_ = 0, max_head_ = 0;
 };
@@ -221,8 +231,9 @@ void printStart(const std::string& what, const Outcome& r) {
   std::printf("  %s: %-9s %7.3f m %6.2f deg  log %5.1f s  cpu %.3f s", what.c_str(), verdict,
               r.pos_m, r.head_deg, r.log_s, r.cpu_s);
   if (r.decided) {
-    std::printf("  (hypothesis %.3f m %.2f deg, score %d, held %d)", r.hyp_pos_m, r.hyp_head_deg,
-                r.score, r.held);
+    std::printf("  (hypothesis %.3f m %.2f deg, score %d, held %d; %.0f s later %s%.3f m %.2f deg)",
+                r.hyp_pos_m, r.hyp_head_deg, r.score, r.held, kSettleS,
+                r.lost_after ? "LOST, " : "", r.settled_pos_m, r.settled_head_deg);
   }
   std::printf("%s%s\n",
               r.decided && !r.with_compass ? "  (decided without the compass)" : "",
@@ -252,39 +263,56 @@ class StartRun {
   void compass(double t, double heading) {
     if (use_compass_) counted([&] { loc_.addCompass(t, heading); });
   }
-  // Returns true once decided (or out of time): the start is over.
-  bool scan(double t, const pm::PointCloud& pts, const pm::Pose2D& truth, double max_log_s) {
+  enum class Step { kGoOn, kDecided, kDone };
+  // kDecided at the decision, kDone kSettleS of tracking after it (or out of time).
+  Step scan(double t, const pm::PointCloud& pts, const pm::Pose2D& truth, double max_log_s) {
     if (!t0_) t0_ = t;
     pm::localize::LocalizerStep st;
     counted([&] { st = loc_.addScan(t, pts); });
+    if (out_.decided) return settling(t, st, truth);
     out_.log_s = t - *t0_;
     if (trace_ && st.global) traceCycle(*st.global, truth);
-    if (st.state == pm::localize::LocalizerState::kTracking) {
-      out_.decided = true;
-      out_.with_compass = st.global && st.global->with_compass;
-      decided_pose_ = st.estimate.pose;
-      if (st.global && st.global->decision) {
-        const pm::global::GlobalDecision& d = *st.global->decision;
-        out_.hyp_pos_m = posErr(d.hypothesis_pose, truth);
-        out_.hyp_head_deg = headErrDeg(d.hypothesis_pose, truth);
-        out_.score = d.score;
-        out_.held = d.held;
-      }
-      out_.pos_m = posErr(decided_pose_, truth);
-      out_.head_deg = headErrDeg(decided_pose_, truth);
-      const pm::Pose2D twin = pm::msl::twinPose(truth);
-      out_.twin_pos_m = posErr(decided_pose_, twin);
-      out_.twin_head_deg = headErrDeg(decided_pose_, twin);
-      return true;
+    if (st.state != pm::localize::LocalizerState::kTracking) {
+      return out_.log_s >= max_log_s ? Step::kDone : Step::kGoOn;
     }
-    return out_.log_s >= max_log_s;
+    out_.decided = true;
+    out_.with_compass = st.global && st.global->with_compass;
+    decided_pose_ = st.estimate.pose;
+    if (st.global && st.global->decision) {
+      const pm::global::GlobalDecision& d = *st.global->decision;
+      out_.hyp_pos_m = posErr(d.hypothesis_pose, truth);
+      out_.hyp_head_deg = headErrDeg(d.hypothesis_pose, truth);
+      out_.score = d.score;
+      out_.held = d.held;
+    }
+    out_.pos_m = posErr(decided_pose_, truth);
+    out_.head_deg = headErrDeg(decided_pose_, truth);
+    const pm::Pose2D twin = pm::msl::twinPose(truth);
+    out_.twin_pos_m = posErr(decided_pose_, twin);
+    out_.twin_head_deg = headErrDeg(decided_pose_, twin);
+    return Step::kDecided;
   }
   Outcome& outcome() { return out_; }
   const pm::Pose2D& decidedPose() const { return decided_pose_; }
 
  private:
+  // After the decision: the tracker's pose kSettleS later (a near miss the tracker
+  // corrects at once is told from a wrong place).
+  Step settling(double t, const pm::localize::LocalizerStep& st, const pm::Pose2D& truth) {
+    if (st.state == pm::localize::LocalizerState::kLost) out_.lost_after = true;
+    if (t - *t0_ - out_.log_s < kSettleS - 1e-6) return Step::kGoOn;
+    out_.settled = st.pose_valid;
+    out_.settled_pos_m = posErr(st.estimate.pose, truth);
+    out_.settled_head_deg = headErrDeg(st.estimate.pose, truth);
+    return Step::kDone;
+  }
+
   template <class F>
   void counted(F f) {
+    if (out_.decided) {  // the CPU is the decision's
+      f();
+      return;
+    }
     const double c0 = threadCpuSeconds();
     f();
     out_.cpu_s += threadCpuSeconds() - c0;
@@ -426,7 +454,8 @@ Outcome robvigilStart(const RobvigilRun& run, const pm::mapfile::MapData& map,
     const pm::mrpt_io::LogEvent& e = run.events[i];
     if (e.type == Type::kOdometry) sr.odometry(e.t, e.odometry);
     else if (e.type == Type::kCompass) sr.compass(e.t, e.compass_heading_rad);
-    else if (run.usable[i] && sr.scan(e.scan.t, run.points[i], run.truth[i], max_log_s)) {
+    else if (run.usable[i] &&
+             sr.scan(e.scan.t, run.points[i], run.truth[i], max_log_s) == StartRun::Step::kDone) {
       return sr.outcome();
     }
   }
@@ -440,7 +469,7 @@ void runRobvigil(const Options& o) {
   if (!cfg.tilting) throw std::runtime_error(ini + " has no [tilting_laser] section");
   const pm::mapfile::MapData map = robvigilMap(tmp.path);
   const int runs = (o.starts + kStartsPerRun - 1) / kStartsPerRun;
-  const double seconds = (kStartsPerRun - 1) * kStartSpacingS + o.max_log_s + 1.0;
+  const double seconds = (kStartsPerRun - 1) * kStartSpacingS + o.max_log_s + kSettleS + 1.0;
   std::vector<Tally> tallies(o.compass.size());
   int done = 0;
   for (int r = 0; r < runs; ++r) {
@@ -533,16 +562,17 @@ Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double 
     const MslFrames::Frame& f = frames.at(k);
     sr.odometry(f.t, f.odometry);
     sr.compass(f.t, f.compass_rad);
-    if (!sr.scan(f.t, f.points, f.truth, max_log_s)) continue;
+    const StartRun::Step step = sr.scan(f.t, f.points, f.truth, max_log_s);
+    if (step == StartRun::Step::kDone) return sr.outcome();
+    if (step != StartRun::Step::kDecided) continue;
     Outcome& out = sr.outcome();
-    if (out.decided && !out.with_compass) {
+    if (!out.with_compass) {
       // As pm-localize checks a decision taken without the compass (docs/msl.md).
       const pm::localize::LocalizerParams& lp = s.cfg.localizer;
       out.flagged = pm::msl::checkSymmetry(s.field, f.points, sr.decidedPose(),
                                            lp.global.score_ratio, lp.tracking.match)
                         .ambiguous;
     }
-    return out;
   }
   return sr.outcome();
 }
@@ -552,7 +582,7 @@ void runMsl(const Options& o) {
   std::vector<Tally> tallies(o.compass.size());
   for (int i = 0; i < o.starts; ++i) {
     const unsigned seed = kMslSeed0 + unsigned(i);
-    MslFrames frames(s, seed, o.max_log_s + 1.0);
+    MslFrames frames(s, seed, o.max_log_s + kSettleS + 1.0);
     for (std::size_t c = 0; c < o.compass.size(); ++c) {
       const Outcome out = mslStart(s, frames, o.compass[c], o.max_log_s, o.trace);
       tallies[c].add(out);
