@@ -33,9 +33,10 @@
 //
 // --trace: before each start's line, one line per cycle until the decision: the live
 // hypotheses, whether METHOD's convergence holds, and the margin rule's view (its best's
-// windowed-cost ratio to the next, inlier fraction, and distance from the truth), and
-// the hypotheses killed within 0.5 m and 15 deg of the truth with the rule that killed
-// them: why a decision waits, or why it went wrong.
+// windowed-cost ratio to the next, inlier fraction, distance from the truth, and where
+// the cycle's cheapest other live hypothesis lies from it), and the hypotheses killed
+// within 0.5 m and 15 deg of the truth with the rule that killed them: why a decision
+// waits, or why it went wrong.
 //
 // CPU: the Localizer's calls only (not the simulator, the camera or the tilting stage), on
 // one thread (the decision is the same bit for bit on any number). Exit 0 when it ran;
@@ -325,6 +326,18 @@ class StartRun {
       std::printf("  margin ratio %.3f inlier %.2f best %.2f m %.1f deg", g.margin->ratio,
                   g.margin->inlier_fraction, posErr(g.margin->best_pose, truth),
                   headErrDeg(g.margin->best_pose, truth));
+      // The live rival with the lowest cost of this cycle (not windowed): where it is.
+      const pm::global::HypothesisSnapshot* rival = nullptr;
+      for (const pm::global::HypothesisSnapshot& h : g.hypotheses) {
+        if (h.state == pm::global::HypothesisState::kAlive && h.id != g.margin->best_id &&
+            (!rival || h.cost < rival->cost)) {
+          rival = &h;
+        }
+      }
+      if (rival) {
+        std::printf(" rival %.2f m %.0f deg from it", posErr(rival->pose, g.margin->best_pose),
+                    headErrDeg(rival->pose, g.margin->best_pose));
+      }
     }
     for (const pm::global::HypothesisSnapshot& h : g.hypotheses) {
       if (h.state == pm::global::HypothesisState::kKilled && posErr(h.pose, truth) <= 0.5 &&
