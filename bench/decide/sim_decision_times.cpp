@@ -41,13 +41,11 @@
 // CPU: the Localizer's calls only (not the simulator, the camera or the tilting stage), on
 // one thread (the decision is the same bit for bit on any number). Exit 0 when it ran;
 // the figures are for reading, nothing is asserted here.
-#include <stdlib.h>
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -382,6 +380,7 @@ pm::mapfile::MapData robvigilMap(const std::string& dir) {
   const std::string out = dir + "/band.pmmap";
   const std::vector<std::string> args = {"pm-map-build", kGeb079, "--out", out, "--quiet"};
   std::vector<const char*> argv;
+  argv.reserve(args.size());
   for (const std::string& a : args) argv.push_back(a.c_str());
   std::ostringstream sout, serr;
   if (pm::mapbuild::runMapBuildTool(int(argv.size()), argv.data(), sout, serr) != 0) {
