@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "radish_harness.hpp"
 
 namespace {
@@ -42,24 +43,9 @@ struct Options {
   bool trace = false;
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "decision_times: %s\nusage: decision_times [--log intel|fr079|both] "
-               "[--compass with|none|both] [--starts N] [--max-log-s S] [--config INI] [--quiet]\n"
-               "       [--trace]\n",
-               why.c_str());
-  std::exit(2);
-}
-
-double number(const std::string& opt, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi)) {
-    usage(opt + " takes a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-          "], got '" + v + "'");
-  }
-  return x;
-}
+const pm::bench::BenchArgs kArgs("decision_times",
+    "decision_times [--log intel|fr079|both] [--compass with|none|both]\n"
+    "       [--starts N] [--max-log-s S] [--config INI] [--quiet] [--trace]");
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -69,24 +55,20 @@ Options parse(int argc, char** argv) {
       (a == "--quiet" ? o.quiet : o.trace) = true;
       continue;
     }
-    if (i + 1 >= argc) usage(a + " needs a value (or is not an option)");
+    if (i + 1 >= argc) kArgs.fail(a + " needs a value (or is not an option)");
     const std::string v = argv[++i];
     if (a == "--log") {
-      if (v == "both") o.logs = {"intel", "fr079"};
-      else if (v == "intel" || v == "fr079") o.logs = {v};
-      else usage("--log takes intel, fr079 or both, got '" + v + "'");
+      o.logs = kArgs.oneOrBoth(a, v, "intel", "fr079");
     } else if (a == "--compass") {
-      if (v == "both") o.compass = {true, false};
-      else if (v == "with" || v == "none") o.compass = {v == "with"};
-      else usage("--compass takes with, none or both, got '" + v + "'");
+      o.compass = kArgs.compassModes(a, v);
     } else if (a == "--starts") {
-      o.starts = static_cast<int>(number(a, v, 1, 1000));
+      o.starts = static_cast<int>(kArgs.number(a, v, 1, 1000));
     } else if (a == "--max-log-s") {
-      o.max_log_s = number(a, v, 1, 3600);
+      o.max_log_s = kArgs.number(a, v, 1, 3600);
     } else if (a == "--config") {
       o.config = v;
     } else {
-      usage("unknown option " + a);
+      kArgs.fail("unknown option " + a);
     }
   }
   return o;

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "radish_harness.hpp"
 
 namespace {
@@ -54,55 +55,37 @@ struct Options {
   int trace = -1;
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "kidnap_times: %s\nusage: kidnap_times [--log intel|fr079|both] "
-               "[--compass with|none|both] [--splices N] [--after-s S] [--config INI]\n"
-               "       [--quiet] [--clean] [--splice A0,A1,B0]... [--trace K]\n",
-               why.c_str());
-  std::exit(2);
-}
-
-double number(const std::string& opt, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi)) {
-    usage(opt + " takes a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-          "], got '" + v + "'");
-  }
-  return x;
-}
+const pm::bench::BenchArgs kArgs("kidnap_times",
+    "kidnap_times [--log intel|fr079|both] [--compass with|none|both] [--splices N]\n"
+    "       [--after-s S] [--config INI] [--quiet] [--clean] [--splice A0,A1,B0]...\n"
+    "       [--trace K]");
 
 SpliceScans spliceOption(const std::string& v) {
   unsigned long a0 = 0, a1 = 0, b0 = 0;
   char tail = 0;
   if (std::sscanf(v.c_str(), "%lu,%lu,%lu%c", &a0, &a1, &b0, &tail) != 3 || a1 <= a0) {
-    usage("--splice takes A0,A1,B0 (scan indices, A0 < A1), got '" + v + "'");
+    kArgs.fail("--splice takes A0,A1,B0 (scan indices, A0 < A1), got '" + v + "'");
   }
   return SpliceScans{a0, a1, b0};
 }
 
 void parseValue(Options& o, const std::string& a, const std::string& v) {
   if (a == "--log") {
-    if (v == "both") o.logs = {"intel", "fr079"};
-    else if (v == "intel" || v == "fr079") o.logs = {v};
-    else usage("--log takes intel, fr079 or both, got '" + v + "'");
+    o.logs = kArgs.oneOrBoth(a, v, "intel", "fr079");
   } else if (a == "--compass") {
-    if (v == "both") o.compass = {true, false};
-    else if (v == "with" || v == "none") o.compass = {v == "with"};
-    else usage("--compass takes with, none or both, got '" + v + "'");
+    o.compass = kArgs.compassModes(a, v);
   } else if (a == "--splices") {
-    o.splices = static_cast<int>(number(a, v, 1, 200));
+    o.splices = static_cast<int>(kArgs.number(a, v, 1, 200));
   } else if (a == "--after-s") {
-    o.after_s = number(a, v, 5, 3600);
+    o.after_s = kArgs.number(a, v, 5, 3600);
   } else if (a == "--config") {
     o.config = v;
   } else if (a == "--splice") {
     o.fixed.push_back(spliceOption(v));
   } else if (a == "--trace") {
-    o.trace = static_cast<int>(number(a, v, 0, 199));
+    o.trace = static_cast<int>(kArgs.number(a, v, 0, 199));
   } else {
-    usage("unknown option " + a);
+    kArgs.fail("unknown option " + a);
   }
 }
 
@@ -114,7 +97,7 @@ Options parse(int argc, char** argv) {
       (a == "--quiet" ? o.quiet : o.clean) = true;
       continue;
     }
-    if (i + 1 >= argc) usage(a + " needs a value (or is not an option)");
+    if (i + 1 >= argc) kArgs.fail(a + " needs a value (or is not an option)");
     parseValue(o, a, argv[++i]);
   }
   return o;

@@ -54,6 +54,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "pm/config/config.hpp"
 #include "pm/evaluation/evaluate.hpp"
 #include "pm/field/grid2d.hpp"
@@ -90,24 +91,9 @@ struct Options {
   std::string config;  // empty: configs/robvigil.ini or configs/msl.ini
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "sim_decision_times: %s\nusage: sim_decision_times [--sim robvigil|msl|both] "
-               "[--compass with|none|both] [--starts N] [--max-log-s S] [--quiet]\n"
-               "       [--trace] [--config INI]\n",
-               why.c_str());
-  std::exit(2);
-}
-
-double number(const std::string& opt, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi)) {
-    usage(opt + " takes a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-          "], got '" + v + "'");
-  }
-  return x;
-}
+const pm::bench::BenchArgs kArgs("sim_decision_times",
+    "sim_decision_times [--sim robvigil|msl|both] [--compass with|none|both]\n"
+    "       [--starts N] [--max-log-s S] [--quiet] [--trace] [--config INI]");
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -117,27 +103,23 @@ Options parse(int argc, char** argv) {
       (a == "--quiet" ? o.quiet : o.trace) = true;
       continue;
     }
-    if (i + 1 >= argc) usage(a + " needs a value (or is not an option)");
+    if (i + 1 >= argc) kArgs.fail(a + " needs a value (or is not an option)");
     const std::string v = argv[++i];
     if (a == "--sim") {
-      if (v == "both") o.sims = {"robvigil", "msl"};
-      else if (v == "robvigil" || v == "msl") o.sims = {v};
-      else usage("--sim takes robvigil, msl or both, got '" + v + "'");
+      o.sims = kArgs.oneOrBoth(a, v, "robvigil", "msl");
     } else if (a == "--compass") {
-      if (v == "both") o.compass = {true, false};
-      else if (v == "with" || v == "none") o.compass = {v == "with"};
-      else usage("--compass takes with, none or both, got '" + v + "'");
+      o.compass = kArgs.compassModes(a, v);
     } else if (a == "--starts") {
-      o.starts = static_cast<int>(number(a, v, 1, 1000));
+      o.starts = static_cast<int>(kArgs.number(a, v, 1, 1000));
     } else if (a == "--max-log-s") {
-      o.max_log_s = number(a, v, 1, 3600);
+      o.max_log_s = kArgs.number(a, v, 1, 3600);
     } else if (a == "--config") {
       o.config = v;
     } else {
-      usage("unknown option " + a);
+      kArgs.fail("unknown option " + a);
     }
   }
-  if (!o.config.empty() && o.sims.size() != 1) usage("--config needs --sim robvigil or msl");
+  if (!o.config.empty() && o.sims.size() != 1) kArgs.fail("--config needs --sim robvigil or msl");
   return o;
 }
 
