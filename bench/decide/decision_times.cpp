@@ -223,11 +223,9 @@ int main(int argc, char** argv) {
   const std::string dir = PM_SHARED_DATASETS "/radish/";
   try {
     for (const std::string& log : o.logs) {
-      const bool intel = log == "intel";
+      const pm::test::RadishFiles files = pm::test::radishFiles(dir, log);
       const pm::test::RadishData d = pm::test::loadRadish(
-          log, dir + (intel ? "intel.clf.bz2" : "fr079.clf.bz2"),
-          dir + (intel ? "intel-corrected.log.gz" : "freiburg-079-corrected.log.gz"),
-          pm::evaluation::ReferenceCompassParams{}, o.config);
+          log, files.raw, files.corrected, pm::evaluation::ReferenceCompassParams{}, o.config);
       for (const bool c : o.compass) (o.trace ? runTrace : run)(d, c, o);
     }
   } catch (const std::exception& e) {

@@ -32,9 +32,7 @@ bool haveFiles(const std::vector<std::string>& files) {
 }
 
 std::unique_ptr<RadishData> load(const std::string& which, double compass_bias_deg = 0.0) {
-  const std::string raw = kDir + (which == "intel" ? "intel.clf.bz2" : "fr079.clf.bz2");
-  const std::string corrected =
-      kDir + (which == "intel" ? "intel-corrected.log.gz" : "freiburg-079-corrected.log.gz");
+  const auto [raw, corrected] = radishFiles(kDir, which);
   if (!haveFiles({raw, corrected})) return nullptr;
   evaluation::ReferenceCompassParams compass;  // sigma 5 deg, seed 1
   compass.bias_rad = deg2rad(compass_bias_deg);

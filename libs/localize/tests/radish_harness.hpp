@@ -178,6 +178,16 @@ inline void carryTruth(RadishData& d, const Keyframes& kf) {
 // Builds the map from the corrected log (as pm-map-build does, 0.05 m), loads the raw log
 // with `config` (configs/radish.ini unless given), makes the reference compass, and for
 // every scan the reference vehicle pose (carryTruth).
+// The raw and the corrected log of "intel" or "fr079" in `dir` (the datasets' radish/).
+struct RadishFiles {
+  std::string raw, corrected;
+};
+inline RadishFiles radishFiles(const std::string& dir, const std::string& name) {
+  const bool intel = name == "intel";
+  return {dir + (intel ? "intel.clf.bz2" : "fr079.clf.bz2"),
+          dir + (intel ? "intel-corrected.log.gz" : "freiburg-079-corrected.log.gz")};
+}
+
 inline RadishData loadRadish(const std::string& name, const std::string& raw,
                              const std::string& corrected,
                              const evaluation::ReferenceCompassParams& compass,
