@@ -55,69 +55,99 @@ struct BlockChoice {
   Eigen::Vector2d p;
 };
 
-std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& candidates,
-                                            const field::DistanceField& field,
-                                            const GlobalParams& params) {
-  if (!(params.grid_spacing_m > 0)) {
-    throw std::invalid_argument("global: grid_spacing_m must be > 0");
+// The grid of METHOD §4.1 built from candidates given in any number of batches (a large
+// map's free cells are hundreds of millions: never all in memory at once). The choice per
+// block does not depend on the batches or their order.
+class BlockGrid {
+ public:
+  BlockGrid(const field::DistanceField& field, const GlobalParams& params)
+      : field_(field), params_(params) {
+    if (!(params.grid_spacing_m > 0)) {
+      throw std::invalid_argument("global: grid_spacing_m must be > 0");
+    }
   }
-  std::vector<Eigen::Vector2d> out;
-  if (params.hasPriorRegion()) {
-    std::vector<Eigen::Vector2d> inside;
-    for (const Eigen::Vector2d& p : candidates) {
+
+  void add(const std::vector<Eigen::Vector2d>& batch) {
+    candidates_.clear();
+    for (const Eigen::Vector2d& p : batch) {
       // Half-open, like the grid's blocks: a region on block edges cuts no block.
-      if (p.x() >= params.prior_x_min_m && p.x() < params.prior_x_max_m &&
-          p.y() >= params.prior_y_min_m && p.y() < params.prior_y_max_m) {
-        inside.push_back(p);
+      if (!params_.hasPriorRegion() ||
+          (p.x() >= params_.prior_x_min_m && p.x() < params_.prior_x_max_m &&
+           p.y() >= params_.prior_y_min_m && p.y() < params_.prior_y_max_m)) {
+        candidates_.push_back(p);
       }
     }
-    GlobalParams whole = params;
-    whole.prior_x_min_m = whole.prior_x_max_m = whole.prior_y_min_m = whole.prior_y_max_m = 0.0;
-    return chooseInBlocks(inside, field, whole);
+    if (candidates_.empty()) return;
+    // Clearance of every candidate in one batch lookup.
+    // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
+    const Eigen::Vector2d o = field_.localOrigin();
+    local_.resize(3, static_cast<Eigen::Index>(candidates_.size()));
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      local_.col(static_cast<Eigen::Index>(i)) << static_cast<float>(candidates_[i].x() - o.x()),
+          static_cast<float>(candidates_[i].y() - o.y()), 0.0f;
+    }
+    samples_.resize(candidates_.size());
+    field_.sampleLocal(local_, samples_.data());
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      if (samples_[i].d >= params_.min_clearance_m) choose(candidates_[i]);
+    }
   }
-  if (candidates.empty()) return out;
-  // Clearance of every candidate in one batch lookup.
-  // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
-  const Eigen::Vector2d o = field.localOrigin();
-  Eigen::Matrix3Xf local(3, static_cast<Eigen::Index>(candidates.size()));
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    local.col(static_cast<Eigen::Index>(i)) << static_cast<float>(candidates[i].x() - o.x()),
-        static_cast<float>(candidates[i].y() - o.y()), 0.0f;
+
+  // Row-major, x fastest, whatever the input order.
+  std::vector<Eigen::Vector2d> positions() const {
+    std::vector<Eigen::Vector2d> out;
+    out.reserve(blocks_.size());
+    for (const auto& kv : blocks_) out.push_back(kv.second.p);
+    const double s = params_.grid_spacing_m;
+    std::sort(out.begin(), out.end(), [s](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      const double ay = std::floor(a.y() / s), by = std::floor(b.y() / s);
+      return ay != by ? ay < by : a.x() < b.x();
+    });
+    return out;
   }
-  std::vector<field::Sample> samples(candidates.size());
-  field.sampleLocal(local, samples.data());
-  // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
-  // depend on how the map was cropped.
-  const double s = params.grid_spacing_m;
-  std::unordered_map<std::uint64_t, BlockChoice> blocks;
-  std::vector<std::uint64_t> order;  // first-seen order of the keys
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (samples[i].d < params.min_clearance_m) continue;
-    const Eigen::Vector2d& p = candidates[i];
+
+ private:
+  void choose(const Eigen::Vector2d& p) {
+    // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
+    // depend on how the map was cropped.
+    const double s = params_.grid_spacing_m;
     const std::int64_t bx = saturatingFloor<std::int64_t>(p.x() / s);
     const std::int64_t by = saturatingFloor<std::int64_t>(p.y() / s);
     // CONVENTIONS §13: hash in unsigned arithmetic (a negative block shifted is UB).
     const std::uint64_t key =
         (static_cast<std::uint64_t>(by) << 32) ^ (static_cast<std::uint64_t>(bx) & 0xffffffffu);
     const Eigen::Vector2d c((bx + 0.5) * s, (by + 0.5) * s);
-    auto [it, inserted] = blocks.try_emplace(key);
-    if (inserted) order.push_back(key);
+    BlockChoice& b = blocks_[key];
     const double d2 = (p - c).squaredNorm();
     // Ties (symmetric cells) go to the lower x, then lower y: independent of input order.
-    if (d2 < it->second.d2 ||
-        (d2 == it->second.d2 &&
-         (p.y() < it->second.p.y() || (p.y() == it->second.p.y() && p.x() < it->second.p.x())))) {
-      it->second = {d2, p};
+    if (d2 < b.d2 || (d2 == b.d2 && (p.y() < b.p.y() || (p.y() == b.p.y() && p.x() < b.p.x())))) {
+      b = {d2, p};
     }
   }
-  out.reserve(blocks.size());
-  for (const std::uint64_t key : order) out.push_back(blocks[key].p);
-  // Row-major, x fastest, whatever the input order.
-  std::sort(out.begin(), out.end(), [s](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const double ay = std::floor(a.y() / s), by = std::floor(b.y() / s);
-    return ay != by ? ay < by : a.x() < b.x();
-  });
-  return out;
+
+  const field::DistanceField& field_;
+  const GlobalParams& params_;
+  std::unordered_map<std::uint64_t, BlockChoice> blocks_;
+  std::vector<Eigen::Vector2d> candidates_;
+  Eigen::Matrix3Xf local_;
+  std::vector<field::Sample> samples_;
+};
+
+// Candidates are looked up in batches of this many (a few MB of scratch).
+constexpr std::size_t kGridBatch = std::size_t{1} << 16;
+
+std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& candidates,
+                                            const field::DistanceField& field,
+                                            const GlobalParams& params) {
+  BlockGrid grid(field, params);
+  std::vector<Eigen::Vector2d> batch;
+  for (std::size_t b = 0; b < candidates.size(); b += kGridBatch) {
+    const std::size_t e = std::min(candidates.size(), b + kGridBatch);
+    batch.assign(candidates.begin() + static_cast<std::ptrdiff_t>(b),
+                 candidates.begin() + static_cast<std::ptrdiff_t>(e));
+    grid.add(batch);
+  }
+  return grid.positions();
 }
 
 std::size_t resolveThreads(int threads) {
@@ -162,6 +192,21 @@ void parallelFor(std::size_t n, std::size_t workers, std::size_t min_per_worker,
   }
 }
 
+// n points evenly spread over the scan, so every part of the field of view keeps its share
+// (all of them when there are no more than n).
+void evenSubset(const PointCloud& points, std::size_t n, PointCloud& out) {
+  const std::size_t all = static_cast<std::size_t>(points.cols());
+  if (n >= all) {
+    out = points;
+    return;
+  }
+  out.resize(3, static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = std::min(all - 1, static_cast<std::size_t>((i + 0.5) * all / n));
+    out.col(static_cast<Eigen::Index>(i)) = points.col(static_cast<Eigen::Index>(k));
+  }
+}
+
 HypothesisSnapshot snapshot(const Hypothesis& h) {
   HypothesisSnapshot s;
   s.id = h.id;
@@ -183,15 +228,22 @@ std::vector<Eigen::Vector2d> gridPositions(const field::OccupancyGrid2D& occ,
   if (occ.state.size() != g.cells()) {
     throw std::invalid_argument("global: occupancy size does not match its geometry");
   }
-  std::vector<Eigen::Vector2d> free_positions;
+  // The free cells in batches of about kGridBatch: a 1 km² site at 0.05 m has 350 M.
+  BlockGrid grid(field, params);
+  std::vector<Eigen::Vector2d> batch;
   for (int iy = 0; iy < g.height; ++iy) {
     for (int ix = 0; ix < g.width; ++ix) {
       if (occ.state[g.index(ix, iy)] == field::kFree) {
-        free_positions.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
+        batch.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
       }
     }
+    if (batch.size() >= kGridBatch) {
+      grid.add(batch);
+      batch.clear();
+    }
   }
-  return chooseInBlocks(free_positions, field, params);
+  grid.add(batch);
+  return grid.positions();
 }
 
 std::vector<Eigen::Vector2d> gridPositions(const std::vector<Eigen::Vector2d>& free_positions,
@@ -278,7 +330,7 @@ std::optional<double> GlobalLocalizer::freshCompass(double t) const {
 }
 
 void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::string& why,
-                                    GlobalCycle& out) {
+                                    const PointCloud& points, GlobalCycle& out) {
   with_compass_ = with_compass;
   laid_ = true;
   attempt_t_ = t;
@@ -292,14 +344,17 @@ void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::stri
     const int n = std::max(1, params_.headings_without_compass);
     for (int k = 0; k < n; ++k) headings.push_back(wrapAngle(2.0 * kPi * k / n));
   }
-  live_.reserve(positions_.size() * headings.size() + 1);
-  for (const Eigen::Vector2d& p : positions_) {
-    for (double th : headings) {
-      Hypothesis h;
-      h.pose = {p.x(), p.y(), th};
-      h.id = next_id_++;
-      live_.push_back(h);
-    }
+  const std::size_t nh = headings.size(), all = positions_.size() * nh;
+  const std::vector<std::size_t> kept = screenFirstCycle(headings, points);
+  const std::size_t n = kept.empty() ? all : kept.size();
+  live_.reserve(n + 1);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t i = kept.empty() ? q : kept[q];  // row-major: position, then heading
+    const Eigen::Vector2d& p = positions_[i / nh];
+    Hypothesis h;
+    h.pose = {p.x(), p.y(), headings[i % nh]};
+    h.id = next_id_++;
+    live_.push_back(h);
   }
   if (seed_) {
     Hypothesis h;
@@ -314,29 +369,61 @@ void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::stri
        << " grid positions x " << headings.size()
        << (with_compass ? " compass heading" : " headings, no compass")
        << (seed_ ? ", plus the seed" : "") << ")";
+  if (!kept.empty()) {
+    note << "; first cycle screened: the best " << kept.size() << " of " << all
+         << " by the cost at the laid pose (" << std::min<std::size_t>(
+                static_cast<std::size_t>(params_.first_cycle_screen_points),
+                static_cast<std::size_t>(points.cols()))
+         << " points)";
+  }
   out.note += (out.note.empty() ? "" : "; ") + note.str();
   for (const Hypothesis& h : live_) out.hypotheses.push_back(snapshot(h));
 }
 
-void GlobalLocalizer::restart(double t, const std::string& why, GlobalCycle& out) {
+void GlobalLocalizer::restart(double t, const std::string& why, const PointCloud& points,
+                              GlobalCycle& out) {
   ++attempt_;
   out.attempt = attempt_;
   // A restart never uses the compass: the attempt with it failed (see GlobalParams).
-  layHypotheses(t, false, why, out);
+  layHypotheses(t, false, why, points, out);
+}
+
+// Issue 26: on a large map most of the first cycle's hypotheses are far from anything the
+// scan fits, and telling them so costs a full match each (about 9 us). Their cost at the
+// laid pose with a few points, one lookup each (no RPROP), ranks them; the best
+// first_cycle_max_hypotheses are kept for the full match. Ties go to the lower index, and
+// each cost is computed alone: the same hypotheses whatever the thread count.
+std::vector<std::size_t> GlobalLocalizer::screenFirstCycle(const std::vector<double>& headings,
+                                                           const PointCloud& points) {
+  const std::size_t nh = headings.size(), all = positions_.size() * nh;
+  const auto k = static_cast<std::size_t>(std::max(0, params_.first_cycle_max_hypotheses));
+  if (k == 0 || all <= k || points.cols() == 0) return {};
+  PointCloud pts;
+  evenSubset(points, static_cast<std::size_t>(params_.first_cycle_screen_points), pts);
+  std::vector<float> cost(all);
+  // A position's headings are about 2 us: a thread is worth starting for 64 of them.
+  parallelFor(positions_.size(), matchers_.size(), 64, [&](std::size_t i, std::size_t w) {
+    const Eigen::Vector2d& p = positions_[i];
+    for (std::size_t j = 0; j < nh; ++j) {
+      const Pose2D pose{p.x(), p.y(), headings[j]};
+      cost[i * nh + j] =
+          static_cast<float>(matchers_[w].evaluate(*field_, pts, pose, false).cost);
+    }
+  });
+  std::vector<std::size_t> kept(all);
+  for (std::size_t i = 0; i < all; ++i) kept[i] = i;
+  const auto better = [&](std::size_t a, std::size_t b) {
+    return cost[a] != cost[b] ? cost[a] < cost[b] : a < b;
+  };
+  std::nth_element(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(k - 1), kept.end(),
+                   better);
+  kept.resize(k);
+  std::sort(kept.begin(), kept.end());
+  return kept;
 }
 
 void GlobalLocalizer::selectPoints(const PointCloud& points, std::size_t n) {
-  const std::size_t all = static_cast<std::size_t>(points.cols());
-  if (n >= all) {
-    subset_ = points;
-    return;
-  }
-  // Evenly spread over the scan, so every part of the field of view keeps its share.
-  subset_.resize(3, static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = std::min(all - 1, static_cast<std::size_t>((i + 0.5) * all / n));
-    subset_.col(static_cast<Eigen::Index>(i)) = points.col(static_cast<Eigen::Index>(k));
-  }
+  evenSubset(points, n, subset_);
 }
 
 bool GlobalLocalizer::polish(Hypothesis& w, const PointCloud& points, GlobalDecision* d,
@@ -441,7 +528,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   last_t_ = t;
   track::OdometryIncrement inc = takeOdometryIncrement();
   if (!laid_) {
-    if (!layWhenReady(t, out)) return out;  // waiting for the compass
+    if (!layWhenReady(t, points, out)) return out;  // waiting for the compass
     inc = {};  // laid at this scan's time: nothing to propagate
   }
   const bool empty_scan = points.cols() == 0;
@@ -470,7 +557,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   out.phase = decision_ ? GlobalPhase::kDecided
                         : (converged_ ? GlobalPhase::kScoring : GlobalPhase::kConverging);
   out.decision = decision_;
-  if (!decision_) restartIfStuck(t, kills.killed, out);
+  if (!decision_) restartIfStuck(t, kills.killed, points, out);
   return out;
 }
 
@@ -486,16 +573,16 @@ track::OdometryIncrement GlobalLocalizer::takeOdometryIncrement() {
 
 // METHOD §4.1 at the first scan: with the compass heading when one is asked for and
 // fresh, without after compass_wait_s. False while waiting.
-bool GlobalLocalizer::layWhenReady(double t, GlobalCycle& out) {
+bool GlobalLocalizer::layWhenReady(double t, const PointCloud& points, GlobalCycle& out) {
   if (!want_compass_) {
-    layHypotheses(t, false, "", out);
+    layHypotheses(t, false, "", points, out);
   } else if (freshCompass(t)) {
-    layHypotheses(t, true, "", out);
+    layHypotheses(t, true, "", points, out);
   } else if (t - *start_t_ >= params_.compass_wait_s) {
     std::ostringstream why;
     why << "no compass reading within compass_wait_s = " << params_.compass_wait_s
         << " s: running without the compass";
-    layHypotheses(t, false, why.str(), out);
+    layHypotheses(t, false, why.str(), points, out);
   } else {
     out.phase = GlobalPhase::kWaitingForCompass;
     out.with_compass = true;
@@ -633,7 +720,8 @@ void GlobalLocalizer::decide(std::size_t index, const PointCloud& points, Global
 }
 
 // Restarts: every hypothesis died, or the compass attempt took too long.
-void GlobalLocalizer::restartIfStuck(double t, std::size_t killed, GlobalCycle& out) {
+void GlobalLocalizer::restartIfStuck(double t, std::size_t killed, const PointCloud& points,
+                                     GlobalCycle& out) {
   std::ostringstream why;
   if (live_.empty()) {
     why << "all hypotheses died (" << killed << " killed in the last cycle): restart"
@@ -644,7 +732,7 @@ void GlobalLocalizer::restartIfStuck(double t, std::size_t killed, GlobalCycle& 
   } else {
     return;
   }
-  restart(t, why.str(), out);
+  restart(t, why.str(), points, out);
   out.live = live_.size();
   out.phase = GlobalPhase::kConverging;
   out.converged = false;

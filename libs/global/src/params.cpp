@@ -48,6 +48,9 @@ void GlobalParams::validate() const {
                 min_points_per_hypothesis <= max_points_per_hypothesis,
             "max_points_per_hypothesis", "0 (no cap) or a value >= min_points_per_hypothesis");
   checkRange("max_iterations_per_cycle", max_iterations_per_cycle, 1, 100000);
+  // 0 = never screen the first cycle.
+  checkRange("first_cycle_max_hypotheses", first_cycle_max_hypotheses, 0, 1000000000);
+  checkRange("first_cycle_screen_points", first_cycle_screen_points, 1, 1000000);
   checkRange("cost_filter_tau_s", cost_filter_tau_s, 0.0, 3600.0);
   checkRange("prune_cost_ratio", prune_cost_ratio, 1.0, 1000.0);
   checkRange("prune_cost_margin", prune_cost_margin, 0.0, 1000000.0);

@@ -39,6 +39,14 @@ TEST(GlobalParams, AValueOutOfRangeThrowsFromTheConstructorWithItsKey) {
   p = {};
   p.threads = 300;
   EXPECT_EQ(constructorError(p), "threads = 300: expected an integer in [0, 256]");
+  p = {};
+  p.first_cycle_max_hypotheses = -1;  // 0 is "never screen"
+  EXPECT_EQ(constructorError(p),
+            "first_cycle_max_hypotheses = -1: expected an integer in [0, 1000000000]");
+  p = {};
+  p.first_cycle_screen_points = 0;
+  EXPECT_EQ(constructorError(p),
+            "first_cycle_screen_points = 0: expected an integer in [1, 1000000]");
   // The matcher's and the odometry model's params are checked too.
   match::MatchParams m;
   m.lc_m = 0.0;

@@ -64,8 +64,14 @@ class GlobalLocalizer {
 
  private:
   void begin(std::vector<Eigen::Vector2d> positions, std::optional<Pose2D> seed, bool use_compass);
-  void layHypotheses(double t, bool with_compass, const std::string& why, GlobalCycle& out);
-  void restart(double t, const std::string& why, GlobalCycle& out);
+  // `points`: the scan of the cycle that lays them (the first cycle's screen).
+  void layHypotheses(double t, bool with_compass, const std::string& why,
+                     const PointCloud& points, GlobalCycle& out);
+  // The first cycle on a large map (GlobalParams::first_cycle_max_hypotheses): indices
+  // (position x headings + heading) of the hypotheses to lay, ascending; empty when all.
+  std::vector<std::size_t> screenFirstCycle(const std::vector<double>& headings,
+                                            const PointCloud& points);
+  void restart(double t, const std::string& why, const PointCloud& points, GlobalCycle& out);
   std::optional<double> freshCompass(double t) const;
   void selectPoints(const PointCloud& points, std::size_t n);
   // Polish and local check (see GlobalParams); false when held, with the reason in *why.
@@ -73,7 +79,7 @@ class GlobalLocalizer {
   // The steps of one cycle (addScan), in order.
   struct CycleKills;
   track::OdometryIncrement takeOdometryIncrement();
-  bool layWhenReady(double t, GlobalCycle& out);
+  bool layWhenReady(double t, const PointCloud& points, GlobalCycle& out);
   void choosePoints(const PointCloud& points, GlobalCycle& out);
   void updateHypotheses(const CycleContext& cycle, const track::OdometryIncrement& inc,
                         bool empty_scan, CycleKills& kills);
@@ -82,7 +88,7 @@ class GlobalLocalizer {
   void decideByRules(double t, const PointCloud& points, GlobalCycle& out);
   void reportMargin(GlobalCycle& out) const;
   void decide(std::size_t index, const PointCloud& points, GlobalCycle& out);
-  void restartIfStuck(double t, std::size_t killed, GlobalCycle& out);
+  void restartIfStuck(double t, std::size_t killed, const PointCloud& points, GlobalCycle& out);
 
   const field::DistanceField* field_;
   GlobalParams params_;

@@ -127,6 +127,18 @@ struct GlobalParams {
   // RPROP iterations per hypothesis per cycle (a hypothesis continues next cycle).
   int max_iterations_per_cycle = 25;
 
+  // Extension (issue 26), the first cycle on a large map: when more than
+  // first_cycle_max_hypotheses would be laid (grid positions x headings), every one of
+  // them is first ranked by its cost at the laid pose (no RPROP) with
+  // first_cycle_screen_points evenly subsampled points of the scan, and only the best
+  // first_cycle_max_hypotheses are laid and matched as usual (the seed always is). A cost
+  // lookup per point is a few ns, a hypothesis' match about 9 us: the first cycle then
+  // costs N x screen + K x match instead of N x match. 0 = never screen (lay them all).
+  // The default: docs/global-localisation.md "A large map's first cycle"; it is above the
+  // Radish maps' counts, so their hypotheses and decisions are as before.
+  int first_cycle_max_hypotheses = 0;
+  int first_cycle_screen_points = 24;
+
   // Extension, pruning by cost: the per-point cost, low-pass filtered with time constant
   // cost_filter_tau_s, is compared with the best live hypothesis'. Above
   // prune_cost_ratio x best + prune_cost_margin for at least prune_time_s kills it.
