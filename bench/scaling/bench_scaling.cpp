@@ -22,42 +22,14 @@
 #include "pm/mapfile/pmmap.hpp"
 #include "pm/match/perfect_match.hpp"
 #include "pm/sim/world.hpp"
+#include "worlds.hpp"
 
 namespace {
 
+using pm::bench::buildingWorld;
+
 constexpr double kRes = 0.05;
 constexpr double kMargin = 2.0;
-
-// A square building side_m wide: rooms of room_m x room_m, each inner wall with a 1 m door
-// in the middle of every room side, so that any size has an office-like wall density and a
-// scan anywhere sees several walls in several directions.
-pm::sim::World buildingWorld(double side_m, double room_m = 5.0) {
-  pm::sim::World w;
-  w.addBox(0.0, 0.0, side_m, side_m);
-  const int rooms = std::max(1, static_cast<int>(std::round(side_m / room_m)));
-  const double step = side_m / rooms;
-  const double door = 1.0;
-  for (int i = 1; i < rooms; ++i) {
-    const double c = i * step;
-    for (int j = 0; j < rooms; ++j) {
-      const double a = j * step, b = (j + 1) * step, m = 0.5 * (a + b);
-      // Wall x = c from y = a to b, and wall y = c from x = a to b, each with a door.
-      w.walls.push_back({{c, a}, {c, m - door / 2}});
-      w.walls.push_back({{c, m + door / 2}, {c, b}});
-      w.walls.push_back({{a, c}, {m - door / 2, c}});
-      w.walls.push_back({{m + door / 2, c}, {b, c}});
-    }
-  }
-  // A pillar in every room, off-centre, so that no two rooms look alike in every direction
-  // only by symmetry of the scan's origin.
-  for (int i = 0; i < rooms; ++i) {
-    for (int j = 0; j < rooms; ++j) {
-      const double x = i * step + 0.3 * step, y = j * step + 0.65 * step;
-      w.addBox(x, y, x + 0.4, y + 0.4, true);
-    }
-  }
-  return w;
-}
 
 struct Building {
   pm::sim::World world;

@@ -5,6 +5,12 @@
 // it reports is the process's own memory:
 //   campus_bench campus SIDE_M LAYOUT DIR   (LAYOUT = blocks4 or dense16)
 //   campus_bench hall LAYOUT DIR
+//   campus_bench global campus|building SIDE_M LAYOUT MAX_HYP
+// The last: global localisation without a compass (METHOD §4, 12 headings per grid
+// position, one thread) of a robot standing still at a pose the map tells apart (near a
+// corner of the site or of the building), first_cycle_max_hypotheses = MAX_HYP (0 = lay
+// them all): the first cycle's CPU and wall time, the hypotheses laid, whether one near
+// the truth survived it, and the decision (pose error, log time, CPU) within 20 s of log.
 // Prints one "key: value" per line: cells, blocks stored, field and file size, build and
 // load time (wall and CPU), peak resident set during the build (VmHWM after a reset) and
 // resident set after loading and while matching (VmRSS), time per match (361 points,
@@ -23,68 +29,17 @@
 #include "pm/field/grid2d.hpp"
 #include "pm/mapfile/pmmap.hpp"
 #include "pm/match/perfect_match.hpp"
+#include "pm/global/global_localizer.hpp"
 #include "pm/sim/world.hpp"
+#include "worlds.hpp"
 
 namespace {
 
+using pm::bench::buildingWorld;
+using pm::bench::campus;
+using pm::bench::hall;
+
 constexpr double kRes = 0.05;
-
-// A building of w x h m at (x0, y0): 5 m rooms, a 1 m door in the middle of each inner
-// wall, two doors in the outer wall, a pillar in every room.
-void addBuilding(pm::sim::World& world, double x0, double y0, double w, double h) {
-  const double room = 5.0, door = 1.0;
-  const int nx = static_cast<int>(std::round(w / room)), ny = static_cast<int>(std::round(h / room));
-  auto wallX = [&](double x, double ya, double yb, bool with_door) {  // wall along y at x
-    const double m = 0.5 * (ya + yb);
-    if (!with_door) return world.walls.push_back({{x, ya}, {x, yb}});
-    world.walls.push_back({{x, ya}, {x, m - door / 2}});
-    world.walls.push_back({{x, m + door / 2}, {x, yb}});
-  };
-  auto wallY = [&](double y, double xa, double xb, bool with_door) {
-    const double m = 0.5 * (xa + xb);
-    if (!with_door) return world.walls.push_back({{xa, y}, {xb, y}});
-    world.walls.push_back({{xa, y}, {m - door / 2, y}});
-    world.walls.push_back({{m + door / 2, y}, {xb, y}});
-  };
-  for (int i = 0; i <= nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      const bool outer = i == 0 || i == nx;
-      wallX(x0 + i * room, y0 + j * room, y0 + (j + 1) * room, !outer || j == ny / 2);
-    }
-  }
-  for (int j = 0; j <= ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const bool outer = j == 0 || j == ny;
-      wallY(y0 + j * room, x0 + i * room, x0 + (i + 1) * room, !outer || i == nx / 2);
-    }
-  }
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      const double x = x0 + i * room + 1.5, y = y0 + j * room + 3.2;
-      world.addBox(x, y, x + 0.4, y + 0.4, true);
-    }
-  }
-}
-
-// Buildings of 60 x 40 m on a 100 m pitch (a quarter of the site built), a fence round it.
-pm::sim::World campus(double side) {
-  pm::sim::World w;
-  w.addBox(0.0, 0.0, side, side);
-  for (double x = 20.0; x + 60.0 < side; x += 100.0) {
-    for (double y = 30.0; y + 40.0 < side; y += 100.0) addBuilding(w, x, y, 60.0, 40.0);
-  }
-  return w;
-}
-
-// 500 x 350 m (10,000 x 7,000 cells at 0.05 m): racks of 40 x 1.2 m in rows 4 m apart.
-pm::sim::World hall() {
-  pm::sim::World w;
-  w.addBox(0.0, 0.0, 499.9, 349.9);
-  for (double x = 10.0; x + 40.0 < 490.0; x += 50.0) {
-    for (double y = 10.0; y + 1.2 < 340.0; y += 5.2) w.addBox(x, y, x + 40.0, y + 1.2, true);
-  }
-  return w;
-}
 
 double procKb(const char* key) {
   std::ifstream f("/proc/self/status");
@@ -205,6 +160,68 @@ int run(const pm::sim::World& world, pm::field::FieldLayout layout, const std::s
   return 0;
 }
 
+
+// The live hypothesis nearest the truth (position, among those within 20 deg of its
+// heading): whether the first cycle kept one the robot can converge from.
+double nearestHypothesis(const pm::global::GlobalLocalizer& g, const pm::Pose2D& truth) {
+  double best = INFINITY;
+  for (const pm::global::Hypothesis& h : g.hypotheses()) {
+    if (std::abs(pm::wrapAngle(h.pose.theta - truth.theta)) > pm::deg2rad(20.0)) continue;
+    best = std::min(best, std::hypot(h.pose.x - truth.x, h.pose.y - truth.y));
+  }
+  return best;
+}
+
+void printDecision(const pm::global::GlobalLocalizer& g, const pm::Pose2D& truth, double t,
+                   double cpu) {
+  if (!g.decided()) {
+    std::printf("decision: none within %.1f s of log (%zu live), cpu_s: %.2f\n", t,
+                g.hypotheses().size(), cpu);
+    return;
+  }
+  const pm::Pose2D& d = g.decision()->pose;
+  const double err = std::hypot(d.x - truth.x, d.y - truth.y);
+  const double derr = pm::rad2deg(std::abs(pm::wrapAngle(d.theta - truth.theta)));
+  std::printf("decision: %s, %.3f m %.2f deg off, log_s: %.1f, cpu_s: %.2f\n",
+              err < 0.3 && derr < 10.0 ? "correct" : "wrong", err, derr, t, cpu);
+}
+
+int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const pm::Pose2D& truth,
+              int max_hypotheses) {
+  const pm::field::OccupancyGrid2D occ = pm::sim::rasterize(world, kRes, 2.0);
+  const pm::field::GridField2D field = pm::field::GridField2D::build(occ, {2.0, layout});
+  pm::sim::ScanParams sp;
+  sp.beams = 361;
+  sp.fov_rad = pm::deg2rad(270.0);
+  sp.range_noise_sigma_m = 0.01;
+  const pm::sim::World seen = near(world, {truth.x, truth.y}, 35.0);
+  pm::global::GlobalParams p;
+  p.first_cycle_max_hypotheses = max_hypotheses;
+  p.threads = 1;
+  pm::global::GlobalLocalizer g(field, p);
+  const Timer start;
+  g.start(occ, {}, /*use_compass=*/false);
+  std::printf("grid_positions: %zu\nstart_cpu_s: %.2f\n", g.gridSize(), start.cpuElapsed());
+  std::printf("rss_after_start_MB: %.1f\n", rssMb());
+  const Timer all;
+  for (int c = 0; c <= 200 && !g.decided(); ++c) {
+    sp.seed = static_cast<std::uint32_t>(c + 1);  // a new noise draw every scan
+    const pm::PointCloud pts = pm::sim::simulateScan(seen, truth, sp);
+    const Timer cycle;
+    const pm::global::GlobalCycle r = g.addScan(0.1 * c, pts);
+    if (c == 0) {
+      std::printf("first_cycle_cpu_s: %.3f\nfirst_cycle_wall_s: %.3f\n", cycle.cpuElapsed(),
+                  cycle.wallS());
+      std::printf("laid: %zu\nlive_after_first: %zu\nnearest_to_truth_m: %.2f\n",
+                  r.hypotheses.size(), r.live, nearestHypothesis(g, truth));
+      std::printf("note: %s\nrss_after_first_cycle_MB: %.1f\n", r.note.c_str(), rssMb());
+    }
+    if (g.decided() || c == 200) printDecision(g, truth, 0.1 * c, all.cpuElapsed());
+  }
+  std::printf("peak_MB: %.1f\n", peakMb());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -223,8 +240,24 @@ int main(int argc, char** argv) {
   if (what == "hall" && argc == 4 && pm::field::parseFieldLayout(argv[2], &layout)) {
     return run(hall(), layout, std::string(argv[3]) + "/hall.pmmap", {12.0, 13.2}, {48.0, 13.2});
   }
+  if (what == "global" && argc == 6 && pm::field::parseFieldLayout(argv[4], &layout)) {
+    const std::string map = argv[2];
+    const double side = std::atof(argv[3]);
+    const int max_hyp = std::atoi(argv[5]);
+    if ((map != "campus" && map != "building") || !(side >= 100.0 && side <= 2000.0) ||
+        max_hyp < 0) {
+      std::fprintf(stderr, "campus_bench global: campus|building, SIDE_M in [100, 2000], "
+                           "MAX_HYP >= 0\n");
+      return 2;
+    }
+    // Near the site's corner (the fence and the first building in view), or in the
+    // building's corner room (two outer walls, the pillar): places no other matches.
+    return map == "campus" ? runGlobal(campus(side), layout, {8.0, 12.0, 0.3}, max_hyp)
+                           : runGlobal(buildingWorld(side), layout, {3.3, 1.6, 0.4}, max_hyp);
+  }
   std::fprintf(stderr,
                "usage: campus_bench campus SIDE_M blocks4|dense16 DIR\n"
+               "       campus_bench global campus|building SIDE_M blocks4|dense16 MAX_HYP\n"
                "       campus_bench hall blocks4|dense16 DIR\n");
   return 2;
 }
