@@ -7,10 +7,11 @@
 //   campus_bench hall LAYOUT DIR
 //   campus_bench global campus|building SIDE_M LAYOUT MAX_HYP
 // The last: global localisation without a compass (METHOD §4, 12 headings per grid
-// position, one thread) of a robot standing still at a pose the map tells apart (near a
-// corner of the site or of the building), first_cycle_max_hypotheses = MAX_HYP (0 = lay
-// them all): the first cycle's CPU and wall time, the hypotheses laid, whether one near
-// the truth survived it, and the decision (pose error, log time, CPU) within 20 s of log.
+// position, one thread) of a robot driving straight at 0.5 m/s from a corner of the site
+// or of the building (exact odometry, a 270-degree scan at 10 Hz),
+// first_cycle_max_hypotheses = MAX_HYP (0 = lay them all): the first cycle's CPU and wall
+// time, the hypotheses laid, whether one near the truth survived it, and the decision
+// (pose error, log time, CPU) within 20 s of log.
 // Prints one "key: value" per line: cells, blocks stored, field and file size, build and
 // load time (wall and CPU), peak resident set during the build (VmHWM after a reset) and
 // resident set after loading and while matching (VmRSS), time per match (361 points,
@@ -186,7 +187,7 @@ void printDecision(const pm::global::GlobalLocalizer& g, const pm::Pose2D& truth
               err < 0.3 && derr < 10.0 ? "correct" : "wrong", err, derr, t, cpu);
 }
 
-int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const pm::Pose2D& truth,
+int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const pm::Pose2D& from,
               int max_hypotheses) {
   const pm::field::OccupancyGrid2D occ = pm::sim::rasterize(world, kRes, 2.0);
   const pm::field::GridField2D field = pm::field::GridField2D::build(occ, {2.0, layout});
@@ -194,7 +195,6 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
   sp.beams = 361;
   sp.fov_rad = pm::deg2rad(270.0);
   sp.range_noise_sigma_m = 0.01;
-  const pm::sim::World seen = near(world, {truth.x, truth.y}, 35.0);
   pm::global::GlobalParams p;
   p.first_cycle_max_hypotheses = max_hypotheses;
   p.threads = 1;
@@ -204,11 +204,17 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
   std::printf("grid_positions: %zu\nstart_cpu_s: %.2f\n", g.gridSize(), start.cpuElapsed());
   std::printf("rss_after_start_MB: %.1f\n", rssMb());
   const Timer all;
+  pm::Pose2D truth = from;
   for (int c = 0; c <= 200 && !g.decided(); ++c) {
+    const double t = 0.1 * c, v = 0.5;
+    truth = {from.x + v * t * std::cos(from.theta), from.y + v * t * std::sin(from.theta),
+             from.theta};
     sp.seed = static_cast<std::uint32_t>(c + 1);  // a new noise draw every scan
-    const pm::PointCloud pts = pm::sim::simulateScan(seen, truth, sp);
+    const pm::PointCloud pts =
+        pm::sim::simulateScan(near(world, {truth.x, truth.y}, 35.0), truth, sp);
+    g.addOdometry(t, truth);
     const Timer cycle;
-    const pm::global::GlobalCycle r = g.addScan(0.1 * c, pts);
+    const pm::global::GlobalCycle r = g.addScan(t, pts);
     if (c == 0) {
       std::printf("first_cycle_cpu_s: %.3f\nfirst_cycle_wall_s: %.3f\n", cycle.cpuElapsed(),
                   cycle.wallS());
@@ -216,7 +222,7 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
                   r.hypotheses.size(), r.live, nearestHypothesis(g, truth));
       std::printf("note: %s\nrss_after_first_cycle_MB: %.1f\n", r.note.c_str(), rssMb());
     }
-    if (g.decided() || c == 200) printDecision(g, truth, 0.1 * c, all.cpuElapsed());
+    if (g.decided() || c == 200) printDecision(g, truth, t, all.cpuElapsed());
   }
   std::printf("peak_MB: %.1f\n", peakMb());
   return 0;
@@ -250,10 +256,10 @@ int main(int argc, char** argv) {
                            "MAX_HYP >= 0\n");
       return 2;
     }
-    // Near the site's corner (the fence and the first building in view), or in the
-    // building's corner room (two outer walls, the pillar): places no other matches.
-    return map == "campus" ? runGlobal(campus(side), layout, {8.0, 12.0, 0.3}, max_hyp)
-                           : runGlobal(buildingWorld(side), layout, {3.3, 1.6, 0.4}, max_hyp);
+    // Along the site's fence from its corner (the fence and the first building in view),
+    // or from the building's corner room through the doors of the first row of rooms.
+    return map == "campus" ? runGlobal(campus(side), layout, {8.0, 12.0, 0.0}, max_hyp)
+                           : runGlobal(buildingWorld(side), layout, {1.0, 2.5, 0.0}, max_hyp);
   }
   std::fprintf(stderr,
                "usage: campus_bench campus SIDE_M blocks4|dense16 DIR\n"

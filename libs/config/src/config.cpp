@@ -203,6 +203,7 @@ void readGlobal(io::ConfigReader& r, global::GlobalParams& g) {
   r.get(s, "max_iterations_per_cycle", g.max_iterations_per_cycle);
   r.get(s, "first_cycle_max_hypotheses", g.first_cycle_max_hypotheses);
   r.get(s, "first_cycle_screen_points", g.first_cycle_screen_points);
+  r.get(s, "first_cycle_screen_resolution_m", g.first_cycle_screen_resolution_m);
   r.get(s, "cost_filter_tau_s", g.cost_filter_tau_s);
   r.get(s, "prune_cost_ratio", g.prune_cost_ratio);
   r.get(s, "prune_cost_margin", g.prune_cost_margin);

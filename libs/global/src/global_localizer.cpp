@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -207,6 +208,142 @@ void evenSubset(const PointCloud& points, std::size_t n, PointCloud& out) {
   }
 }
 
+// The first cycle's screen (GlobalParams::first_cycle_max_hypotheses): METHOD §2's
+// E = sum d^2 / (Lc^2 + d^2) of the points at every position x heading (index position x
+// headings + heading), without the match. The points turned by each heading are turned
+// once for all positions; a position's headings are one batch of lookups.
+struct ScreenPoints {
+  std::size_t nh = 0, np = 0;
+  std::vector<float> ox, oy, oz;  // heading j, point i at j * np + i
+  ScreenPoints(const std::vector<double>& headings, const PointCloud& points)
+      : nh(headings.size()), np(static_cast<std::size_t>(points.cols())) {
+    for (std::vector<float>* v : {&ox, &oy, &oz}) v->resize(nh * np);
+    for (std::size_t j = 0; j < nh; ++j) {
+      const double c = std::cos(headings[j]), s = std::sin(headings[j]);
+      for (std::size_t i = 0; i < np; ++i) {
+        const auto col = points.col(static_cast<Eigen::Index>(i));
+        ox[j * np + i] = static_cast<float>(c * col.x() - s * col.y());
+        oy[j * np + i] = static_cast<float>(s * col.x() + c * col.y());
+        oz[j * np + i] = col.z();
+      }
+    }
+  }
+  float reach() const {  // the farthest point from the robot
+    float r = 0.0f;
+    for (std::size_t k = 0; k < ox.size(); ++k) r = std::max(r, std::hypot(ox[k], oy[k]));
+    return r;
+  }
+};
+
+// The coarse field of the screen (first_cycle_screen_resolution_m): the distance at the
+// centre of every res x res cell, sampled from the map's field, in steps of kCoarseStep
+// (a byte a cell, so that a 1 km² site at 0.25 m is 16 MB and mostly in the caches; the
+// full field's lookups are cache misses, ~40 ns each), over the box the screen's points can
+// reach. The cost of a byte is a table. A lookup is off the field's by at most
+// res / sqrt(2) + kCoarseStep / 2 (the distance is 1-Lipschitz): a ranking, not a match.
+constexpr float kCoarseStep = 0.02f;  // m; 255 steps = 5.1 m, above any d_max used
+
+class CoarseField {
+ public:
+  CoarseField(const field::DistanceField& field, const std::vector<Eigen::Vector2d>& positions,
+              double reach, double res, double lc2)
+      : res_(res) {
+    Eigen::Vector2d lo = positions.front(), hi = lo;
+    for (const Eigen::Vector2d& p : positions) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector2d o = field.localOrigin();  // CONVENTIONS §14
+    x0_ = lo.x() - reach - res - o.x();
+    y0_ = lo.y() - reach - res - o.y();
+    w_ = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * (reach + res)) / res)) + 1;
+    h_ = static_cast<int>(std::ceil((hi.y() - lo.y() + 2 * (reach + res)) / res)) + 1;
+    cells_.resize(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_));
+    Eigen::Matrix3Xf row(3, w_);
+    std::vector<field::Sample> s(static_cast<std::size_t>(w_));
+    for (int iy = 0; iy < h_; ++iy) {
+      for (int ix = 0; ix < w_; ++ix) {
+        row.col(ix) << static_cast<float>(x0_ + (ix + 0.5) * res),
+            static_cast<float>(y0_ + (iy + 0.5) * res), 0.0f;
+      }
+      field.sampleLocal(row, s.data());
+      std::uint8_t* out = &cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(w_)];
+      for (std::size_t ix = 0; ix < s.size(); ++ix) {
+        const float d = std::clamp(s[ix].d, 0.0f, 5.1f);
+        out[ix] = static_cast<std::uint8_t>(std::round(d / kCoarseStep));
+      }
+    }
+    for (int q = 0; q < 256; ++q) {
+      const double d = q * static_cast<double>(kCoarseStep);
+      cost_[q] = static_cast<float>(d * d / (lc2 + d * d));
+    }
+  }
+  // E of `n` points at (x[k], y[k]) in the field's local frame, all inside the box.
+  float cost(const float* x, const float* y, std::size_t n) const {
+    float e = 0.0f;
+    const auto inv = static_cast<float>(1.0 / res_);
+    const auto fx = static_cast<float>(x0_), fy = static_cast<float>(y0_);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto ix = static_cast<std::size_t>((x[k] - fx) * inv);
+      const auto iy = static_cast<std::size_t>((y[k] - fy) * inv);
+      e += cost_[cells_[iy * static_cast<std::size_t>(w_) + ix]];
+    }
+    return e;
+  }
+
+ private:
+  double res_, x0_ = 0.0, y0_ = 0.0;
+  int w_ = 0, h_ = 0;
+  std::vector<std::uint8_t> cells_;
+  float cost_[256] = {};
+};
+
+// The screen's cost of every position x heading: on the coarse field when `coarse` is
+// given, otherwise on the map's field (a batch lookup, METHOD §2's cost in float).
+std::vector<float> screenCosts(const field::DistanceField& field, const CoarseField* coarse,
+                               const std::vector<Eigen::Vector2d>& positions,
+                               const ScreenPoints& pts, double lc2, std::size_t workers) {
+  const std::size_t nh = pts.nh, np = pts.np, n = nh * np;
+  struct Scratch {
+    std::vector<float> x, y, d, gx, gy;
+  };
+  std::vector<Scratch> scratch(workers);
+  for (Scratch& b : scratch) {
+    for (std::vector<float>* v : {&b.x, &b.y, &b.d, &b.gx, &b.gy}) v->resize(n);
+  }
+  const Eigen::Vector2d o = field.localOrigin();  // CONVENTIONS §14
+  const auto lc2f = static_cast<float>(lc2);
+  std::vector<float> cost(positions.size() * nh);
+  // A position's headings are a few hundred lookups, about 1 us: a thread is worth
+  // starting for 64 of them.
+  parallelFor(positions.size(), workers, 64, [&](std::size_t p, std::size_t w) {
+    Scratch& b = scratch[w];
+    const auto px = static_cast<float>(positions[p].x() - o.x());
+    const auto py = static_cast<float>(positions[p].y() - o.y());
+    for (std::size_t k = 0; k < n; ++k) {
+      b.x[k] = px + pts.ox[k];
+      b.y[k] = py + pts.oy[k];
+    }
+    if (coarse != nullptr) {
+      for (std::size_t j = 0; j < nh; ++j) {
+        cost[p * nh + j] = coarse->cost(&b.x[j * np], &b.y[j * np], np);
+      }
+      return;
+    }
+    field.sampleLocalBatch(
+        {b.x.data(), b.y.data(), pts.oz.data(), n, b.d.data(), b.gx.data(), b.gy.data()},
+        field::Kernel::kAuto);
+    for (std::size_t j = 0; j < nh; ++j) {
+      float e = 0.0f;
+      for (std::size_t i = j * np; i < (j + 1) * np; ++i) {
+        e += b.d[i] * b.d[i] / (lc2f + b.d[i] * b.d[i]);
+      }
+      cost[p * nh + j] = e;
+    }
+  });
+  return cost;
+}
+
 HypothesisSnapshot snapshot(const Hypothesis& h) {
   HypothesisSnapshot s;
   s.id = h.id;
@@ -395,21 +532,26 @@ void GlobalLocalizer::restart(double t, const std::string& why, const PointCloud
 // each cost is computed alone: the same hypotheses whatever the thread count.
 std::vector<std::size_t> GlobalLocalizer::screenFirstCycle(const std::vector<double>& headings,
                                                            const PointCloud& points) {
-  const std::size_t nh = headings.size(), all = positions_.size() * nh;
+  const std::size_t all = positions_.size() * headings.size();
   const auto k = static_cast<std::size_t>(std::max(0, params_.first_cycle_max_hypotheses));
   if (k == 0 || all <= k || points.cols() == 0) return {};
+  PointCloud finite(3, points.cols());
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    if (points.col(i).allFinite()) finite.col(n++) = points.col(i);
+  }
+  finite.conservativeResize(3, n);
   PointCloud pts;
-  evenSubset(points, static_cast<std::size_t>(params_.first_cycle_screen_points), pts);
-  std::vector<float> cost(all);
-  // A position's headings are about 2 us: a thread is worth starting for 64 of them.
-  parallelFor(positions_.size(), matchers_.size(), 64, [&](std::size_t i, std::size_t w) {
-    const Eigen::Vector2d& p = positions_[i];
-    for (std::size_t j = 0; j < nh; ++j) {
-      const Pose2D pose{p.x(), p.y(), headings[j]};
-      cost[i * nh + j] =
-          static_cast<float>(matchers_[w].evaluate(*field_, pts, pose, false).cost);
-    }
-  });
+  evenSubset(finite, static_cast<std::size_t>(params_.first_cycle_screen_points), pts);
+  const double lc2 = matchers_.front().params().lc_m * matchers_.front().params().lc_m;
+  const ScreenPoints turned(headings, pts);
+  std::optional<CoarseField> coarse;
+  if (params_.first_cycle_screen_resolution_m > 0 && field_->dimensions() == 2) {
+    coarse.emplace(*field_, positions_, turned.reach(), params_.first_cycle_screen_resolution_m,
+                   lc2);
+  }
+  const std::vector<float> cost = screenCosts(*field_, coarse ? &*coarse : nullptr, positions_,
+                                              turned, lc2, matchers_.size());
   std::vector<std::size_t> kept(all);
   for (std::size_t i = 0; i < all; ++i) kept[i] = i;
   const auto better = [&](std::size_t a, std::size_t b) {

@@ -51,6 +51,10 @@ void GlobalParams::validate() const {
   // 0 = never screen the first cycle.
   checkRange("first_cycle_max_hypotheses", first_cycle_max_hypotheses, 0, 1000000000);
   checkRange("first_cycle_screen_points", first_cycle_screen_points, 1, 1000000);
+  // 0 = the map's own field; a finer coarse field would be larger than the map's.
+  checkRange("first_cycle_screen_resolution_m", first_cycle_screen_resolution_m, 0.0, 5.0);
+  checkThat(first_cycle_screen_resolution_m == 0.0 || first_cycle_screen_resolution_m >= 0.05,
+            "first_cycle_screen_resolution_m", "0 (the map's field) or a value in [0.05, 5]");
   checkRange("cost_filter_tau_s", cost_filter_tau_s, 0.0, 3600.0);
   checkRange("prune_cost_ratio", prune_cost_ratio, 1.0, 1000.0);
   checkRange("prune_cost_margin", prune_cost_margin, 0.0, 1000000.0);

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <numeric>
+#include <cmath>
 #include <vector>
 
 #include "pm/global/global_localizer.hpp"
@@ -42,49 +42,73 @@ PointCloud scanAt(std::size_t k, int points) {
   return sim::simulateScan(rooms().world, path()[k].truth, sp);
 }
 
+// Which of `all` each hypothesis of the first cycle was laid as: the first cycle's match
+// moves it by at most one RPROP step (0.02 m, 0.01 rad) with max_iterations_per_cycle = 1,
+// and the grid positions are 2 m apart, the headings 30 degrees.
+std::vector<std::size_t> laidIndices(const GlobalCycle& c, const std::vector<Pose2D>& all) {
+  std::vector<std::size_t> out;
+  for (const HypothesisSnapshot& h : c.hypotheses) {
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (std::hypot(h.pose.x - all[i].x, h.pose.y - all[i].y) < 0.05 &&
+          std::abs(wrapAngle(h.pose.theta - all[i].theta)) < 0.02) {
+        out.push_back(i);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 TEST(FirstCycleScreen, LaysTheBestKByTheCostAtTheLaidPose) {
   // A scan of exactly first_cycle_screen_points points: the screen uses all of them.
   GlobalParams p;
   const PointCloud scan = scanAt(700, p.first_cycle_screen_points);
   ASSERT_EQ(scan.cols(), p.first_cycle_screen_points);
   const std::vector<Pose2D> all = allLaid();
-  // Brute force: every hypothesis' cost with a matcher of its own, the K lowest (ties to
-  // the earlier), in laying order.
+  // Brute force: every hypothesis' cost by the matcher's own evaluation (double sums;
+  // the screen's are float, hence the tolerance below).
   match::PerfectMatcher m;
   std::vector<double> cost(all.size());
   for (std::size_t i = 0; i < all.size(); ++i) {
     cost[i] = m.evaluate(rooms().field, scan, all[i], false).cost;
   }
   const std::size_t k = 48;  // of 288
-  std::vector<std::size_t> order(all.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return static_cast<float>(cost[a]) < static_cast<float>(cost[b]);
-  });
-  order.resize(k);
-  std::sort(order.begin(), order.end());
-
-  for (int threads : {1, 2}) {
-    p.first_cycle_max_hypotheses = static_cast<int>(k);
-    p.threads = threads;
-    p.max_iterations_per_cycle = 1;
-    GlobalLocalizer g(rooms().field, p);
-    g.start(rooms().occ, {}, false);
-    // Laid poses, in laying order: the hypotheses' ids count from 1 in that order, and the
-    // first cycle's match moves each by at most one RPROP step (0.02 m, 0.01 rad).
-    const GlobalCycle c = g.addScan(0.0, scan);
-    std::vector<HypothesisSnapshot> s = c.hypotheses;
-    std::sort(s.begin(), s.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
-    s.erase(std::unique(s.begin(), s.end(),
-                        [](const auto& a, const auto& b) { return a.id == b.id; }),
-            s.end());
-    ASSERT_EQ(s.size(), k) << c.note;
-    EXPECT_NE(c.note.find("the best 48 of 288"), std::string::npos) << c.note;
-    for (std::size_t i = 0; i < k; ++i) {
-      const Pose2D& want = all[order[i]];
-      EXPECT_NEAR(s[i].pose.x, want.x, 0.021) << "threads " << threads << " #" << i;
-      EXPECT_NEAR(s[i].pose.y, want.y, 0.021) << "threads " << threads << " #" << i;
-      EXPECT_NEAR(wrapAngle(s[i].pose.theta - want.theta), 0.0, 0.011) << i;
+  const std::size_t exact_best = static_cast<std::size_t>(
+      std::min_element(cost.begin(), cost.end()) - cost.begin());
+  // On the map's field (resolution 0) the screen's costs are the matcher's, in float sums.
+  // On the coarse field a lookup is off by at most sqrt(2) x res / sqrt(2) (the bilinear
+  // field is at most sqrt(2)-Lipschitz) + half a 0.02 m byte step, and a point's cost
+  // d^2 / (Lc^2 + d^2) moves by at most 9 / (8 sqrt(3) Lc) per metre: a hypothesis laid
+  // ahead of one left out is worse by at most twice that over the points.
+  for (double res : {0.0, 0.25}) {
+    const double lc = match::MatchParams{}.lc_m;
+    const double tol = res == 0.0 ? 1e-4
+                                  : 2.0 * static_cast<double>(scan.cols()) * 9.0 /
+                                        (8.0 * std::sqrt(3.0) * lc) * (res + 0.01);
+    std::vector<std::size_t> one_thread;
+    for (int threads : {1, 2}) {
+      p.first_cycle_max_hypotheses = static_cast<int>(k);
+      p.first_cycle_screen_resolution_m = res;
+      p.threads = threads;
+      p.max_iterations_per_cycle = 1;
+      GlobalLocalizer g(rooms().field, p);
+      g.start(rooms().occ, {}, false);
+      const GlobalCycle c = g.addScan(0.0, scan);
+      EXPECT_NE(c.note.find("the best 48 of 288"), std::string::npos) << c.note;
+      const std::vector<std::size_t> laid = laidIndices(c, all);
+      ASSERT_EQ(laid.size(), k) << c.note;
+      std::vector<bool> is_laid(all.size(), false);
+      for (std::size_t i : laid) is_laid[i] = true;
+      double worst_laid = 0.0, best_left = INFINITY;
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        if (is_laid[i]) worst_laid = std::max(worst_laid, cost[i]);
+        else best_left = std::min(best_left, cost[i]);
+      }
+      EXPECT_LE(worst_laid, best_left + tol) << "res " << res << " threads " << threads;
+      EXPECT_TRUE(is_laid[exact_best]) << "res " << res << " threads " << threads;
+      if (threads == 1) one_thread = laid;
+      EXPECT_EQ(laid, one_thread) << "res " << res << " threads " << threads;
     }
   }
 }

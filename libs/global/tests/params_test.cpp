@@ -47,6 +47,9 @@ TEST(GlobalParams, AValueOutOfRangeThrowsFromTheConstructorWithItsKey) {
   p.first_cycle_screen_points = 0;
   EXPECT_EQ(constructorError(p),
             "first_cycle_screen_points = 0: expected an integer in [1, 1000000]");
+  p = {};
+  p.first_cycle_screen_resolution_m = 0.01;  // 0 is "the map's field"
+  EXPECT_NE(constructorError(p).find("first_cycle_screen_resolution_m"), std::string::npos);
   // The matcher's and the odometry model's params are checked too.
   match::MatchParams m;
   m.lc_m = 0.0;

@@ -136,8 +136,13 @@ struct GlobalParams {
   // costs N x screen + K x match instead of N x match. 0 = never screen (lay them all).
   // The default: docs/global-localisation.md "A large map's first cycle"; it is above the
   // Radish maps' counts, so their hypotheses and decisions are as before.
+  // The ranking's costs are looked up on a coarse field of first_cycle_screen_resolution_m
+  // cells (the distance at each cell's centre, a byte a cell: small enough for the caches,
+  // where the full field's lookups across a large map are cache misses); 0 = on the map's
+  // field itself (a 3D field always is).
   int first_cycle_max_hypotheses = 0;
   int first_cycle_screen_points = 24;
+  double first_cycle_screen_resolution_m = 0.25;
 
   // Extension, pruning by cost: the per-point cost, low-pass filtered with time constant
   // cost_filter_tau_s, is compared with the best live hypothesis'. Above
