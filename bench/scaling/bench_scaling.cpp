@@ -324,7 +324,9 @@ BENCHMARK(BM_GlobalCycleHypotheses)
     ->Arg(25)
     ->Unit(benchmark::kMillisecond);
 
-// Map area at the default 2 m spacing: hypotheses grow with the free area.
+// Map area at the default 2 m spacing: hypotheses grow with the free area. Arg 1:
+// first_cycle_max_hypotheses (-1 = the default; 0 = every hypothesis laid, as before
+// issue 26's screen).
 void BM_GlobalCycleMapSize(benchmark::State& state) {
   const double side = static_cast<double>(state.range(0));
   Building& b = building(side);
@@ -332,14 +334,19 @@ void BM_GlobalCycleMapSize(benchmark::State& state) {
   const double step = side / std::max(1, static_cast<int>(std::round(side / 5.0)));
   const double cx = std::floor(0.5 * side / step) * step + 1.0;
   mapCounters(state, b.occupancy);
-  runGlobal(state, field, b.occupancy, b.world, {cx, cx + 0.2, 0.4}, pm::global::GlobalParams{}, 5);
+  pm::global::GlobalParams p;
+  if (state.range(1) >= 0) p.first_cycle_max_hypotheses = static_cast<int>(state.range(1));
+  state.counters["first_cycle_max_hypotheses"] = p.first_cycle_max_hypotheses;
+  runGlobal(state, field, b.occupancy, b.world, {cx, cx + 0.2, 0.4}, p, 5);
 }
 BENCHMARK(BM_GlobalCycleMapSize)
-    ->Arg(10)
-    ->Arg(25)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
+    ->Args({10, -1})
+    ->Args({25, -1})
+    ->Args({50, -1})
+    ->Args({100, -1})
+    ->Args({100, 0})
+    ->Args({200, -1})
+    ->Args({200, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -256,9 +256,10 @@ int main(int argc, char** argv) {
                            "MAX_HYP >= 0\n");
       return 2;
     }
-    // Along the site's fence from its corner (the fence and the first building in view),
+    // Along the site's fence from its corner (the fence and the first building in view;
+    // 14 degrees off the nearest laid heading),
     // or from the building's corner room through the doors of the first row of rooms.
-    return map == "campus" ? runGlobal(campus(side), layout, {8.0, 12.0, 0.0}, max_hyp)
+    return map == "campus" ? runGlobal(campus(side), layout, {8.0, 12.0, 0.25}, max_hyp)
                            : runGlobal(buildingWorld(side), layout, {1.0, 2.5, 0.0}, max_hyp);
   }
   std::fprintf(stderr,

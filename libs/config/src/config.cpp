@@ -204,6 +204,8 @@ void readGlobal(io::ConfigReader& r, global::GlobalParams& g) {
   r.get(s, "first_cycle_max_hypotheses", g.first_cycle_max_hypotheses);
   r.get(s, "first_cycle_screen_points", g.first_cycle_screen_points);
   r.get(s, "first_cycle_screen_resolution_m", g.first_cycle_screen_resolution_m);
+  r.get(s, "first_cycle_region_m", g.first_cycle_region_m);
+  r.get(s, "first_cycle_region_keep", g.first_cycle_region_keep);
   r.get(s, "cost_filter_tau_s", g.cost_filter_tau_s);
   r.get(s, "prune_cost_ratio", g.prune_cost_ratio);
   r.get(s, "prune_cost_margin", g.prune_cost_margin);

@@ -344,6 +344,37 @@ std::vector<float> screenCosts(const field::DistanceField& field, const CoarseFi
   return cost;
 }
 
+// The first cycle's quota per region (GlobalParams::first_cycle_region_keep): in every
+// region x region square (aligned to the world frame, like the grid's blocks) the `keep`
+// best hypotheses by `better`, as indices position x nh + heading, in no order. A cost at
+// the laid pose favours cluttered places, where any pose finds a wall near every point;
+// the quota keeps candidates everywhere, the robot's sparse surroundings included.
+template <typename Better>
+std::vector<std::size_t> bestPerRegion(const std::vector<Eigen::Vector2d>& positions,
+                                       std::size_t nh, double region, std::size_t keep,
+                                       const Better& better) {
+  std::vector<std::size_t> out;
+  if (keep == 0) return out;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> best;
+  for (std::size_t p = 0; p < positions.size(); ++p) {
+    const auto rx = saturatingFloor<std::int64_t>(positions[p].x() / region);
+    const auto ry = saturatingFloor<std::int64_t>(positions[p].y() / region);
+    // CONVENTIONS §13: hash in unsigned arithmetic.
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(ry) << 32) ^ (static_cast<std::uint64_t>(rx) & 0xffffffffu);
+    std::vector<std::size_t>& b = best[key];
+    for (std::size_t i = p * nh; i < (p + 1) * nh; ++i) {
+      // b sorted by `better`, at most `keep` long.
+      const auto at = std::upper_bound(b.begin(), b.end(), i, better);
+      if (at == b.end() && b.size() >= keep) continue;
+      b.insert(at, i);
+      if (b.size() > keep) b.pop_back();
+    }
+  }
+  for (const auto& kv : best) out.insert(out.end(), kv.second.begin(), kv.second.end());
+  return out;
+}
+
 HypothesisSnapshot snapshot(const Hypothesis& h) {
   HypothesisSnapshot s;
   s.id = h.id;
@@ -507,10 +538,12 @@ void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::stri
        << (with_compass ? " compass heading" : " headings, no compass")
        << (seed_ ? ", plus the seed" : "") << ")";
   if (!kept.empty()) {
-    note << "; first cycle screened: the best " << kept.size() << " of " << all
-         << " by the cost at the laid pose (" << std::min<std::size_t>(
-                static_cast<std::size_t>(params_.first_cycle_screen_points),
-                static_cast<std::size_t>(points.cols()))
+    note << "; first cycle screened: " << kept.size() << " of " << all
+         << " laid, the best " << params_.first_cycle_max_hypotheses << " and the best "
+         << params_.first_cycle_region_keep << " per " << params_.first_cycle_region_m
+         << " m square by the cost at the laid pose ("
+         << std::min<std::size_t>(static_cast<std::size_t>(params_.first_cycle_screen_points),
+                                  static_cast<std::size_t>(points.cols()))
          << " points)";
   }
   out.note += (out.note.empty() ? "" : "; ") + note.str();
@@ -552,15 +585,19 @@ std::vector<std::size_t> GlobalLocalizer::screenFirstCycle(const std::vector<dou
   }
   const std::vector<float> cost = screenCosts(*field_, coarse ? &*coarse : nullptr, positions_,
                                               turned, lc2, matchers_.size());
-  std::vector<std::size_t> kept(all);
-  for (std::size_t i = 0; i < all; ++i) kept[i] = i;
   const auto better = [&](std::size_t a, std::size_t b) {
     return cost[a] != cost[b] ? cost[a] < cost[b] : a < b;
   };
-  std::nth_element(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(k - 1), kept.end(),
+  std::vector<std::size_t> kept =
+      bestPerRegion(positions_, headings.size(), params_.first_cycle_region_m,
+                    static_cast<std::size_t>(params_.first_cycle_region_keep), better);
+  std::vector<std::size_t> order(all);
+  for (std::size_t i = 0; i < all; ++i) order[i] = i;
+  std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k - 1), order.end(),
                    better);
-  kept.resize(k);
+  kept.insert(kept.end(), order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
   std::sort(kept.begin(), kept.end());
+  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
   return kept;
 }
 

@@ -55,6 +55,8 @@ void GlobalParams::validate() const {
   checkRange("first_cycle_screen_resolution_m", first_cycle_screen_resolution_m, 0.0, 5.0);
   checkThat(first_cycle_screen_resolution_m == 0.0 || first_cycle_screen_resolution_m >= 0.05,
             "first_cycle_screen_resolution_m", "0 (the map's field) or a value in [0.05, 5]");
+  checkRange("first_cycle_region_m", first_cycle_region_m, 0.5, 100000.0);
+  checkRange("first_cycle_region_keep", first_cycle_region_keep, 0, 1000000);
   checkRange("cost_filter_tau_s", cost_filter_tau_s, 0.0, 3600.0);
   checkRange("prune_cost_ratio", prune_cost_ratio, 1.0, 1000.0);
   checkRange("prune_cost_margin", prune_cost_margin, 0.0, 1000000.0);

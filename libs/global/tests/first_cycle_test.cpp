@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "pm/global/global_localizer.hpp"
@@ -90,12 +92,13 @@ TEST(FirstCycleScreen, LaysTheBestKByTheCostAtTheLaidPose) {
     for (int threads : {1, 2}) {
       p.first_cycle_max_hypotheses = static_cast<int>(k);
       p.first_cycle_screen_resolution_m = res;
+      p.first_cycle_region_keep = 0;  // the best K alone: the quota is the next test's
       p.threads = threads;
       p.max_iterations_per_cycle = 1;
       GlobalLocalizer g(rooms().field, p);
       g.start(rooms().occ, {}, false);
       const GlobalCycle c = g.addScan(0.0, scan);
-      EXPECT_NE(c.note.find("the best 48 of 288"), std::string::npos) << c.note;
+      EXPECT_NE(c.note.find("48 of 288 laid"), std::string::npos) << c.note;
       const std::vector<std::size_t> laid = laidIndices(c, all);
       ASSERT_EQ(laid.size(), k) << c.note;
       std::vector<bool> is_laid(all.size(), false);
@@ -111,6 +114,47 @@ TEST(FirstCycleScreen, LaysTheBestKByTheCostAtTheLaidPose) {
       EXPECT_EQ(laid, one_thread) << "res " << res << " threads " << threads;
     }
   }
+}
+
+// The quota per region: with one hypothesis overall and the best of every 4 m square, each
+// square's laid hypothesis is within the coarse field's bound (as above) of the square's
+// best by the matcher's own cost, and nothing else is laid.
+TEST(FirstCycleScreen, EveryRegionKeepsItsBest) {
+  GlobalParams p;
+  const PointCloud scan = scanAt(1500, p.first_cycle_screen_points);
+  const std::vector<Pose2D> all = allLaid();
+  match::PerfectMatcher m;
+  std::vector<double> cost(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    cost[i] = m.evaluate(rooms().field, scan, all[i], false).cost;
+  }
+  const double region = 4.0;
+  const auto key = [&](const Pose2D& q) {
+    return std::make_pair(std::floor(q.x / region), std::floor(q.y / region));
+  };
+  std::map<std::pair<double, double>, double> region_best;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    auto [it, fresh] = region_best.try_emplace(key(all[i]), cost[i]);
+    if (!fresh) it->second = std::min(it->second, cost[i]);
+  }
+  p.first_cycle_max_hypotheses = 1;
+  p.first_cycle_region_m = region;
+  p.first_cycle_region_keep = 1;
+  p.max_iterations_per_cycle = 1;  // laidIndices
+  GlobalLocalizer g(rooms().field, p);
+  g.start(rooms().occ, {}, false);
+  const GlobalCycle c = g.addScan(0.0, scan);
+  const std::vector<std::size_t> laid = laidIndices(c, all);
+  // One per region; the overall best is one of them.
+  ASSERT_EQ(laid.size(), region_best.size()) << c.note;
+  const double tol = 2.0 * static_cast<double>(scan.cols()) * 9.0 /
+                     (8.0 * std::sqrt(3.0) * match::MatchParams{}.lc_m) * (0.25 + 0.01);
+  std::map<std::pair<double, double>, int> per_region;
+  for (std::size_t i : laid) {
+    ++per_region[key(all[i])];
+    EXPECT_LE(cost[i], region_best[key(all[i])] + tol) << i;
+  }
+  for (const auto& [r, n] : per_region) EXPECT_EQ(n, 1) << r.first << " " << r.second;
 }
 
 TEST(FirstCycleScreen, OffOrAboveTheCountLaysEveryHypothesisAsBefore) {

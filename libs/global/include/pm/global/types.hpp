@@ -134,15 +134,22 @@ struct GlobalParams {
   // first_cycle_max_hypotheses are laid and matched as usual (the seed always is). A cost
   // lookup per point is a few ns, a hypothesis' match about 9 us: the first cycle then
   // costs N x screen + K x match instead of N x match. 0 = never screen (lay them all).
-  // The default: docs/global-localisation.md "A large map's first cycle"; it is above the
+  // The default: docs/performance.md "Scaling" (global localisation); it is above the
   // Radish maps' counts, so their hypotheses and decisions are as before.
   // The ranking's costs are looked up on a coarse field of first_cycle_screen_resolution_m
   // cells (the distance at each cell's centre, a byte a cell: small enough for the caches,
   // where the full field's lookups across a large map are cache misses); 0 = on the map's
   // field itself (a 3D field always is).
-  int first_cycle_max_hypotheses = 0;
+  int first_cycle_max_hypotheses = 20000;
   int first_cycle_screen_points = 24;
   double first_cycle_screen_resolution_m = 0.25;
+  // A cost at the laid pose favours cluttered places (any pose there finds a wall near
+  // every point), so besides the best first_cycle_max_hypotheses overall, the best
+  // first_cycle_region_keep of every first_cycle_region_m x first_cycle_region_m square
+  // (world-aligned) are laid too: candidates everywhere, the robot's sparse surroundings
+  // included. 0 = no quota.
+  double first_cycle_region_m = 10.0;
+  int first_cycle_region_keep = 2;
 
   // Extension, pruning by cost: the per-point cost, low-pass filtered with time constant
   // cost_filter_tau_s, is compared with the best live hypothesis'. Above
