@@ -5,13 +5,13 @@
 // it reports is the process's own memory:
 //   campus_bench campus SIDE_M LAYOUT DIR   (LAYOUT = blocks4 or dense16)
 //   campus_bench hall LAYOUT DIR
-//   campus_bench global campus|building SIDE_M LAYOUT MAX_HYP
+//   campus_bench global campus|building SIDE_M LAYOUT MAX_HYP [MAX_LOG_S]
 // The last: global localisation without a compass (METHOD §4, 12 headings per grid
 // position, one thread) of a robot driving straight at 0.5 m/s from a corner of the site
 // or of the building (exact odometry, a 270-degree scan at 10 Hz),
 // first_cycle_max_hypotheses = MAX_HYP (0 = lay them all): the first cycle's CPU and wall
 // time, the hypotheses laid, whether one near the truth survived it, and the decision
-// (pose error, log time, CPU) within 20 s of log.
+// (pose error, log time, CPU) within MAX_LOG_S (20) s of log.
 // Prints one "key: value" per line: cells, blocks stored, field and file size, build and
 // load time (wall and CPU), peak resident set during the build (VmHWM after a reset) and
 // resident set after loading and while matching (VmRSS), time per match (361 points,
@@ -178,6 +178,12 @@ void printDecision(const pm::global::GlobalLocalizer& g, const pm::Pose2D& truth
   if (!g.decided()) {
     std::printf("decision: none within %.1f s of log (%zu live), cpu_s: %.2f\n", t,
                 g.hypotheses().size(), cpu);
+    for (std::size_t i = 0; i < std::min<std::size_t>(5, g.hypotheses().size()); ++i) {
+      const pm::global::Hypothesis& h = g.hypotheses()[i];
+      std::printf("live: %.2f %.2f %.1f deg, windowed cost %.3f, inliers %.2f\n", h.pose.x,
+                  h.pose.y, pm::rad2deg(h.pose.theta), h.window_cost, h.inlier_fraction);
+    }
+    std::printf("truth: %.2f %.2f %.1f deg\n", truth.x, truth.y, pm::rad2deg(truth.theta));
     return;
   }
   const pm::Pose2D& d = g.decision()->pose;
@@ -188,7 +194,7 @@ void printDecision(const pm::global::GlobalLocalizer& g, const pm::Pose2D& truth
 }
 
 int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const pm::Pose2D& from,
-              int max_hypotheses) {
+              int max_hypotheses, double max_log_s) {
   const pm::field::OccupancyGrid2D occ = pm::sim::rasterize(world, kRes, 2.0);
   const pm::field::GridField2D field = pm::field::GridField2D::build(occ, {2.0, layout});
   pm::sim::ScanParams sp;
@@ -205,7 +211,8 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
   std::printf("rss_after_start_MB: %.1f\n", rssMb());
   const Timer all;
   pm::Pose2D truth = from;
-  for (int c = 0; c <= 200 && !g.decided(); ++c) {
+  const int cycles = static_cast<int>(std::lround(max_log_s * 10.0));
+  for (int c = 0; c <= cycles && !g.decided(); ++c) {
     const double t = 0.1 * c, v = 0.5;
     truth = {from.x + v * t * std::cos(from.theta), from.y + v * t * std::sin(from.theta),
              from.theta};
@@ -222,7 +229,7 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
                   r.hypotheses.size(), r.live, nearestHypothesis(g, truth));
       std::printf("note: %s\nrss_after_first_cycle_MB: %.1f\n", r.note.c_str(), rssMb());
     }
-    if (g.decided() || c == 200) printDecision(g, truth, t, all.cpuElapsed());
+    if (g.decided() || c == cycles) printDecision(g, truth, t, all.cpuElapsed());
   }
   std::printf("peak_MB: %.1f\n", peakMb());
   return 0;
@@ -246,25 +253,31 @@ int main(int argc, char** argv) {
   if (what == "hall" && argc == 4 && pm::field::parseFieldLayout(argv[2], &layout)) {
     return run(hall(), layout, std::string(argv[3]) + "/hall.pmmap", {12.0, 13.2}, {48.0, 13.2});
   }
-  if (what == "global" && argc == 6 && pm::field::parseFieldLayout(argv[4], &layout)) {
+  if (what == "global" && (argc == 6 || argc == 7) &&
+      pm::field::parseFieldLayout(argv[4], &layout)) {
     const std::string map = argv[2];
     const double side = std::atof(argv[3]);
     const int max_hyp = std::atoi(argv[5]);
+    const double max_log_s = argc == 7 ? std::atof(argv[6]) : 20.0;
     if ((map != "campus" && map != "building") || !(side >= 100.0 && side <= 2000.0) ||
-        max_hyp < 0) {
+        max_hyp < 0 || !(max_log_s >= 0.0 && max_log_s <= 600.0)) {
       std::fprintf(stderr, "campus_bench global: campus|building, SIDE_M in [100, 2000], "
-                           "MAX_HYP >= 0\n");
+                           "MAX_HYP >= 0, MAX_LOG_S in [0, 600]\n");
       return 2;
     }
-    // Along the site's fence from its corner (the fence and the first building in view;
-    // 14 degrees off the nearest laid heading),
-    // or from the building's corner room through the doors of the first row of rooms.
-    return map == "campus" ? runGlobal(campus(side), layout, {8.0, 12.0, 0.25}, max_hyp)
-                           : runGlobal(buildingWorld(side), layout, {1.0, 2.5, 0.0}, max_hyp);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each figure as it is measured
+    // From near the site's corner towards the first building: both fences, the building's
+    // corner and the door in its west wall in view (the campus is symmetric under a half
+    // turn about its centre, the door's place in the wall is not; 14 degrees off the
+    // nearest laid heading), or from the building's corner room through the doors of the
+    // first row of rooms.
+    return map == "campus" ? runGlobal(campus(side), layout, {10.0, 28.0, 0.25}, max_hyp, max_log_s)
+                           : runGlobal(buildingWorld(side), layout, {1.0, 2.5, 0.0}, max_hyp,
+                                       max_log_s);
   }
   std::fprintf(stderr,
                "usage: campus_bench campus SIDE_M blocks4|dense16 DIR\n"
-               "       campus_bench global campus|building SIDE_M blocks4|dense16 MAX_HYP\n"
+               "       campus_bench global campus|building SIDE_M blocks4|dense16 MAX_HYP [MAX_LOG_S]\n"
                "       campus_bench hall blocks4|dense16 DIR\n");
   return 2;
 }
