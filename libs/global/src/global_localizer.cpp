@@ -71,27 +71,57 @@ class BlockGrid {
   void add(const std::vector<Eigen::Vector2d>& batch) {
     candidates_.clear();
     for (const Eigen::Vector2d& p : batch) {
-      // Half-open, like the grid's blocks: a region on block edges cuts no block.
-      if (!params_.hasPriorRegion() ||
-          (p.x() >= params_.prior_x_min_m && p.x() < params_.prior_x_max_m &&
-           p.y() >= params_.prior_y_min_m && p.y() < params_.prior_y_max_m)) {
-        candidates_.push_back(p);
+      if (inPrior(p)) candidates_.push_back(p);
+    }
+    lookUp(candidates_);
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      if (samples_[i].d >= params_.min_clearance_m) choose(blocks_, candidates_[i]);
+    }
+  }
+
+  // The same choice as add() when the batch holds every candidate of its blocks (whole
+  // rows of blocks): the candidate nearest each block's centre is looked up first, and the
+  // block's others only when it lacks the clearance (near a wall), so that a large map's
+  // hundreds of millions of free cells are not all looked up.
+  void addWholeBlocks(const std::vector<Eigen::Vector2d>& batch) {
+    if (batch.empty()) return;
+    // The batch is one row of blocks: a block is its x index, kept in a vector (a hash
+    // per cell would cost more than the lookups saved).
+    const double s = params_.grid_spacing_m;
+    double x_lo = batch.front().x(), x_hi = x_lo;
+    for (const Eigen::Vector2d& p : batch) {
+      x_lo = std::min(x_lo, p.x());
+      x_hi = std::max(x_hi, p.x());
+    }
+    const auto bx0 = saturatingFloor<std::int64_t>(x_lo / s);
+    const auto column = [&](const Eigen::Vector2d& p) {
+      return static_cast<std::size_t>(saturatingFloor<std::int64_t>(p.x() / s) - bx0);
+    };
+    std::vector<BlockChoice> nearest(column({x_hi, 0.0}) + 1);
+    for (const Eigen::Vector2d& p : batch) {
+      if (inPrior(p)) closer(nearest[column(p)], p);
+    }
+    candidates_.clear();
+    for (const BlockChoice& b : nearest) {
+      if (std::isfinite(b.d2)) candidates_.push_back(b.p);
+    }
+    lookUp(candidates_);
+    std::vector<bool> near_wall(nearest.size(), false);
+    bool any = false;
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      // The nearest of all with the clearance is the nearest of those with it.
+      if (samples_[i].d >= params_.min_clearance_m) {
+        choose(blocks_, candidates_[i]);
+      } else {
+        near_wall[column(candidates_[i])] = any = true;
       }
     }
-    if (candidates_.empty()) return;
-    // Clearance of every candidate in one batch lookup.
-    // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
-    const Eigen::Vector2d o = field_.localOrigin();
-    local_.resize(3, static_cast<Eigen::Index>(candidates_.size()));
-    for (std::size_t i = 0; i < candidates_.size(); ++i) {
-      local_.col(static_cast<Eigen::Index>(i)) << static_cast<float>(candidates_[i].x() - o.x()),
-          static_cast<float>(candidates_[i].y() - o.y()), 0.0f;
+    if (!any) return;
+    std::vector<Eigen::Vector2d> rest;
+    for (const Eigen::Vector2d& p : batch) {
+      if (near_wall[column(p)]) rest.push_back(p);
     }
-    samples_.resize(candidates_.size());
-    field_.sampleLocal(local_, samples_.data());
-    for (std::size_t i = 0; i < candidates_.size(); ++i) {
-      if (samples_[i].d >= params_.min_clearance_m) choose(candidates_[i]);
-    }
+    add(rest);
   }
 
   // Row-major, x fastest, whatever the input order.
@@ -108,17 +138,44 @@ class BlockGrid {
   }
 
  private:
-  void choose(const Eigen::Vector2d& p) {
-    // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
-    // depend on how the map was cropped.
+  // Half-open, like the grid's blocks: a region on block edges cuts no block.
+  bool inPrior(const Eigen::Vector2d& p) const {
+    return !params_.hasPriorRegion() ||
+           (p.x() >= params_.prior_x_min_m && p.x() < params_.prior_x_max_m &&
+            p.y() >= params_.prior_y_min_m && p.y() < params_.prior_y_max_m);
+  }
+
+  // Clearance of every candidate in one batch lookup (into samples_).
+  void lookUp(const std::vector<Eigen::Vector2d>& c) {
+    // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
+    const Eigen::Vector2d o = field_.localOrigin();
+    local_.resize(3, static_cast<Eigen::Index>(c.size()));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      local_.col(static_cast<Eigen::Index>(i)) << static_cast<float>(c[i].x() - o.x()),
+          static_cast<float>(c[i].y() - o.y()), 0.0f;
+    }
+    samples_.resize(c.size());
+    if (!c.empty()) field_.sampleLocal(local_, samples_.data());
+  }
+
+  // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
+  // depend on how the map was cropped.
+  std::uint64_t blockKey(const Eigen::Vector2d& p) const {
     const double s = params_.grid_spacing_m;
     const std::int64_t bx = saturatingFloor<std::int64_t>(p.x() / s);
     const std::int64_t by = saturatingFloor<std::int64_t>(p.y() / s);
     // CONVENTIONS §13: hash in unsigned arithmetic (a negative block shifted is UB).
-    const std::uint64_t key =
-        (static_cast<std::uint64_t>(by) << 32) ^ (static_cast<std::uint64_t>(bx) & 0xffffffffu);
-    const Eigen::Vector2d c((bx + 0.5) * s, (by + 0.5) * s);
-    BlockChoice& b = blocks_[key];
+    return (static_cast<std::uint64_t>(by) << 32) ^ (static_cast<std::uint64_t>(bx) & 0xffffffffu);
+  }
+
+  void choose(std::unordered_map<std::uint64_t, BlockChoice>& blocks, const Eigen::Vector2d& p) {
+    closer(blocks[blockKey(p)], p);
+  }
+  // p replaces b's choice when nearer its block's centre.
+  void closer(BlockChoice& b, const Eigen::Vector2d& p) const {
+    const double s = params_.grid_spacing_m;
+    const Eigen::Vector2d c((saturatingFloor<std::int64_t>(p.x() / s) + 0.5) * s,
+                            (saturatingFloor<std::int64_t>(p.y() / s) + 0.5) * s);
     const double d2 = (p - c).squaredNorm();
     // Ties (symmetric cells) go to the lower x, then lower y: independent of input order.
     if (d2 < b.d2 || (d2 == b.d2 && (p.y() < b.p.y() || (p.y() == b.p.y() && p.x() < b.p.x())))) {
@@ -396,21 +453,38 @@ std::vector<Eigen::Vector2d> gridPositions(const field::OccupancyGrid2D& occ,
   if (occ.state.size() != g.cells()) {
     throw std::invalid_argument("global: occupancy size does not match its geometry");
   }
-  // The free cells in batches of about kGridBatch: a 1 km² site at 0.05 m has 350 M.
+  // The free cells a row of blocks at a time (a 1 km² site at 0.05 m has 350 M): each
+  // block's nearest to its centre is looked up first (addWholeBlocks). A row of blocks
+  // holding more than kStripMax free cells (a very wide spacing) goes through add() in
+  // batches instead: the same choice, every cell looked up.
+  constexpr std::size_t kStripMax = std::size_t{1} << 22;
   BlockGrid grid(field, params);
-  std::vector<Eigen::Vector2d> batch;
+  std::vector<Eigen::Vector2d> strip;
+  bool whole = true;
+  std::int64_t strip_row = 0;
+  const auto flush = [&] {
+    if (whole) grid.addWholeBlocks(strip);
+    else grid.add(strip);
+    strip.clear();
+  };
   for (int iy = 0; iy < g.height; ++iy) {
+    const auto row = saturatingFloor<std::int64_t>(g.cellCenterY(iy) / params.grid_spacing_m);
+    if (iy == 0 || row != strip_row) {
+      flush();
+      whole = true;
+      strip_row = row;
+    }
     for (int ix = 0; ix < g.width; ++ix) {
       if (occ.state[g.index(ix, iy)] == field::kFree) {
-        batch.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
+        strip.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
       }
     }
-    if (batch.size() >= kGridBatch) {
-      grid.add(batch);
-      batch.clear();
+    if (strip.size() >= kStripMax) {
+      whole = false;
+      flush();
     }
   }
-  grid.add(batch);
+  flush();
   return grid.positions();
 }
 

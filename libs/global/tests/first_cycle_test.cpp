@@ -1,7 +1,9 @@
 // Issue 26: the first cycle on a large map (GlobalParams::first_cycle_max_hypotheses). The
 // hypotheses laid are the best K by the cost at the laid pose (against a brute force over
 // every hypothesis the unscreened localiser lays), the same on any number of threads, and
-// the robot is still localised right when only a sixth of them are laid.
+// the robot is still localised right when only a sixth of them are laid. And the grid's
+// positions from an occupancy grid (a row of blocks at a time, each block's nearest cell
+// looked up first) are those of the plain choice over the list of every free cell.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -196,6 +198,43 @@ TEST(FirstCycleScreen, ASixthOfTheHypothesesStillChoosesTheTruePose) {
     ASSERT_TRUE(decision) << "start " << from;
     EXPECT_LT(test::positionError(decision->pose, truth), 0.1) << from;
     EXPECT_LT(test::headingErrorDeg(decision->pose, truth), 2.0) << from;
+  }
+}
+
+TEST(GridPositions, FromTheGridTheSameAsFromTheListOfEveryFreeCell) {
+  const field::OccupancyGrid2D& occ = rooms().occ;
+  const field::GridGeometry2D& g = occ.geometry;
+  std::vector<Eigen::Vector2d> free_cells;
+  for (int iy = 0; iy < g.height; ++iy) {
+    for (int ix = 0; ix < g.width; ++ix) {
+      if (occ.state[g.index(ix, iy)] == field::kFree) {
+        free_cells.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
+      }
+    }
+  }
+  // Clearances that many blocks' nearest cells lack (walls, the rooms' doors), spacings
+  // that are and are not multiples of the cells, and a prior region.
+  for (double spacing : {0.25, 0.5, 1.0, 2.0, 3.3}) {
+    for (double clearance : {0.0, 0.2, 0.6}) {
+      for (bool prior : {false, true}) {
+        GlobalParams p;
+        p.grid_spacing_m = spacing;
+        p.min_clearance_m = clearance;
+        if (prior) {
+          p.prior_x_min_m = 1.0;
+          p.prior_x_max_m = 7.5;
+          p.prior_y_min_m = 0.5;
+          p.prior_y_max_m = 6.0;
+        }
+        const auto a = gridPositions(occ, rooms().field, p);
+        const auto b = gridPositions(free_cells, rooms().field, p);
+        ASSERT_EQ(a.size(), b.size()) << spacing << " " << clearance << " " << prior;
+        EXPECT_FALSE(a.empty());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+          EXPECT_EQ(a[i], b[i]) << spacing << " " << clearance << " " << prior << " #" << i;
+        }
+      }
+    }
   }
 }
 
