@@ -79,31 +79,35 @@ class BlockGrid {
     }
   }
 
-  // The same choice as add() when the batch holds every candidate of its blocks (whole
-  // rows of blocks): the candidate nearest each block's centre is looked up first, and the
-  // block's others only when it lacks the clearance (near a wall), so that a large map's
-  // hundreds of millions of free cells are not all looked up.
-  void addWholeBlocks(const std::vector<Eigen::Vector2d>& batch) {
-    if (batch.empty()) return;
-    // The batch is one row of blocks: a block is its x index, kept in a vector (a hash
-    // per cell would cost more than the lookups saved).
+  // The same choice as add() over the free cells of rows [iy0, iy1) of `occ`, one row of
+  // blocks (`column[ix]`: cell column ix's block column, from 0): the cell nearest each
+  // block's centre is looked up first, and the block's other cells only when it lacks the
+  // clearance (near a wall), so that a large map's hundreds of millions of free cells are
+  // not all looked up.
+  void addBlockRow(const field::OccupancyGrid2D& occ, int iy0, int iy1,
+                   const std::vector<std::size_t>& column, std::int64_t bx0, std::int64_t by) {
+    const field::GridGeometry2D& g = occ.geometry;
     const double s = params_.grid_spacing_m;
-    double x_lo = batch.front().x(), x_hi = x_lo;
-    for (const Eigen::Vector2d& p : batch) {
-      x_lo = std::min(x_lo, p.x());
-      x_hi = std::max(x_hi, p.x());
+    std::vector<BlockChoice> nearest(column.back() + 1);
+    std::vector<double> cx(nearest.size());  // the blocks' centres, as closer() has them
+    for (std::size_t c = 0; c < cx.size(); ++c) {
+      cx[c] = (static_cast<double>(bx0 + static_cast<std::int64_t>(c)) + 0.5) * s;
     }
-    const auto bx0 = saturatingFloor<std::int64_t>(x_lo / s);
-    const auto column = [&](const Eigen::Vector2d& p) {
-      return static_cast<std::size_t>(saturatingFloor<std::int64_t>(p.x() / s) - bx0);
-    };
-    std::vector<BlockChoice> nearest(column({x_hi, 0.0}) + 1);
-    for (const Eigen::Vector2d& p : batch) {
-      if (inPrior(p)) closer(nearest[column(p)], p);
+    const double cy = (static_cast<double>(by) + 0.5) * s;
+    for (int iy = iy0; iy < iy1; ++iy) {
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (occ.state[g.index(ix, iy)] != field::kFree) continue;
+        const Eigen::Vector2d p(g.cellCenterX(ix), g.cellCenterY(iy));
+        const std::size_t c = column[static_cast<std::size_t>(ix)];
+        if (inPrior(p)) closer(nearest[c], p, {cx[c], cy});
+      }
     }
     candidates_.clear();
-    for (const BlockChoice& b : nearest) {
-      if (std::isfinite(b.d2)) candidates_.push_back(b.p);
+    std::vector<std::size_t> which;
+    for (std::size_t c = 0; c < nearest.size(); ++c) {
+      if (!std::isfinite(nearest[c].d2)) continue;
+      candidates_.push_back(nearest[c].p);
+      which.push_back(c);
     }
     lookUp(candidates_);
     std::vector<bool> near_wall(nearest.size(), false);
@@ -113,13 +117,18 @@ class BlockGrid {
       if (samples_[i].d >= params_.min_clearance_m) {
         choose(blocks_, candidates_[i]);
       } else {
-        near_wall[column(candidates_[i])] = any = true;
+        near_wall[which[i]] = any = true;
       }
     }
     if (!any) return;
     std::vector<Eigen::Vector2d> rest;
-    for (const Eigen::Vector2d& p : batch) {
-      if (near_wall[column(p)]) rest.push_back(p);
+    for (int iy = iy0; iy < iy1; ++iy) {
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (occ.state[g.index(ix, iy)] == field::kFree &&
+            near_wall[column[static_cast<std::size_t>(ix)]]) {
+          rest.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
+        }
+      }
     }
     add(rest);
   }
@@ -171,11 +180,14 @@ class BlockGrid {
   void choose(std::unordered_map<std::uint64_t, BlockChoice>& blocks, const Eigen::Vector2d& p) {
     closer(blocks[blockKey(p)], p);
   }
-  // p replaces b's choice when nearer its block's centre.
+  // p replaces b's choice when nearer its block's centre (c, when the caller knows it).
   void closer(BlockChoice& b, const Eigen::Vector2d& p) const {
     const double s = params_.grid_spacing_m;
-    const Eigen::Vector2d c((saturatingFloor<std::int64_t>(p.x() / s) + 0.5) * s,
-                            (saturatingFloor<std::int64_t>(p.y() / s) + 0.5) * s);
+    closer(b, p,
+           {(static_cast<double>(saturatingFloor<std::int64_t>(p.x() / s)) + 0.5) * s,
+            (static_cast<double>(saturatingFloor<std::int64_t>(p.y() / s)) + 0.5) * s});
+  }
+  static void closer(BlockChoice& b, const Eigen::Vector2d& p, const Eigen::Vector2d& c) {
     const double d2 = (p - c).squaredNorm();
     // Ties (symmetric cells) go to the lower x, then lower y: independent of input order.
     if (d2 < b.d2 || (d2 == b.d2 && (p.y() < b.p.y() || (p.y() == b.p.y() && p.x() < b.p.x())))) {
@@ -453,38 +465,27 @@ std::vector<Eigen::Vector2d> gridPositions(const field::OccupancyGrid2D& occ,
   if (occ.state.size() != g.cells()) {
     throw std::invalid_argument("global: occupancy size does not match its geometry");
   }
-  // The free cells a row of blocks at a time (a 1 km² site at 0.05 m has 350 M): each
-  // block's nearest to its centre is looked up first (addWholeBlocks). A row of blocks
-  // holding more than kStripMax free cells (a very wide spacing) goes through add() in
-  // batches instead: the same choice, every cell looked up.
-  constexpr std::size_t kStripMax = std::size_t{1} << 22;
+  // A row of blocks at a time (a 1 km² site at 0.05 m has 350 M free cells): each
+  // block's nearest cell to its centre is looked up first (addBlockRow).
   BlockGrid grid(field, params);
-  std::vector<Eigen::Vector2d> strip;
-  bool whole = true;
-  std::int64_t strip_row = 0;
-  const auto flush = [&] {
-    if (whole) grid.addWholeBlocks(strip);
-    else grid.add(strip);
-    strip.clear();
-  };
-  for (int iy = 0; iy < g.height; ++iy) {
-    const auto row = saturatingFloor<std::int64_t>(g.cellCenterY(iy) / params.grid_spacing_m);
-    if (iy == 0 || row != strip_row) {
-      flush();
-      whole = true;
-      strip_row = row;
-    }
-    for (int ix = 0; ix < g.width; ++ix) {
-      if (occ.state[g.index(ix, iy)] == field::kFree) {
-        strip.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
-      }
-    }
-    if (strip.size() >= kStripMax) {
-      whole = false;
-      flush();
-    }
+  if (g.width <= 0 || g.height <= 0) return grid.positions();
+  const double s = params.grid_spacing_m;
+  std::vector<std::size_t> column(static_cast<std::size_t>(g.width));
+  const auto bx0 = saturatingFloor<std::int64_t>(g.cellCenterX(0) / s);
+  for (int ix = 0; ix < g.width; ++ix) {
+    column[static_cast<std::size_t>(ix)] =
+        static_cast<std::size_t>(saturatingFloor<std::int64_t>(g.cellCenterX(ix) / s) - bx0);
   }
-  flush();
+  int iy0 = 0;
+  std::int64_t row0 = saturatingFloor<std::int64_t>(g.cellCenterY(0) / s);
+  for (int iy = 1; iy <= g.height; ++iy) {
+    const std::int64_t row =
+        iy < g.height ? saturatingFloor<std::int64_t>(g.cellCenterY(iy) / s) : row0 + 1;
+    if (row == row0) continue;
+    grid.addBlockRow(occ, iy0, iy, column, bx0, row0);
+    iy0 = iy;
+    row0 = row;
+  }
   return grid.positions();
 }
 
