@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -55,69 +56,168 @@ struct BlockChoice {
   Eigen::Vector2d p;
 };
 
-std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& candidates,
-                                            const field::DistanceField& field,
-                                            const GlobalParams& params) {
-  if (!(params.grid_spacing_m > 0)) {
-    throw std::invalid_argument("global: grid_spacing_m must be > 0");
+// The grid of METHOD §4.1 built from candidates given in any number of batches (a large
+// map's free cells are hundreds of millions: never all in memory at once). The choice per
+// block does not depend on the batches or their order.
+class BlockGrid {
+ public:
+  BlockGrid(const field::DistanceField& field, const GlobalParams& params)
+      : field_(field), params_(params) {
+    if (!(params.grid_spacing_m > 0)) {
+      throw std::invalid_argument("global: grid_spacing_m must be > 0");
+    }
   }
-  std::vector<Eigen::Vector2d> out;
-  if (params.hasPriorRegion()) {
-    std::vector<Eigen::Vector2d> inside;
-    for (const Eigen::Vector2d& p : candidates) {
-      // Half-open, like the grid's blocks: a region on block edges cuts no block.
-      if (p.x() >= params.prior_x_min_m && p.x() < params.prior_x_max_m &&
-          p.y() >= params.prior_y_min_m && p.y() < params.prior_y_max_m) {
-        inside.push_back(p);
+
+  void add(const std::vector<Eigen::Vector2d>& batch) {
+    candidates_.clear();
+    for (const Eigen::Vector2d& p : batch) {
+      if (inPrior(p)) candidates_.push_back(p);
+    }
+    lookUp(candidates_);
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      if (samples_[i].d >= params_.min_clearance_m) choose(blocks_, candidates_[i]);
+    }
+  }
+
+  // The same choice as add() over the free cells of rows [iy0, iy1) of `occ`, one row of
+  // blocks (`column[ix]`: cell column ix's block column, from 0): the cell nearest each
+  // block's centre is looked up first, and the block's other cells only when it lacks the
+  // clearance (near a wall), so that a large map's hundreds of millions of free cells are
+  // not all looked up.
+  void addBlockRow(const field::OccupancyGrid2D& occ, int iy0, int iy1,
+                   const std::vector<std::size_t>& column, std::int64_t bx0, std::int64_t by) {
+    const field::GridGeometry2D& g = occ.geometry;
+    const double s = params_.grid_spacing_m;
+    std::vector<BlockChoice> nearest(column.back() + 1);
+    std::vector<double> cx(nearest.size());  // the blocks' centres, as closer() has them
+    for (std::size_t c = 0; c < cx.size(); ++c) {
+      cx[c] = (static_cast<double>(bx0 + static_cast<std::int64_t>(c)) + 0.5) * s;
+    }
+    const double cy = (static_cast<double>(by) + 0.5) * s;
+    for (int iy = iy0; iy < iy1; ++iy) {
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (occ.state[g.index(ix, iy)] != field::kFree) continue;
+        const Eigen::Vector2d p(g.cellCenterX(ix), g.cellCenterY(iy));
+        const std::size_t c = column[static_cast<std::size_t>(ix)];
+        if (inPrior(p)) closer(nearest[c], p, {cx[c], cy});
       }
     }
-    GlobalParams whole = params;
-    whole.prior_x_min_m = whole.prior_x_max_m = whole.prior_y_min_m = whole.prior_y_max_m = 0.0;
-    return chooseInBlocks(inside, field, whole);
+    candidates_.clear();
+    std::vector<std::size_t> which;
+    for (std::size_t c = 0; c < nearest.size(); ++c) {
+      if (!std::isfinite(nearest[c].d2)) continue;
+      candidates_.push_back(nearest[c].p);
+      which.push_back(c);
+    }
+    lookUp(candidates_);
+    std::vector<bool> near_wall(nearest.size(), false);
+    bool any = false;
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      // The nearest of all with the clearance is the nearest of those with it.
+      if (samples_[i].d >= params_.min_clearance_m) {
+        choose(blocks_, candidates_[i]);
+      } else {
+        near_wall[which[i]] = any = true;
+      }
+    }
+    if (!any) return;
+    std::vector<Eigen::Vector2d> rest;
+    for (int iy = iy0; iy < iy1; ++iy) {
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (occ.state[g.index(ix, iy)] == field::kFree &&
+            near_wall[column[static_cast<std::size_t>(ix)]]) {
+          rest.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
+        }
+      }
+    }
+    add(rest);
   }
-  if (candidates.empty()) return out;
-  // Clearance of every candidate in one batch lookup.
-  // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
-  const Eigen::Vector2d o = field.localOrigin();
-  Eigen::Matrix3Xf local(3, static_cast<Eigen::Index>(candidates.size()));
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    local.col(static_cast<Eigen::Index>(i)) << static_cast<float>(candidates[i].x() - o.x()),
-        static_cast<float>(candidates[i].y() - o.y()), 0.0f;
+
+  // Row-major, x fastest, whatever the input order.
+  std::vector<Eigen::Vector2d> positions() const {
+    std::vector<Eigen::Vector2d> out;
+    out.reserve(blocks_.size());
+    for (const auto& kv : blocks_) out.push_back(kv.second.p);
+    const double s = params_.grid_spacing_m;
+    std::sort(out.begin(), out.end(), [s](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      const double ay = std::floor(a.y() / s), by = std::floor(b.y() / s);
+      return ay != by ? ay < by : a.x() < b.x();
+    });
+    return out;
   }
-  std::vector<field::Sample> samples(candidates.size());
-  field.sampleLocal(local, samples.data());
+
+ private:
+  // Half-open, like the grid's blocks: a region on block edges cuts no block.
+  bool inPrior(const Eigen::Vector2d& p) const {
+    return !params_.hasPriorRegion() ||
+           (p.x() >= params_.prior_x_min_m && p.x() < params_.prior_x_max_m &&
+            p.y() >= params_.prior_y_min_m && p.y() < params_.prior_y_max_m);
+  }
+
+  // Clearance of every candidate in one batch lookup (into samples_).
+  void lookUp(const std::vector<Eigen::Vector2d>& c) {
+    // Relative to the field's origin, subtracted in double (CONVENTIONS §14).
+    const Eigen::Vector2d o = field_.localOrigin();
+    local_.resize(3, static_cast<Eigen::Index>(c.size()));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      local_.col(static_cast<Eigen::Index>(i)) << static_cast<float>(c[i].x() - o.x()),
+          static_cast<float>(c[i].y() - o.y()), 0.0f;
+    }
+    samples_.resize(c.size());
+    if (!c.empty()) field_.sampleLocal(local_, samples_.data());
+  }
+
   // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
   // depend on how the map was cropped.
-  const double s = params.grid_spacing_m;
-  std::unordered_map<std::uint64_t, BlockChoice> blocks;
-  std::vector<std::uint64_t> order;  // first-seen order of the keys
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (samples[i].d < params.min_clearance_m) continue;
-    const Eigen::Vector2d& p = candidates[i];
+  std::uint64_t blockKey(const Eigen::Vector2d& p) const {
+    const double s = params_.grid_spacing_m;
     const std::int64_t bx = saturatingFloor<std::int64_t>(p.x() / s);
     const std::int64_t by = saturatingFloor<std::int64_t>(p.y() / s);
     // CONVENTIONS §13: hash in unsigned arithmetic (a negative block shifted is UB).
-    const std::uint64_t key =
-        (static_cast<std::uint64_t>(by) << 32) ^ (static_cast<std::uint64_t>(bx) & 0xffffffffu);
-    const Eigen::Vector2d c((bx + 0.5) * s, (by + 0.5) * s);
-    auto [it, inserted] = blocks.try_emplace(key);
-    if (inserted) order.push_back(key);
+    return (static_cast<std::uint64_t>(by) << 32) ^ (static_cast<std::uint64_t>(bx) & 0xffffffffu);
+  }
+
+  void choose(std::unordered_map<std::uint64_t, BlockChoice>& blocks, const Eigen::Vector2d& p) {
+    closer(blocks[blockKey(p)], p);
+  }
+  // p replaces b's choice when nearer its block's centre (c, when the caller knows it).
+  void closer(BlockChoice& b, const Eigen::Vector2d& p) const {
+    const double s = params_.grid_spacing_m;
+    closer(b, p,
+           {(static_cast<double>(saturatingFloor<std::int64_t>(p.x() / s)) + 0.5) * s,
+            (static_cast<double>(saturatingFloor<std::int64_t>(p.y() / s)) + 0.5) * s});
+  }
+  static void closer(BlockChoice& b, const Eigen::Vector2d& p, const Eigen::Vector2d& c) {
     const double d2 = (p - c).squaredNorm();
     // Ties (symmetric cells) go to the lower x, then lower y: independent of input order.
-    if (d2 < it->second.d2 ||
-        (d2 == it->second.d2 &&
-         (p.y() < it->second.p.y() || (p.y() == it->second.p.y() && p.x() < it->second.p.x())))) {
-      it->second = {d2, p};
+    if (d2 < b.d2 || (d2 == b.d2 && (p.y() < b.p.y() || (p.y() == b.p.y() && p.x() < b.p.x())))) {
+      b = {d2, p};
     }
   }
-  out.reserve(blocks.size());
-  for (const std::uint64_t key : order) out.push_back(blocks[key].p);
-  // Row-major, x fastest, whatever the input order.
-  std::sort(out.begin(), out.end(), [s](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const double ay = std::floor(a.y() / s), by = std::floor(b.y() / s);
-    return ay != by ? ay < by : a.x() < b.x();
-  });
-  return out;
+
+  const field::DistanceField& field_;
+  const GlobalParams& params_;
+  std::unordered_map<std::uint64_t, BlockChoice> blocks_;
+  std::vector<Eigen::Vector2d> candidates_;
+  Eigen::Matrix3Xf local_;
+  std::vector<field::Sample> samples_;
+};
+
+// Candidates are looked up in batches of this many (a few MB of scratch).
+constexpr std::size_t kGridBatch = std::size_t{1} << 16;
+
+std::vector<Eigen::Vector2d> chooseInBlocks(const std::vector<Eigen::Vector2d>& candidates,
+                                            const field::DistanceField& field,
+                                            const GlobalParams& params) {
+  BlockGrid grid(field, params);
+  std::vector<Eigen::Vector2d> batch;
+  for (std::size_t b = 0; b < candidates.size(); b += kGridBatch) {
+    const std::size_t e = std::min(candidates.size(), b + kGridBatch);
+    batch.assign(candidates.begin() + static_cast<std::ptrdiff_t>(b),
+                 candidates.begin() + static_cast<std::ptrdiff_t>(e));
+    grid.add(batch);
+  }
+  return grid.positions();
 }
 
 std::size_t resolveThreads(int threads) {
@@ -162,6 +262,188 @@ void parallelFor(std::size_t n, std::size_t workers, std::size_t min_per_worker,
   }
 }
 
+// n points evenly spread over the scan, so every part of the field of view keeps its share
+// (all of them when there are no more than n).
+void evenSubset(const PointCloud& points, std::size_t n, PointCloud& out) {
+  const std::size_t all = static_cast<std::size_t>(points.cols());
+  if (n >= all) {
+    out = points;
+    return;
+  }
+  out.resize(3, static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = std::min(all - 1, static_cast<std::size_t>((i + 0.5) * all / n));
+    out.col(static_cast<Eigen::Index>(i)) = points.col(static_cast<Eigen::Index>(k));
+  }
+}
+
+// The first cycle's screen (GlobalParams::first_cycle_max_hypotheses): METHOD §2's
+// E = sum d^2 / (Lc^2 + d^2) of the points at every position x heading (index position x
+// headings + heading), without the match. The points turned by each heading are turned
+// once for all positions; a position's headings are one batch of lookups.
+struct ScreenPoints {
+  std::size_t nh = 0, np = 0;
+  std::vector<float> ox, oy, oz;  // heading j, point i at j * np + i
+  ScreenPoints(const std::vector<double>& headings, const PointCloud& points)
+      : nh(headings.size()), np(static_cast<std::size_t>(points.cols())) {
+    for (std::vector<float>* v : {&ox, &oy, &oz}) v->resize(nh * np);
+    for (std::size_t j = 0; j < nh; ++j) {
+      const double c = std::cos(headings[j]), s = std::sin(headings[j]);
+      for (std::size_t i = 0; i < np; ++i) {
+        const auto col = points.col(static_cast<Eigen::Index>(i));
+        ox[j * np + i] = static_cast<float>(c * col.x() - s * col.y());
+        oy[j * np + i] = static_cast<float>(s * col.x() + c * col.y());
+        oz[j * np + i] = col.z();
+      }
+    }
+  }
+  float reach() const {  // the farthest point from the robot
+    float r = 0.0f;
+    for (std::size_t k = 0; k < ox.size(); ++k) r = std::max(r, std::hypot(ox[k], oy[k]));
+    return r;
+  }
+};
+
+// The coarse field of the screen (first_cycle_screen_resolution_m): the distance at the
+// centre of every res x res cell, sampled from the map's field, in steps of kCoarseStep
+// (a byte a cell, so that a 1 km² site at 0.25 m is 16 MB and mostly in the caches; the
+// full field's lookups are cache misses, ~40 ns each), over the box the screen's points can
+// reach. The cost of a byte is a table. A lookup is off the field's by at most
+// res / sqrt(2) + kCoarseStep / 2 (the distance is 1-Lipschitz): a ranking, not a match.
+constexpr float kCoarseStep = 0.02f;  // m; 255 steps = 5.1 m, above any d_max used
+
+class CoarseField {
+ public:
+  CoarseField(const field::DistanceField& field, const std::vector<Eigen::Vector2d>& positions,
+              double reach, double res, double lc2)
+      : res_(res) {
+    Eigen::Vector2d lo = positions.front(), hi = lo;
+    for (const Eigen::Vector2d& p : positions) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector2d o = field.localOrigin();  // CONVENTIONS §14
+    x0_ = lo.x() - reach - res - o.x();
+    y0_ = lo.y() - reach - res - o.y();
+    w_ = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * (reach + res)) / res)) + 1;
+    h_ = static_cast<int>(std::ceil((hi.y() - lo.y() + 2 * (reach + res)) / res)) + 1;
+    cells_.resize(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_));
+    Eigen::Matrix3Xf row(3, w_);
+    std::vector<field::Sample> s(static_cast<std::size_t>(w_));
+    for (int iy = 0; iy < h_; ++iy) {
+      for (int ix = 0; ix < w_; ++ix) {
+        row.col(ix) << static_cast<float>(x0_ + (ix + 0.5) * res),
+            static_cast<float>(y0_ + (iy + 0.5) * res), 0.0f;
+      }
+      field.sampleLocal(row, s.data());
+      std::uint8_t* out = &cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(w_)];
+      for (std::size_t ix = 0; ix < s.size(); ++ix) {
+        const float d = std::clamp(s[ix].d, 0.0f, 5.1f);
+        out[ix] = static_cast<std::uint8_t>(std::round(d / kCoarseStep));
+      }
+    }
+    for (int q = 0; q < 256; ++q) {
+      const double d = q * static_cast<double>(kCoarseStep);
+      cost_[q] = static_cast<float>(d * d / (lc2 + d * d));
+    }
+  }
+  // E of `n` points at (x[k], y[k]) in the field's local frame, all inside the box.
+  float cost(const float* x, const float* y, std::size_t n) const {
+    float e = 0.0f;
+    const auto inv = static_cast<float>(1.0 / res_);
+    const auto fx = static_cast<float>(x0_), fy = static_cast<float>(y0_);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto ix = static_cast<std::size_t>((x[k] - fx) * inv);
+      const auto iy = static_cast<std::size_t>((y[k] - fy) * inv);
+      e += cost_[cells_[iy * static_cast<std::size_t>(w_) + ix]];
+    }
+    return e;
+  }
+
+ private:
+  double res_, x0_ = 0.0, y0_ = 0.0;
+  int w_ = 0, h_ = 0;
+  std::vector<std::uint8_t> cells_;
+  float cost_[256] = {};
+};
+
+// The screen's cost of every position x heading: on the coarse field when `coarse` is
+// given, otherwise on the map's field (a batch lookup, METHOD §2's cost in float).
+std::vector<float> screenCosts(const field::DistanceField& field, const CoarseField* coarse,
+                               const std::vector<Eigen::Vector2d>& positions,
+                               const ScreenPoints& pts, double lc2, std::size_t workers) {
+  const std::size_t nh = pts.nh, np = pts.np, n = nh * np;
+  struct Scratch {
+    std::vector<float> x, y, d, gx, gy;
+  };
+  std::vector<Scratch> scratch(workers);
+  for (Scratch& b : scratch) {
+    for (std::vector<float>* v : {&b.x, &b.y, &b.d, &b.gx, &b.gy}) v->resize(n);
+  }
+  const Eigen::Vector2d o = field.localOrigin();  // CONVENTIONS §14
+  const auto lc2f = static_cast<float>(lc2);
+  std::vector<float> cost(positions.size() * nh);
+  // A position's headings are a few hundred lookups, about 1 us: a thread is worth
+  // starting for 64 of them.
+  parallelFor(positions.size(), workers, 64, [&](std::size_t p, std::size_t w) {
+    Scratch& b = scratch[w];
+    const auto px = static_cast<float>(positions[p].x() - o.x());
+    const auto py = static_cast<float>(positions[p].y() - o.y());
+    for (std::size_t k = 0; k < n; ++k) {
+      b.x[k] = px + pts.ox[k];
+      b.y[k] = py + pts.oy[k];
+    }
+    if (coarse != nullptr) {
+      for (std::size_t j = 0; j < nh; ++j) {
+        cost[p * nh + j] = coarse->cost(&b.x[j * np], &b.y[j * np], np);
+      }
+      return;
+    }
+    field.sampleLocalBatch(
+        {b.x.data(), b.y.data(), pts.oz.data(), n, b.d.data(), b.gx.data(), b.gy.data()},
+        field::Kernel::kAuto);
+    for (std::size_t j = 0; j < nh; ++j) {
+      float e = 0.0f;
+      for (std::size_t i = j * np; i < (j + 1) * np; ++i) {
+        e += b.d[i] * b.d[i] / (lc2f + b.d[i] * b.d[i]);
+      }
+      cost[p * nh + j] = e;
+    }
+  });
+  return cost;
+}
+
+// The first cycle's quota per region (GlobalParams::first_cycle_region_keep): in every
+// region x region square (aligned to the world frame, like the grid's blocks) the `keep`
+// best hypotheses by `better`, as indices position x nh + heading, in no order. A cost at
+// the laid pose favours cluttered places, where any pose finds a wall near every point;
+// the quota keeps candidates everywhere, the robot's sparse surroundings included.
+template <typename Better>
+std::vector<std::size_t> bestPerRegion(const std::vector<Eigen::Vector2d>& positions,
+                                       std::size_t nh, double region, std::size_t keep,
+                                       const Better& better) {
+  std::vector<std::size_t> out;
+  if (keep == 0) return out;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> best;
+  for (std::size_t p = 0; p < positions.size(); ++p) {
+    const auto rx = saturatingFloor<std::int64_t>(positions[p].x() / region);
+    const auto ry = saturatingFloor<std::int64_t>(positions[p].y() / region);
+    // CONVENTIONS §13: hash in unsigned arithmetic.
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(ry) << 32) ^ (static_cast<std::uint64_t>(rx) & 0xffffffffu);
+    std::vector<std::size_t>& b = best[key];
+    for (std::size_t i = p * nh; i < (p + 1) * nh; ++i) {
+      // b sorted by `better`, at most `keep` long.
+      const auto at = std::upper_bound(b.begin(), b.end(), i, better);
+      if (at == b.end() && b.size() >= keep) continue;
+      b.insert(at, i);
+      if (b.size() > keep) b.pop_back();
+    }
+  }
+  for (const auto& kv : best) out.insert(out.end(), kv.second.begin(), kv.second.end());
+  return out;
+}
+
 HypothesisSnapshot snapshot(const Hypothesis& h) {
   HypothesisSnapshot s;
   s.id = h.id;
@@ -183,15 +465,28 @@ std::vector<Eigen::Vector2d> gridPositions(const field::OccupancyGrid2D& occ,
   if (occ.state.size() != g.cells()) {
     throw std::invalid_argument("global: occupancy size does not match its geometry");
   }
-  std::vector<Eigen::Vector2d> free_positions;
-  for (int iy = 0; iy < g.height; ++iy) {
-    for (int ix = 0; ix < g.width; ++ix) {
-      if (occ.state[g.index(ix, iy)] == field::kFree) {
-        free_positions.emplace_back(g.cellCenterX(ix), g.cellCenterY(iy));
-      }
-    }
+  // A row of blocks at a time (a 1 km² site at 0.05 m has 350 M free cells): each
+  // block's nearest cell to its centre is looked up first (addBlockRow).
+  BlockGrid grid(field, params);
+  if (g.width <= 0 || g.height <= 0) return grid.positions();
+  const double s = params.grid_spacing_m;
+  std::vector<std::size_t> column(static_cast<std::size_t>(g.width));
+  const auto bx0 = saturatingFloor<std::int64_t>(g.cellCenterX(0) / s);
+  for (int ix = 0; ix < g.width; ++ix) {
+    column[static_cast<std::size_t>(ix)] =
+        static_cast<std::size_t>(saturatingFloor<std::int64_t>(g.cellCenterX(ix) / s) - bx0);
   }
-  return chooseInBlocks(free_positions, field, params);
+  int iy0 = 0;
+  std::int64_t row0 = saturatingFloor<std::int64_t>(g.cellCenterY(0) / s);
+  for (int iy = 1; iy <= g.height; ++iy) {
+    const std::int64_t row =
+        iy < g.height ? saturatingFloor<std::int64_t>(g.cellCenterY(iy) / s) : row0 + 1;
+    if (row == row0) continue;
+    grid.addBlockRow(occ, iy0, iy, column, bx0, row0);
+    iy0 = iy;
+    row0 = row;
+  }
+  return grid.positions();
 }
 
 std::vector<Eigen::Vector2d> gridPositions(const std::vector<Eigen::Vector2d>& free_positions,
@@ -278,7 +573,7 @@ std::optional<double> GlobalLocalizer::freshCompass(double t) const {
 }
 
 void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::string& why,
-                                    GlobalCycle& out) {
+                                    const PointCloud& points, GlobalCycle& out) {
   with_compass_ = with_compass;
   laid_ = true;
   attempt_t_ = t;
@@ -292,14 +587,17 @@ void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::stri
     const int n = std::max(1, params_.headings_without_compass);
     for (int k = 0; k < n; ++k) headings.push_back(wrapAngle(2.0 * kPi * k / n));
   }
-  live_.reserve(positions_.size() * headings.size() + 1);
-  for (const Eigen::Vector2d& p : positions_) {
-    for (double th : headings) {
-      Hypothesis h;
-      h.pose = {p.x(), p.y(), th};
-      h.id = next_id_++;
-      live_.push_back(h);
-    }
+  const std::size_t nh = headings.size(), all = positions_.size() * nh;
+  const std::vector<std::size_t> kept = screenFirstCycle(headings, points);
+  const std::size_t n = kept.empty() ? all : kept.size();
+  live_.reserve(n + 1);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t i = kept.empty() ? q : kept[q];  // row-major: position, then heading
+    const Eigen::Vector2d& p = positions_[i / nh];
+    Hypothesis h;
+    h.pose = {p.x(), p.y(), headings[i % nh]};
+    h.id = next_id_++;
+    live_.push_back(h);
   }
   if (seed_) {
     Hypothesis h;
@@ -314,29 +612,72 @@ void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::stri
        << " grid positions x " << headings.size()
        << (with_compass ? " compass heading" : " headings, no compass")
        << (seed_ ? ", plus the seed" : "") << ")";
+  if (!kept.empty()) {
+    note << "; first cycle screened: " << kept.size() << " of " << all
+         << " laid, the best " << params_.first_cycle_max_hypotheses << " and the best "
+         << params_.first_cycle_region_keep << " per " << params_.first_cycle_region_m
+         << " m square by the cost at the laid pose ("
+         << std::min<std::size_t>(static_cast<std::size_t>(params_.first_cycle_screen_points),
+                                  static_cast<std::size_t>(points.cols()))
+         << " points)";
+  }
   out.note += (out.note.empty() ? "" : "; ") + note.str();
   for (const Hypothesis& h : live_) out.hypotheses.push_back(snapshot(h));
 }
 
-void GlobalLocalizer::restart(double t, const std::string& why, GlobalCycle& out) {
+void GlobalLocalizer::restart(double t, const std::string& why, const PointCloud& points,
+                              GlobalCycle& out) {
   ++attempt_;
   out.attempt = attempt_;
   // A restart never uses the compass: the attempt with it failed (see GlobalParams).
-  layHypotheses(t, false, why, out);
+  layHypotheses(t, false, why, points, out);
+}
+
+// Issue 26: on a large map most of the first cycle's hypotheses are far from anything the
+// scan fits, and telling them so costs a full match each (about 9 us). Their cost at the
+// laid pose with a few points, one lookup each (no RPROP), ranks them; the best
+// first_cycle_max_hypotheses are kept for the full match. Ties go to the lower index, and
+// each cost is computed alone: the same hypotheses whatever the thread count.
+std::vector<std::size_t> GlobalLocalizer::screenFirstCycle(const std::vector<double>& headings,
+                                                           const PointCloud& points) {
+  const std::size_t all = positions_.size() * headings.size();
+  const auto k = static_cast<std::size_t>(std::max(0, params_.first_cycle_max_hypotheses));
+  if (k == 0 || all <= k || points.cols() == 0) return {};
+  PointCloud finite(3, points.cols());
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    if (points.col(i).allFinite()) finite.col(n++) = points.col(i);
+  }
+  finite.conservativeResize(3, n);
+  PointCloud pts;
+  evenSubset(finite, static_cast<std::size_t>(params_.first_cycle_screen_points), pts);
+  const double lc2 = matchers_.front().params().lc_m * matchers_.front().params().lc_m;
+  const ScreenPoints turned(headings, pts);
+  std::optional<CoarseField> coarse;
+  if (params_.first_cycle_screen_resolution_m > 0 && field_->dimensions() == 2) {
+    coarse.emplace(*field_, positions_, turned.reach(), params_.first_cycle_screen_resolution_m,
+                   lc2);
+  }
+  const std::vector<float> cost = screenCosts(*field_, coarse ? &*coarse : nullptr, positions_,
+                                              turned, lc2, matchers_.size());
+  const auto better = [&](std::size_t a, std::size_t b) {
+    return cost[a] != cost[b] ? cost[a] < cost[b] : a < b;
+  };
+  std::vector<std::size_t> kept =
+      bestPerRegion(positions_, headings.size(), params_.first_cycle_region_m,
+                    static_cast<std::size_t>(params_.first_cycle_region_keep), better);
+  std::vector<std::size_t> order(all);
+  for (std::size_t i = 0; i < all; ++i) order[i] = i;
+  std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k - 1), order.end(),
+                   better);
+  kept.insert(kept.end(), order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
+  std::sort(kept.begin(), kept.end());
+  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+  return kept;
 }
 
 void GlobalLocalizer::selectPoints(const PointCloud& points, std::size_t n) {
-  const std::size_t all = static_cast<std::size_t>(points.cols());
-  if (n >= all) {
-    subset_ = points;
-    return;
-  }
-  // Evenly spread over the scan, so every part of the field of view keeps its share.
-  subset_.resize(3, static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = std::min(all - 1, static_cast<std::size_t>((i + 0.5) * all / n));
-    subset_.col(static_cast<Eigen::Index>(i)) = points.col(static_cast<Eigen::Index>(k));
-  }
+  evenSubset(points, n, subset_);
 }
 
 bool GlobalLocalizer::polish(Hypothesis& w, const PointCloud& points, GlobalDecision* d,
@@ -441,7 +782,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   last_t_ = t;
   track::OdometryIncrement inc = takeOdometryIncrement();
   if (!laid_) {
-    if (!layWhenReady(t, out)) return out;  // waiting for the compass
+    if (!layWhenReady(t, points, out)) return out;  // waiting for the compass
     inc = {};  // laid at this scan's time: nothing to propagate
   }
   const bool empty_scan = points.cols() == 0;
@@ -470,7 +811,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   out.phase = decision_ ? GlobalPhase::kDecided
                         : (converged_ ? GlobalPhase::kScoring : GlobalPhase::kConverging);
   out.decision = decision_;
-  if (!decision_) restartIfStuck(t, kills.killed, out);
+  if (!decision_) restartIfStuck(t, kills.killed, points, out);
   return out;
 }
 
@@ -486,16 +827,16 @@ track::OdometryIncrement GlobalLocalizer::takeOdometryIncrement() {
 
 // METHOD §4.1 at the first scan: with the compass heading when one is asked for and
 // fresh, without after compass_wait_s. False while waiting.
-bool GlobalLocalizer::layWhenReady(double t, GlobalCycle& out) {
+bool GlobalLocalizer::layWhenReady(double t, const PointCloud& points, GlobalCycle& out) {
   if (!want_compass_) {
-    layHypotheses(t, false, "", out);
+    layHypotheses(t, false, "", points, out);
   } else if (freshCompass(t)) {
-    layHypotheses(t, true, "", out);
+    layHypotheses(t, true, "", points, out);
   } else if (t - *start_t_ >= params_.compass_wait_s) {
     std::ostringstream why;
     why << "no compass reading within compass_wait_s = " << params_.compass_wait_s
         << " s: running without the compass";
-    layHypotheses(t, false, why.str(), out);
+    layHypotheses(t, false, why.str(), points, out);
   } else {
     out.phase = GlobalPhase::kWaitingForCompass;
     out.with_compass = true;
@@ -633,7 +974,8 @@ void GlobalLocalizer::decide(std::size_t index, const PointCloud& points, Global
 }
 
 // Restarts: every hypothesis died, or the compass attempt took too long.
-void GlobalLocalizer::restartIfStuck(double t, std::size_t killed, GlobalCycle& out) {
+void GlobalLocalizer::restartIfStuck(double t, std::size_t killed, const PointCloud& points,
+                                     GlobalCycle& out) {
   std::ostringstream why;
   if (live_.empty()) {
     why << "all hypotheses died (" << killed << " killed in the last cycle): restart"
@@ -644,7 +986,7 @@ void GlobalLocalizer::restartIfStuck(double t, std::size_t killed, GlobalCycle& 
   } else {
     return;
   }
-  restart(t, why.str(), out);
+  restart(t, why.str(), points, out);
   out.live = live_.size();
   out.phase = GlobalPhase::kConverging;
   out.converged = false;
