@@ -536,6 +536,14 @@ void GlobalLocalizer::start(const std::vector<Eigen::Vector2d>& free_positions,
   begin(std::move(pos), seed, use_compass);
 }
 
+void GlobalLocalizer::startAgain(std::optional<Pose2D> seed, bool use_compass) {
+  if (!started_) throw std::logic_error("GlobalLocalizer::startAgain before start()");
+  FreeMask free = std::move(free_);
+  std::vector<Eigen::Vector2d> positions = std::move(positions_);
+  begin(std::move(positions), seed, use_compass);
+  free_ = std::move(free);
+}
+
 void GlobalLocalizer::begin(std::vector<Eigen::Vector2d> positions, std::optional<Pose2D> seed,
                             bool use_compass) {
   positions_ = std::move(positions);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -60,6 +61,59 @@ GlobalRun runGlobal(std::size_t from, const GlobalParams& gp, bool use_compass,
 
 // Thousands at the start without a compass: a pose and a few numbers, no buffers. A
 // trivially copyable type owns no heap memory, so the set costs what sizeof says.
+// startAgain() on a localiser that ran for a while lays and runs what start() on the map
+// lays in a fresh one fed the same odometry: the same hypotheses (poses, states), kills,
+// merges and decision, cycle for cycle (ids differ: they go on counting).
+TEST(GlobalLocalizerStart, StartAgainIsStartOnTheSameMap) {
+  const auto& p = path();
+  const auto scan = [&](std::size_t k) {
+    return sim::simulateScan(rooms().world, p[k].truth,
+                             test::scanParams(static_cast<std::uint32_t>(k)));
+  };
+  GlobalParams gp;
+  gp.threads = 1;
+  GlobalLocalizer again(rooms().field, gp), fresh(rooms().field, gp);
+  again.addOdometry(p[0].t, p[0].odometry);
+  again.start(rooms().occ, {}, false);
+  const std::size_t k0 = 30;
+  for (std::size_t k = 0; k < k0; ++k) {
+    again.addOdometry(p[k].t, p[k].odometry);
+    fresh.addOdometry(p[k].t, p[k].odometry);
+    again.addScan(p[k].t, scan(k));
+  }
+  const Pose2D seed = p[k0].truth;
+  again.startAgain(seed, false);
+  fresh.start(rooms().occ, seed, false);
+  bool decided = false;
+  for (std::size_t k = k0; k < k0 + 200 && !decided; ++k) {
+    again.addOdometry(p[k].t, p[k].odometry);
+    fresh.addOdometry(p[k].t, p[k].odometry);
+    const GlobalCycle a = again.addScan(p[k].t, scan(k));
+    const GlobalCycle b = fresh.addScan(p[k].t, scan(k));
+    const std::string at = "cycle " + std::to_string(k - k0);
+    ASSERT_EQ(a.live, b.live) << at;
+    EXPECT_EQ(a.killed, b.killed) << at;
+    EXPECT_EQ(a.merged, b.merged) << at;
+    EXPECT_EQ(a.phase, b.phase) << at;
+    ASSERT_EQ(a.hypotheses.size(), b.hypotheses.size()) << at;
+    for (std::size_t i = 0; i < a.hypotheses.size(); ++i) {
+      EXPECT_EQ(a.hypotheses[i].pose.x, b.hypotheses[i].pose.x) << at;
+      EXPECT_EQ(a.hypotheses[i].pose.y, b.hypotheses[i].pose.y) << at;
+      EXPECT_EQ(a.hypotheses[i].pose.theta, b.hypotheses[i].pose.theta) << at;
+      EXPECT_EQ(a.hypotheses[i].state, b.hypotheses[i].state) << at;
+    }
+    ASSERT_EQ(a.decision.has_value(), b.decision.has_value()) << at;
+    if (a.decision) {
+      EXPECT_EQ(a.decision->pose.x, b.decision->pose.x);
+      EXPECT_EQ(a.decision->pose.y, b.decision->pose.y);
+      EXPECT_EQ(a.decision->pose.theta, b.decision->pose.theta);
+      decided = true;
+    }
+  }
+  EXPECT_TRUE(decided) << "the comparison must reach a decision";
+  EXPECT_THROW(GlobalLocalizer(rooms().field, gp).startAgain(), std::logic_error);
+}
+
 TEST(Hypothesis, IsASmallValueThatOwnsNoBuffers) {
   EXPECT_TRUE(std::is_trivially_copyable_v<Hypothesis>);
   EXPECT_LE(sizeof(Hypothesis), 96u);

@@ -66,7 +66,12 @@ BackgroundVerdict BackgroundSearch::step(double t, const PointCloud& points, con
   v.tracked_fit = scanFit(checker_, *field_, points, tracked);
   if (!running_) {
     if (v.tracked_fit >= params_.suspect_fit || (quiet_until_ && t < *quiet_until_)) return v;
-    global_.start(*occupancy_, tracked, use_compass);
+    // The grid is the map's, laid once: a start walks the whole map.
+    if (global_.started()) {
+      global_.startAgain(tracked, use_compass);
+    } else {
+      global_.start(*occupancy_, tracked, use_compass);
+    }
     running_ = true;
     with_compass_ = use_compass;
     confirmed_ = 0;

@@ -46,6 +46,12 @@ class GlobalLocalizer {
   void start(const std::vector<Eigen::Vector2d>& free_positions, std::optional<Pose2D> seed = {},
              bool use_compass = true);
 
+  // Starts again on the grid of the last start() (its positions and the free cells of the
+  // off-free rule): what start() with the same map would lay, without walking the map
+  // again (2.5 s on a 1 km² site; the background search starts often). std::logic_error
+  // before any start().
+  void startAgain(std::optional<Pose2D> seed = {}, bool use_compass = true);
+
   // Cumulative odometry pose; the increment since the last cycle is applied at the next.
   void addOdometry(double t, const Pose2D& odometry);
   // Compass heading in the compass frame (compass_offset_rad turns it into the map's).
