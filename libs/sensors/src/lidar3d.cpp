@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include "pm/common/params.hpp"
 
@@ -32,30 +33,61 @@ std::int64_t voxelKey(const Eigen::Vector3f& v, float inv) {
   return (cell(v.x()) << 42) | (cell(v.y()) << 21) | cell(v.z());
 }
 
-// One point per voxel (the first of the sweep in it), in voxel order.
-PointCloud voxelSelect(const PointCloud& in, double voxel_m) {
-  if (voxel_m <= 0.0 || in.cols() == 0) return in;
-  const float inv = static_cast<float>(1.0 / voxel_m);
-  std::vector<std::pair<std::int64_t, Eigen::Index>> keys(static_cast<std::size_t>(in.cols()));
-  for (Eigen::Index i = 0; i < in.cols(); ++i)
-    keys[static_cast<std::size_t>(i)] = {voxelKey(in.col(i), inv), i};
-  std::sort(keys.begin(), keys.end());  // by voxel, then by place in the sweep
+// One point per voxel (the first of the sweep in it), in voxel order: the high points'
+// voxels (z >= high_z, of high_voxel) first, then the others' (of voxel); *n_high gets how
+// many of the first kind there are. high_z <= 0: one grid of voxel for all.
+PointCloud voxelSelect(const PointCloud& in, double voxel, double high_z, double high_voxel,
+                       Eigen::Index* n_high) {
+  *n_high = 0;
+  const bool split = high_z > 0.0;
+  if (in.cols() == 0 || (!split && voxel <= 0.0)) return in;
+  // (low?, voxel key, place in the sweep): a voxel size of 0 keys each point by its place
+  struct Key {
+    bool low;
+    std::int64_t voxel;
+    Eigen::Index i;
+    bool operator<(const Key& o) const { return std::tie(low, voxel, i) < std::tie(o.low, o.voxel, o.i); }
+  };
+  const float zh = split ? static_cast<float>(high_z) : std::numeric_limits<float>::max();
+  const auto inverse = [](double v) { return v > 0.0 ? static_cast<float>(1.0 / v) : 0.0f; };
+  const float inv_low = inverse(voxel), inv_high = inverse(high_voxel);
+  std::vector<Key> keys(static_cast<std::size_t>(in.cols()));
+  for (Eigen::Index i = 0; i < in.cols(); ++i) {
+    const bool low = in(2, i) < zh;
+    const float inv = low ? inv_low : inv_high;
+    keys[static_cast<std::size_t>(i)] = {low, inv > 0.0f ? voxelKey(in.col(i), inv) : i, i};
+  }
+  std::sort(keys.begin(), keys.end());  // high first, by voxel, then by place in the sweep
   PointCloud out(3, in.cols());
   Eigen::Index n = 0;
   for (std::size_t k = 0; k < keys.size(); ++k) {
-    if (k > 0 && keys[k].first == keys[k - 1].first) continue;
-    out.col(n++) = in.col(keys[k].second);
+    if (k > 0 && keys[k].low == keys[k - 1].low && keys[k].voxel == keys[k - 1].voxel) continue;
+    if (!keys[k].low) ++*n_high;
+    out.col(n++) = in.col(keys[k].i);
   }
   out.conservativeResize(3, n);
   return out;
 }
 
 // Every k-th point (evenly, not truncated) so at most cap remain.
-PointCloud thinEvenly(const PointCloud& in, int cap) {
-  const auto n = in.cols(), m = static_cast<Eigen::Index>(cap);
-  if (n <= m) return in;
-  PointCloud out(3, m);
-  for (Eigen::Index j = 0; j < m; ++j) out.col(j) = in.col(j * n / m);
+PointCloud thinEvenly(const PointCloud& in, Eigen::Index cap) {
+  const auto n = in.cols();
+  if (n <= cap) return in;
+  PointCloud out(3, cap);
+  for (Eigen::Index j = 0; j < cap; ++j) out.col(j) = in.col(j * n / cap);
+  return out;
+}
+
+// The budget filled with the first n_high points first (each part thinned evenly): with
+// n_high = 0, the whole cloud thinned evenly as before.
+PointCloud thinPreferring(const PointCloud& in, Eigen::Index n_high, int cap) {
+  const auto m = static_cast<Eigen::Index>(cap);
+  if (in.cols() <= m) return in;
+  if (n_high == 0) return thinEvenly(in, m);
+  const PointCloud high = thinEvenly(in.leftCols(n_high), m);
+  const PointCloud low = thinEvenly(in.rightCols(in.cols() - n_high), m - high.cols());
+  PointCloud out(3, high.cols() + low.cols());
+  out << high, low;
   return out;
 }
 
@@ -70,6 +102,9 @@ void Lidar3DParams::validate() const {
   checkThat(range_max_m > range_min_m, "range_max_m", "a value above range_min_m");
   checkRange("voxel_m", voxel_m, 0.0, 10.0);
   checkRange("max_points", max_points, 1, 1000000);
+  checkThat(high_z_m == 0.0 || (std::isfinite(high_z_m) && high_z_m > z_min_m), "high_z_m",
+            "0 (no preference) or a height above z_min_m");
+  checkRange("high_voxel_m", high_voxel_m, 0.0, 10.0);
   checkRange("sweep_period_s", sweep_period_s, 0.0, 1.0);
   checkRange("stamp_at_fraction", stamp_at_fraction, 0.0, 1.0);
 }
@@ -131,8 +166,9 @@ PointCloud lidarSweepToPoints(const PointSweep& sw, const Lidar3DParams& p, Lida
     band.col(m++) = v;
   }
   band.conservativeResize(3, m);
-  PointCloud voxels = voxelSelect(band, p.voxel_m);
-  PointCloud out = thinEvenly(voxels, p.max_points);
+  Eigen::Index n_high = 0;
+  const PointCloud voxels = voxelSelect(band, p.voxel_m, p.high_z_m, p.high_voxel_m, &n_high);
+  PointCloud out = thinPreferring(voxels, n_high, p.max_points);
   if (stats) *stats = {static_cast<std::size_t>(n), static_cast<std::size_t>(m),
                        static_cast<std::size_t>(voxels.cols()), static_cast<std::size_t>(out.cols()),
                        deskew};
