@@ -58,6 +58,11 @@ struct Lidar3DParams {
   // of the band nobody stands in front of weighs more (docs/lidar3d.md, "The selection").
   double high_z_m = 0.0;
   double high_voxel_m = 0.05;
+  // 0: off. Else the budget is shared evenly among normal_bins directions of the points'
+  // surface normals in the horizontal plane (normal-space sampling; the normal from the
+  // points in a cell of normal_cell_m), the horizontal surfaces (the ceiling) last.
+  int normal_bins = 0;
+  double normal_cell_m = 0.5;
   bool deskew = true;
   // For sweeps without per-point times (a rawlog CObservationPointCloud): a spinning
   // sensor's times from each point's azimuth in the sensor frame, one turn in
