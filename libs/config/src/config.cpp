@@ -75,10 +75,6 @@ void readLidar3D(io::ConfigReader& r, LocalizeConfig& c) {
   r.get(s, "range_max_m", p.range_max_m);
   r.get(s, "voxel_m", p.voxel_m);
   r.get(s, "max_points", p.max_points);
-  r.get(s, "high_z_m", p.high_z_m);
-  r.get(s, "high_voxel_m", p.high_voxel_m);
-  r.get(s, "normal_bins", p.normal_bins);
-  r.get(s, "normal_cell_m", p.normal_cell_m);
   r.get(s, "deskew", p.deskew);
   r.get(s, "sweep_period_s", p.sweep_period_s);
   r.get(s, "stamp_at_fraction", p.stamp_at_fraction);

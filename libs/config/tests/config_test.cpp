@@ -163,7 +163,6 @@ TEST(Config, EachStructsRangeReachesTheFileWithItsLine) {
        [](auto& c) { c.tilting.emplace().tilt_max_rad = deg2rad(95.0); }},
       {"lidar3d", "voxel_m", "11", [](auto& c) { c.lidar.emplace().voxel_m = 11.0; }},
       {"lidar3d", "max_points", "0", [](auto& c) { c.lidar.emplace().max_points = 0; }},
-      {"lidar3d", "high_voxel_m", "11", [](auto& c) { c.lidar.emplace().high_voxel_m = 11.0; }},
       {"lidar3d", "sweep_period_s", "2", [](auto& c) { c.lidar.emplace().sweep_period_s = 2.0; }},
       {"lidar3d", "stamp_at_fraction", "-1",
        [](auto& c) { c.lidar.emplace().stamp_at_fraction = -1.0; }},

@@ -5,10 +5,6 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
-#include <tuple>
-#include <unordered_map>
-
-#include <Eigen/Eigenvalues>
 
 #include "pm/common/params.hpp"
 
@@ -36,135 +32,30 @@ std::int64_t voxelKey(const Eigen::Vector3f& v, float inv) {
   return (cell(v.x()) << 42) | (cell(v.y()) << 21) | cell(v.z());
 }
 
-// One point per voxel (the first of the sweep in it), in voxel order: the high points'
-// voxels (z >= high_z, of high_voxel) first, then the others' (of voxel); *n_high gets how
-// many of the first kind there are. high_z <= 0: one grid of voxel for all.
-PointCloud voxelSelect(const PointCloud& in, double voxel, double high_z, double high_voxel,
-                       Eigen::Index* n_high) {
-  *n_high = 0;
-  const bool split = high_z > 0.0;
-  if (in.cols() == 0 || (!split && voxel <= 0.0)) return in;
-  // (low?, voxel key, place in the sweep): a voxel size of 0 keys each point by its place
-  struct Key {
-    bool low;
-    std::int64_t voxel;
-    Eigen::Index i;
-    bool operator<(const Key& o) const { return std::tie(low, voxel, i) < std::tie(o.low, o.voxel, o.i); }
-  };
-  const float zh = split ? static_cast<float>(high_z) : std::numeric_limits<float>::max();
-  const auto inverse = [](double v) { return v > 0.0 ? static_cast<float>(1.0 / v) : 0.0f; };
-  const float inv_low = inverse(voxel), inv_high = inverse(high_voxel);
-  std::vector<Key> keys(static_cast<std::size_t>(in.cols()));
-  for (Eigen::Index i = 0; i < in.cols(); ++i) {
-    const bool low = in(2, i) < zh;
-    const float inv = low ? inv_low : inv_high;
-    keys[static_cast<std::size_t>(i)] = {low, inv > 0.0f ? voxelKey(in.col(i), inv) : i, i};
-  }
-  std::sort(keys.begin(), keys.end());  // high first, by voxel, then by place in the sweep
+// One point per voxel (the first of the sweep in it), in voxel order.
+PointCloud voxelSelect(const PointCloud& in, double voxel_m) {
+  if (voxel_m <= 0.0 || in.cols() == 0) return in;
+  const float inv = static_cast<float>(1.0 / voxel_m);
+  std::vector<std::pair<std::int64_t, Eigen::Index>> keys(static_cast<std::size_t>(in.cols()));
+  for (Eigen::Index i = 0; i < in.cols(); ++i)
+    keys[static_cast<std::size_t>(i)] = {voxelKey(in.col(i), inv), i};
+  std::sort(keys.begin(), keys.end());  // by voxel, then by place in the sweep
   PointCloud out(3, in.cols());
   Eigen::Index n = 0;
   for (std::size_t k = 0; k < keys.size(); ++k) {
-    if (k > 0 && keys[k].low == keys[k - 1].low && keys[k].voxel == keys[k - 1].voxel) continue;
-    if (!keys[k].low) ++*n_high;
-    out.col(n++) = in.col(keys[k].i);
+    if (k > 0 && keys[k].first == keys[k - 1].first) continue;
+    out.col(n++) = in.col(keys[k].second);
   }
   out.conservativeResize(3, n);
   return out;
 }
 
 // Every k-th point (evenly, not truncated) so at most cap remain.
-PointCloud thinEvenly(const PointCloud& in, Eigen::Index cap) {
-  const auto n = in.cols();
-  if (n <= cap) return in;
-  PointCloud out(3, cap);
-  for (Eigen::Index j = 0; j < cap; ++j) out.col(j) = in.col(j * n / cap);
-  return out;
-}
-
-// The budget filled with the first n_high points first (each part thinned evenly): with
-// n_high = 0, the whole cloud thinned evenly as before.
-PointCloud thinPreferring(const PointCloud& in, Eigen::Index n_high, int cap) {
-  const auto m = static_cast<Eigen::Index>(cap);
-  if (in.cols() <= m) return in;
-  if (n_high == 0) return thinEvenly(in, m);
-  const PointCloud high = thinEvenly(in.leftCols(n_high), m);
-  const PointCloud low = thinEvenly(in.rightCols(in.cols() - n_high), m - high.cols());
-  PointCloud out(3, high.cols() + low.cols());
-  out << high, low;
-  return out;
-}
-
-// Normal-space sampling (Rusinkiewicz and Levoy, "Efficient variants of the ICP
-// algorithm", 2001): each point's group by its surface's normal, from the principal axes
-// of the points in its cell of cell_m: 0..bins-1 the normal's horizontal direction (mod
-// 180 deg: a wall and the one facing it constrain the same axis), bins when the cell holds
-// no surface (fewer than 5 points, or a line: one ring of the lidar), bins + 1 a
-// horizontal surface (the ceiling: it constrains neither x, y nor the heading).
-std::vector<int> normalGroups(const PointCloud& pts, double cell_m, int bins) {
-  struct Sums {
-    int n = 0;
-    Eigen::Vector3d s = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
-  };
-  const float inv = static_cast<float>(1.0 / cell_m);
-  std::vector<std::int64_t> key(static_cast<std::size_t>(pts.cols()));
-  std::unordered_map<std::int64_t, Sums> cells;
-  for (Eigen::Index i = 0; i < pts.cols(); ++i) {
-    key[static_cast<std::size_t>(i)] = voxelKey(pts.col(i), inv);
-    Sums& c = cells[key[static_cast<std::size_t>(i)]];
-    const Eigen::Vector3d v = pts.col(i).cast<double>();
-    ++c.n;
-    c.s += v;
-    c.ss += v * v.transpose();
-  }
-  std::unordered_map<std::int64_t, int> group;
-  for (const auto& [k, c] : cells) {
-    int g = bins;
-    if (c.n >= 5) {
-      const Eigen::Vector3d mean = c.s / c.n;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c.ss / c.n - mean * mean.transpose());
-      const Eigen::Vector3d ev = es.eigenvalues();  // ascending
-      const Eigen::Vector3d normal = es.eigenvectors().col(0);
-      if (ev(1) > 0.05 * ev(2) && std::abs(normal.z()) > 0.8) g = bins + 1;
-      if (ev(1) > 0.05 * ev(2) && std::abs(normal.z()) <= 0.8) {
-        double a = std::atan2(normal.y(), normal.x());
-        if (a < 0) a += kPi;
-        g = std::min(bins - 1, static_cast<int>(a / kPi * bins));
-      }
-    }
-    group[k] = g;
-  }
-  std::vector<int> out(key.size());
-  for (std::size_t i = 0; i < key.size(); ++i) out[i] = group[key[i]];
-  return out;
-}
-
-// The budget shared evenly among the groups 0..bins (water-filling: a group with fewer
-// points than its share gives the rest to the others), each group's points taken evenly
-// in their order; what is left goes to the horizontal surfaces (group bins + 1).
-PointCloud thinByNormals(const PointCloud& in, const std::vector<int>& groups, int bins, int cap) {
-  const auto m = static_cast<Eigen::Index>(cap);
-  if (in.cols() <= m) return in;
-  std::vector<std::vector<Eigen::Index>> members(static_cast<std::size_t>(bins) + 2);
-  for (Eigen::Index i = 0; i < in.cols(); ++i) members[static_cast<std::size_t>(groups[static_cast<std::size_t>(i)])].push_back(i);
-  std::vector<std::size_t> order(static_cast<std::size_t>(bins) + 1);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return members[a].size() < members[b].size(); });
-  std::vector<std::size_t> take(members.size(), 0);
-  std::size_t left = static_cast<std::size_t>(m), groups_left = order.size();
-  for (const std::size_t g : order) {
-    take[g] = std::min(members[g].size(), left / groups_left--);
-    left -= take[g];
-  }
-  take.back() = std::min(members.back().size(), left);
+PointCloud thinEvenly(const PointCloud& in, int cap) {
+  const auto n = in.cols(), m = static_cast<Eigen::Index>(cap);
+  if (n <= m) return in;
   PointCloud out(3, m);
-  Eigen::Index n = 0;
-  for (std::size_t g = 0; g < members.size(); ++g) {
-    const std::size_t size = members[g].size();
-    for (std::size_t j = 0; j < take[g]; ++j) out.col(n++) = in.col(members[g][j * size / take[g]]);
-  }
-  out.conservativeResize(3, n);
+  for (Eigen::Index j = 0; j < m; ++j) out.col(j) = in.col(j * n / m);
   return out;
 }
 
@@ -179,12 +70,6 @@ void Lidar3DParams::validate() const {
   checkThat(range_max_m > range_min_m, "range_max_m", "a value above range_min_m");
   checkRange("voxel_m", voxel_m, 0.0, 10.0);
   checkRange("max_points", max_points, 1, 1000000);
-  checkThat(high_z_m == 0.0 || (std::isfinite(high_z_m) && high_z_m > z_min_m), "high_z_m",
-            "0 (no preference) or a height above z_min_m");
-  checkRange("high_voxel_m", high_voxel_m, 0.0, 10.0);
-  checkRange("normal_bins", normal_bins, 0, 36);
-  checkThat(std::isfinite(normal_cell_m) && normal_cell_m > 0.0 && normal_cell_m <= 10.0, "normal_cell_m",
-            "a cell size in (0, 10] m");
   checkRange("sweep_period_s", sweep_period_s, 0.0, 1.0);
   checkRange("stamp_at_fraction", stamp_at_fraction, 0.0, 1.0);
 }
@@ -246,12 +131,8 @@ PointCloud lidarSweepToPoints(const PointSweep& sw, const Lidar3DParams& p, Lida
     band.col(m++) = v;
   }
   band.conservativeResize(3, m);
-  Eigen::Index n_high = 0;
-  const PointCloud voxels = voxelSelect(band, p.voxel_m, p.high_z_m, p.high_voxel_m, &n_high);
-  PointCloud out = p.normal_bins > 0
-                       ? thinByNormals(voxels, normalGroups(voxels, p.normal_cell_m, p.normal_bins),
-                                       p.normal_bins, p.max_points)
-                       : thinPreferring(voxels, n_high, p.max_points);
+  PointCloud voxels = voxelSelect(band, p.voxel_m);
+  PointCloud out = thinEvenly(voxels, p.max_points);
   if (stats) *stats = {static_cast<std::size_t>(n), static_cast<std::size_t>(m),
                        static_cast<std::size_t>(voxels.cols()), static_cast<std::size_t>(out.cols()),
                        deskew};

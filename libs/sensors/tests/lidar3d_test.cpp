@@ -43,12 +43,6 @@ TEST(Lidar3D, DefaultsAreValidAndBadValuesNameTheirKey) {
   q = {};
   q.stamp_at_fraction = 1.5;
   EXPECT_EQ(key(q), "stamp_at_fraction");
-  q = {};
-  q.high_z_m = 1.5;  // below z_min: every band point would be high
-  EXPECT_EQ(key(q), "high_z_m");
-  q = {};
-  q.high_voxel_m = -1.0;
-  EXPECT_EQ(key(q), "high_voxel_m");
 }
 
 TEST(Lidar3D, OdometryIsInterpolatedBetweenAndExtendedBeyondItsReadings) {
@@ -165,58 +159,6 @@ TEST(Lidar3D, VoxelSelectionKeepsOnePointPerOccupiedVoxel) {
   EXPECT_EQ(seen, occupied);
   p.max_points = 100;  // then thinned evenly to the cap
   EXPECT_EQ(lidarSweepToPoints(sw, p).cols(), 100);
-}
-
-// Brute force: the distinct voxels of size v among the points whose z lies in [lo, hi).
-std::size_t occupiedVoxels(const PointCloud& pts, float v, float lo, float hi) {
-  std::set<std::tuple<int, int, int>> cells;
-  for (Eigen::Index i = 0; i < pts.cols(); ++i) {
-    if (pts(2, i) < lo || pts(2, i) >= hi) continue;
-    cells.insert({static_cast<int>(std::floor(pts(0, i) / v)), static_cast<int>(std::floor(pts(1, i) / v)),
-                  static_cast<int>(std::floor(pts(2, i) / v))});
-  }
-  return cells.size();
-}
-
-TEST(Lidar3D, HighPointsGetTheirOwnGridAndFillTheBudgetFirst) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(-4.0f, 4.0f), z(2.0f, 3.0f);
-  PointSweep sw;
-  const int n = 5000;
-  sw.points.resize(3, n);
-  for (int i = 0; i < n; ++i) sw.points.col(i) << u(rng), u(rng), z(rng);
-  Lidar3DParams p;
-  p.range_min_m = 0.0;
-  p.z_min_m = 2.0;
-  p.voxel_m = 0.5;
-  p.high_z_m = 2.5;
-  p.high_voxel_m = 0.25;
-  p.max_points = n;
-  const std::size_t low = occupiedVoxels(sw.points, 0.5f, 2.0f, 2.5f);
-  const std::size_t high = occupiedVoxels(sw.points, 0.25f, 2.5f, 10.0f);
-  const auto highIn = [](const PointCloud& c) {
-    return static_cast<std::size_t>((c.row(2).array() >= 2.5f).count());
-  };
-  PointCloud out = lidarSweepToPoints(sw, p);
-  EXPECT_EQ(static_cast<std::size_t>(out.cols()), low + high);
-  EXPECT_EQ(highIn(out), high);
-  EXPECT_EQ(occupiedVoxels(out, 0.25f, 2.5f, 10.0f), high);  // one point in each
-  // a budget short of the whole: every high voxel kept, the low ones fill the rest
-  p.max_points = static_cast<int>(high + 10);
-  out = lidarSweepToPoints(sw, p);
-  EXPECT_EQ(out.cols(), p.max_points);
-  EXPECT_EQ(highIn(out), high);
-  // shorter than the high points alone: only high ones, spread (evenly thinned)
-  p.max_points = static_cast<int>(high / 2);
-  out = lidarSweepToPoints(sw, p);
-  EXPECT_EQ(out.cols(), p.max_points);
-  EXPECT_EQ(highIn(out), high / 2);
-  // high_voxel_m = 0: every high point kept, the low ones still on their grid
-  p.max_points = n;
-  p.high_voxel_m = 0.0;
-  out = lidarSweepToPoints(sw, p);
-  EXPECT_EQ(highIn(out), static_cast<std::size_t>((sw.points.row(2).array() >= 2.5f).count()));
-  EXPECT_EQ(static_cast<std::size_t>(out.cols()) - highIn(out), low);
 }
 
 }  // namespace

@@ -11,9 +11,7 @@
 //     odometry interpolated across the sweep (and extended at its last velocity past its
 //     newest reading);
 //  3. selection: one point per voxel of voxel_m (the first in the sweep), then thinned
-//     evenly in voxel order to max_points (the tilting laser's 765 per step by default);
-//     with high_z_m set, the points at or above it on their own grid of high_voxel_m,
-//     kept before the others when the budget is short.
+//     evenly in voxel order to max_points (the tilting laser's 765 per step by default).
 
 #include <cstddef>
 #include <string>
@@ -53,16 +51,6 @@ struct Lidar3DParams {
   double range_max_m = 100.0;
   double voxel_m = 0.05;   // one point per voxel of this size (0: no voxel grid)
   int max_points = 765;    // per sweep (the tilting laser's per 100 ms, the paper's count)
-  // The high points (z >= high_z_m; 0: none) get their own grid of high_voxel_m (0: every
-  // high point kept) and fill the max_points budget first, the others the rest: the part
-  // of the band nobody stands in front of weighs more (docs/lidar3d.md, "The selection").
-  double high_z_m = 0.0;
-  double high_voxel_m = 0.05;
-  // 0: off. Else the budget is shared evenly among normal_bins directions of the points'
-  // surface normals in the horizontal plane (normal-space sampling; the normal from the
-  // points in a cell of normal_cell_m), the horizontal surfaces (the ceiling) last.
-  int normal_bins = 0;
-  double normal_cell_m = 0.5;
   bool deskew = true;
   // For sweeps without per-point times (a rawlog CObservationPointCloud): a spinning
   // sensor's times from each point's azimuth in the sensor frame, one turn in
@@ -75,8 +63,8 @@ struct Lidar3DParams {
   double stamp_at_fraction = 1.0;
 
   // ParamError naming the INI key: z_min finite, z_max 0 or above z_min, 0 <= range_min
-  // < range_max <= 1000, voxel in [0, 10] m, max_points in [1, 1000000], high_z 0 or above
-  // z_min, high_voxel in [0, 10] m, sweep_period in [0, 1] s, stamp_at_fraction in [0, 1].
+  // < range_max <= 1000, voxel in [0, 10] m, max_points in [1, 1000000], sweep_period in
+  // [0, 1] s, stamp_at_fraction in [0, 1].
   void validate() const;
 };
 
