@@ -173,9 +173,19 @@ void Localizer::lose(double t, bool window_lost, LocalizerStep& out) {
     note << ", without the compass (the decision made with it " << compass_trust_.since(t)
          << " s ago did not hold)";
   }
-  global_.start(*occupancy_, seed, use_compass_ && !distrust);
+  restartGlobal(seed, use_compass_ && !distrust);
   leaveTracking(out);
   out.note = note.str();
+}
+
+// The grid is the map's and the same at every restart: laid again without walking the map
+// (2.5 s on a 1 km² site), as start() would lay it (GlobalLocalizer::startAgain).
+void Localizer::restartGlobal(std::optional<Pose2D> seed, bool use_compass) {
+  if (global_.started()) {
+    global_.startAgain(seed, use_compass);
+  } else {
+    global_.start(*occupancy_, seed, use_compass);
+  }
 }
 
 void Localizer::leaveTracking(LocalizerStep& out) {
@@ -208,7 +218,7 @@ void Localizer::kidnapped(double t, const BackgroundVerdict& v, LocalizerStep& o
     // A fresh start seeded with the place found: carrying on with the search's own
     // hypotheses recovered 0.3-1.6 s sooner on the Radish splices but once chose a wrong
     // place late, among three survivors (docs/global-localisation.md).
-    global_.start(*occupancy_, v.candidate, compassAt(t));
+    restartGlobal(v.candidate, compassAt(t));
     leaveTracking(out);
     note << "; global localisation restarts seeded with the place found";
   }

@@ -124,6 +124,8 @@ class Localizer {
   void lose(double t, bool window_lost, LocalizerStep& out);
   // The background search found a place that explains the scan clearly better.
   void kidnapped(double t, const BackgroundVerdict& v, LocalizerStep& out);
+  // Global localisation again after a LOST, on the grid already laid.
+  void restartGlobal(std::optional<Pose2D> seed, bool use_compass);
   // Leaves TRACKING: this step outputs no pose.
   void leaveTracking(LocalizerStep& out);
   // The compass for a global localisation that starts at t (CompassTrust).
