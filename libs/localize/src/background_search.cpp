@@ -60,10 +60,10 @@ void BackgroundSearch::calmDown(double t, double tracked_fit) {
 }
 
 BackgroundVerdict BackgroundSearch::step(double t, const PointCloud& points, const Pose2D& tracked,
-                                         bool use_compass) {
+                                         double tracked_fit, bool use_compass) {
   BackgroundVerdict v;
   if (!params_.enabled || points.cols() == 0) return v;
-  v.tracked_fit = scanFit(checker_, *field_, points, tracked);
+  v.tracked_fit = tracked_fit;
   if (!running_) {
     if (v.tracked_fit >= params_.suspect_fit || (quiet_until_ && t < *quiet_until_)) return v;
     // The grid is the map's, laid once: a start walks the whole map.

@@ -124,7 +124,8 @@ LocalizerStep Localizer::trackingStep(double t, const PointCloud& points) {
   if (points.cols() == 0) return out;  // nothing seen, nothing learnt
   const LostParams& lp = params_.lost;
   window_.add(t, dt, r.match.ok() ? r.match.inlier_fraction : 0.0, lp);
-  const bool evidence_lost = weighEvidence(points, r, dt);
+  InliersAtEstimate at_estimate(checker_, *field_, points, r);
+  const bool evidence_lost = weighEvidence(at_estimate, r, dt);
   if (window_.good(lp) && !evidence_lost) {
     if (r.step_state == track::StepState::kTracking && evidence_.sum() == 0.0) {
       good_pose_.set(r.state.pose, odom_latest_);
@@ -135,7 +136,8 @@ LocalizerStep Localizer::trackingStep(double t, const PointCloud& points) {
     return out;
   }
   if (!lp.enabled) return out;  // the search's verdict is a LOST step
-  const BackgroundVerdict v = search_.step(t, points, r.state.pose, compassAt(t));
+  const BackgroundVerdict v =
+      search_.step(t, points, r.state.pose, at_estimate.scanFit(), compassAt(t));
   if (v.kidnap) kidnapped(t, v, out);
   return out;
 }
@@ -144,13 +146,14 @@ bool Localizer::compassAt(double t) const {
   return use_compass_ && !compass_trust_.distrusted(t, params_.lost);
 }
 
-bool Localizer::weighEvidence(const PointCloud& points, const track::StepResult& r, double dt) {
+bool Localizer::weighEvidence(InliersAtEstimate& at_estimate, const track::StepResult& r,
+                              double dt) {
   const LostParams& lp = params_.lost;
   // A scan with fewer points than the tracker matches says nothing about the pose.
   const int min_points = std::max(params_.tracking.tracking.min_points, 1);
   const bool informative = r.match.points_used >= static_cast<std::size_t>(min_points);
   if (!(lp.evidence_limit > 0) || !informative) return false;
-  last_fit_ = fitAtEstimate(checker_, *field_, points, r);
+  last_fit_ = at_estimate.fastRuleFit();
   return evidence_.add(last_fit_, dt, r.step_state == track::StepState::kTracking, lp);
 }
 

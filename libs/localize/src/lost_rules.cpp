@@ -7,12 +7,25 @@
 
 namespace pm::localize {
 
+std::size_t InliersAtEstimate::count() {
+  if (!count_) count_ = checker_->evaluate(*field_, *points_, step_->state.pose, false).inliers;
+  return *count_;
+}
+
+double InliersAtEstimate::fastRuleFit() {
+  const std::size_t n = step_->match.points_used > 0 ? step_->match.points_used
+                                                     : static_cast<std::size_t>(points_->cols());
+  return n > 0 ? static_cast<double>(count()) / static_cast<double>(n) : 0.0;
+}
+
+double InliersAtEstimate::scanFit() {
+  const auto n = static_cast<std::size_t>(points_->cols());
+  return n > 0 ? static_cast<double>(count()) / static_cast<double>(n) : 0.0;
+}
+
 double fitAtEstimate(match::PerfectMatcher& checker, const field::DistanceField& field,
                      const PointCloud& points, const track::StepResult& step) {
-  const match::CostAndGradient at = checker.evaluate(field, points, step.state.pose, false);
-  const std::size_t n = step.match.points_used > 0 ? step.match.points_used
-                                                   : static_cast<std::size_t>(points.cols());
-  return n > 0 ? static_cast<double>(at.inliers) / static_cast<double>(n) : 0.0;
+  return InliersAtEstimate(checker, field, points, step).fastRuleFit();
 }
 
 void InlierWindow::add(double t, double dt, double inlier_fraction, const LostParams& p) {

@@ -109,6 +109,28 @@ TEST(FitAtEstimate, TheFractionOfTheScanThatFitsAtTheStepsEstimate) {
   EXPECT_LT(fitAtEstimate(checker, r.field, scan, step), 0.3);
 }
 
+// Counted once for both uses: the fast rule's f over the points the matcher used, the
+// background search's over all of them (its own scanFit, evaluated apart, is the oracle).
+TEST(InliersAtEstimate, OneCountServesTheFastRuleAndTheBackgroundSearch) {
+  const auto& r = test::rooms();
+  const Pose2D truth{2.0, 2.0, 0.3};
+  const PointCloud scan = sim::simulateScan(r.world, truth, sim::ScanParams{});
+  match::PerfectMatcher checker;
+  track::StepResult step;
+  step.state.pose = {2.1, 2.0, 0.35};
+  step.match.points_used = static_cast<std::size_t>(scan.cols()) / 2;
+  InliersAtEstimate at(checker, r.field, scan, step);
+  const std::size_t n = at.count();
+  ASSERT_GT(n, 0u);
+  EXPECT_EQ(at.fastRuleFit(), static_cast<double>(n) / static_cast<double>(scan.cols() / 2));
+  EXPECT_EQ(at.scanFit(), scanFit(checker, r.field, scan, step.state.pose));
+  EXPECT_EQ(at.count(), n);
+  const PointCloud none(3, 0);
+  step.match.points_used = 0;
+  EXPECT_EQ(InliersAtEstimate(checker, r.field, none, step).scanFit(), 0.0);
+  EXPECT_EQ(InliersAtEstimate(checker, r.field, none, step).fastRuleFit(), 0.0);
+}
+
 // CONVENTIONS §11: the Localizer checks every part of its params where it is made.
 std::string constructorError(const LocalizerParams& p) {
   try {

@@ -72,11 +72,12 @@ class BackgroundSearch {
   void addOdometry(double t, const Pose2D& odometry) { global_.addOdometry(t, odometry); }
   void addCompass(double t, double heading_rad) { global_.addCompass(t, heading_rad); }
 
-  // One tracking step: the tracker's pose this step and its scan. Starts the search when
-  // the fit is below suspect_fit (seeded with `tracked`, with the compass when
+  // One tracking step: its scan, the tracker's pose this step and the fraction of the
+  // scan that fits there (InliersAtEstimate::scanFit, scanFit's value). Starts the search
+  // when that fit is below suspect_fit (seeded with `tracked`, with the compass when
   // use_compass), runs one cycle of it while it runs.
   BackgroundVerdict step(double t, const PointCloud& points, const Pose2D& tracked,
-                         bool use_compass);
+                         double tracked_fit, bool use_compass);
 
   bool running() const { return running_; }
   // Whether the search (the one running or the last) was asked for the compass.

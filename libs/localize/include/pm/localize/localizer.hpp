@@ -118,7 +118,7 @@ class Localizer {
   LocalizerStep initialisingStep(double t, const PointCloud& points);
   // The fast rule on one tracking step: whether it holds LOST (false when off or when the
   // scan has too few points to say anything).
-  bool weighEvidence(const PointCloud& points, const track::StepResult& r, double dt);
+  bool weighEvidence(InliersAtEstimate& at_estimate, const track::StepResult& r, double dt);
   // LOST: global localisation restarts, seeded with the last good pose carried by the
   // odometry since.
   void lose(double t, bool window_lost, LocalizerStep& out);

@@ -11,6 +11,7 @@
 //   CompassTrust    a LOST soon after a decision made with the compass restarts without it
 // No I/O, no clock: times are the log's.
 
+#include <cstddef>
 #include <optional>
 
 #include "pm/common/pose.hpp"
@@ -22,10 +23,32 @@ namespace pm::localize {
 
 struct LostParams;
 
-// f of the fast rule: the fraction of the scan that fits the map (D < [match]
-// inlier_threshold_m) at the step's estimate, the pose this step outputs: a match that
-// explains the scan somewhere else, and was rejected, does not vouch for it. Of the
-// points the matcher used (all of them when it used none).
+// The scan's points that fit the map (D < [match] inlier_threshold_m) at the step's
+// estimate, the pose this step outputs, counted once however many rules ask (the fast
+// rule and the background search, every tracking step).
+class InliersAtEstimate {
+ public:
+  // All must outlive it.
+  InliersAtEstimate(match::PerfectMatcher& checker, const field::DistanceField& field,
+                    const PointCloud& points, const track::StepResult& step)
+      : checker_(&checker), field_(&field), points_(&points), step_(&step) {}
+  std::size_t count();
+  // f of the fast rule: a match that explains the scan somewhere else, and was rejected,
+  // does not vouch for the estimate. Of the points the matcher used (all of them when it
+  // used none).
+  double fastRuleFit();
+  // Of all the scan's points (0 for an empty scan), as the background search compares.
+  double scanFit();
+
+ private:
+  match::PerfectMatcher* checker_;
+  const field::DistanceField* field_;
+  const PointCloud* points_;
+  const track::StepResult* step_;
+  std::optional<std::size_t> count_;
+};
+
+// f of the fast rule on its own (InliersAtEstimate::fastRuleFit).
 double fitAtEstimate(match::PerfectMatcher& checker, const field::DistanceField& field,
                      const PointCloud& points, const track::StepResult& step);
 
