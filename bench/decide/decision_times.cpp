@@ -223,9 +223,7 @@ int main(int argc, char** argv) {
   const std::string dir = PM_SHARED_DATASETS "/radish/";
   try {
     for (const std::string& log : o.logs) {
-      const pm::test::RadishFiles files = pm::test::radishFiles(dir, log);
-      const pm::test::RadishData d = pm::test::loadRadish(
-          log, files.raw, files.corrected, pm::evaluation::ReferenceCompassParams{}, o.config);
+      const pm::test::RadishData d = pm::test::loadRadish(dir, log, o.config);
       for (const bool c : o.compass) (o.trace ? runTrace : run)(d, c, o);
     }
   } catch (const std::exception& e) {

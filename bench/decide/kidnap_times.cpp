@@ -448,9 +448,7 @@ int main(int argc, char** argv) {
   const std::string dir = PM_SHARED_DATASETS "/radish/";
   try {
     for (const std::string& log : o.logs) {
-      const pm::test::RadishFiles files = pm::test::radishFiles(dir, log);
-      const RadishData d = pm::test::loadRadish(
-          log, files.raw, files.corrected, pm::evaluation::ReferenceCompassParams{}, o.config);
+      const RadishData d = pm::test::loadRadish(dir, log, o.config);
       const std::vector<SpliceScans> splices = splicesFor(d, o);
       printSplices(d, splices);
       for (const bool c : o.compass) (o.clean ? runCleanAll : runKidnaps)(d, splices, c, o);

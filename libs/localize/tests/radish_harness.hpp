@@ -175,9 +175,6 @@ inline void carryTruth(RadishData& d, const Keyframes& kf) {
   }
 }
 
-// Builds the map from the corrected log (as pm-map-build does, 0.05 m), loads the raw log
-// with `config` (configs/radish.ini unless given), makes the reference compass, and for
-// every scan the reference vehicle pose (carryTruth).
 // The raw and the corrected log of "intel" or "fr079" in `dir` (the datasets' radish/).
 struct RadishFiles {
   std::string raw, corrected;
@@ -188,6 +185,9 @@ inline RadishFiles radishFiles(const std::string& dir, const std::string& name) 
           dir + (intel ? "intel-corrected.log.gz" : "freiburg-079-corrected.log.gz")};
 }
 
+// Builds the map from the corrected log (as pm-map-build does, 0.05 m), loads the raw log
+// with `config` (configs/radish.ini unless given), makes the reference compass, and for
+// every scan the reference vehicle pose (carryTruth).
 inline RadishData loadRadish(const std::string& name, const std::string& raw,
                              const std::string& corrected,
                              const evaluation::ReferenceCompassParams& compass,
@@ -208,6 +208,14 @@ inline RadishData loadRadish(const std::string& name, const std::string& raw,
   d.keyframes = kf.ref.size();
   carryTruth(d, kf);
   return d;
+}
+
+// The same for "intel" or "fr079" in `dir`, with the default reference compass (the
+// benches' loading).
+inline RadishData loadRadish(const std::string& dir, const std::string& name,
+                             const std::string& config) {
+  const RadishFiles f = radishFiles(dir, name);
+  return loadRadish(name, f.raw, f.corrected, evaluation::ReferenceCompassParams{}, config);
 }
 
 struct StartOutcome {
