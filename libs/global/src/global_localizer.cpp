@@ -50,6 +50,16 @@ const char* toString(GlobalPhase p) {
 
 namespace {
 
+// The key of the side x side square holding p, squares aligned to multiples of the side in
+// the world frame (the grid's blocks, the first cycle's regions), so that neither depends
+// on how the map was cropped.
+std::uint64_t squareKey(const Eigen::Vector2d& p, double side) {
+  const auto sx = saturatingFloor<std::int64_t>(p.x() / side);
+  const auto sy = saturatingFloor<std::int64_t>(p.y() / side);
+  // CONVENTIONS §13: hash in unsigned arithmetic (a negative square shifted is UB).
+  return (static_cast<std::uint64_t>(sy) << 32) ^ (static_cast<std::uint64_t>(sx) & 0xffffffffu);
+}
+
 // Per grid block: the candidate nearest the block centre among those with clearance.
 struct BlockChoice {
   double d2 = INFINITY;
@@ -167,18 +177,8 @@ class BlockGrid {
     if (!c.empty()) field_.sampleLocal(local_, samples_.data());
   }
 
-  // Blocks aligned to multiples of the spacing in the world frame, so the grid does not
-  // depend on how the map was cropped.
-  std::uint64_t blockKey(const Eigen::Vector2d& p) const {
-    const double s = params_.grid_spacing_m;
-    const std::int64_t bx = saturatingFloor<std::int64_t>(p.x() / s);
-    const std::int64_t by = saturatingFloor<std::int64_t>(p.y() / s);
-    // CONVENTIONS §13: hash in unsigned arithmetic (a negative block shifted is UB).
-    return (static_cast<std::uint64_t>(by) << 32) ^ (static_cast<std::uint64_t>(bx) & 0xffffffffu);
-  }
-
   void choose(std::unordered_map<std::uint64_t, BlockChoice>& blocks, const Eigen::Vector2d& p) {
-    closer(blocks[blockKey(p)], p);
+    closer(blocks[squareKey(p, params_.grid_spacing_m)], p);
   }
   // p replaces b's choice when nearer its block's centre (c, when the caller knows it).
   void closer(BlockChoice& b, const Eigen::Vector2d& p) const {
@@ -426,12 +426,7 @@ std::vector<std::size_t> bestPerRegion(const std::vector<Eigen::Vector2d>& posit
   if (keep == 0) return out;
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> best;
   for (std::size_t p = 0; p < positions.size(); ++p) {
-    const auto rx = saturatingFloor<std::int64_t>(positions[p].x() / region);
-    const auto ry = saturatingFloor<std::int64_t>(positions[p].y() / region);
-    // CONVENTIONS §13: hash in unsigned arithmetic.
-    const std::uint64_t key =
-        (static_cast<std::uint64_t>(ry) << 32) ^ (static_cast<std::uint64_t>(rx) & 0xffffffffu);
-    std::vector<std::size_t>& b = best[key];
+    std::vector<std::size_t>& b = best[squareKey(positions[p], region)];
     for (std::size_t i = p * nh; i < (p + 1) * nh; ++i) {
       // b sorted by `better`, at most `keep` long.
       const auto at = std::upper_bound(b.begin(), b.end(), i, better);
@@ -684,10 +679,6 @@ std::vector<std::size_t> GlobalLocalizer::screenFirstCycle(const std::vector<dou
   return kept;
 }
 
-void GlobalLocalizer::selectPoints(const PointCloud& points, std::size_t n) {
-  evenSubset(points, n, subset_);
-}
-
 bool GlobalLocalizer::polish(Hypothesis& w, const PointCloud& points, GlobalDecision* d,
                              std::string* why) {
   d->hypothesis_pose = d->pose = w.pose;
@@ -865,7 +856,7 @@ void GlobalLocalizer::choosePoints(const PointCloud& points, GlobalCycle& out) {
   if (params_.max_points_per_hypothesis > 0) {
     n = std::min(n, static_cast<std::size_t>(params_.max_points_per_hypothesis));
   }
-  selectPoints(points, n);
+  evenSubset(points, n, subset_);
   out.points = std::min(n, all_points);
 }
 

@@ -79,7 +79,6 @@ class GlobalLocalizer {
                                             const PointCloud& points);
   void restart(double t, const std::string& why, const PointCloud& points, GlobalCycle& out);
   std::optional<double> freshCompass(double t) const;
-  void selectPoints(const PointCloud& points, std::size_t n);
   // Polish and local check (see GlobalParams); false when held, with the reason in *why.
   bool polish(Hypothesis& winner, const PointCloud& points, GlobalDecision* d, std::string* why);
   // The steps of one cycle (addScan), in order.
