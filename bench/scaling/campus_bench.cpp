@@ -5,13 +5,15 @@
 // it reports is the process's own memory:
 //   campus_bench campus SIDE_M LAYOUT DIR   (LAYOUT = blocks4 or dense16)
 //   campus_bench hall LAYOUT DIR
-//   campus_bench global campus|building SIDE_M LAYOUT MAX_HYP [MAX_LOG_S]
+//   campus_bench global campus|building SIDE_M LAYOUT MAX_HYP [MAX_LOG_S [PMMAP]]
 // The last: global localisation without a compass (METHOD §4, 12 headings per grid
 // position, one thread) of a robot driving straight at 0.5 m/s from a corner of the site
 // or of the building (exact odometry, a 270-degree scan at 10 Hz),
 // first_cycle_max_hypotheses = MAX_HYP (0 = lay them all): the first cycle's CPU and wall
 // time, the hypotheses laid, whether one near the truth survived it, and the decision
-// (pose error, log time, CPU) within MAX_LOG_S (20) s of log.
+// (pose error, log time, CPU) within MAX_LOG_S (20) s of log. With PMMAP (the file the
+// campus case wrote for the same SIDE_M) the map is read as pm-localize reads it, so the
+// resident set is the one a robot localising globally in that site has.
 // Prints one "key: value" per line: cells, blocks stored, field and file size, build and
 // load time (wall and CPU), peak resident set during the build (VmHWM after a reset) and
 // resident set after loading and while matching (VmRSS), time per match (361 points,
@@ -193,10 +195,28 @@ void printDecision(const pm::global::GlobalLocalizer& g, const pm::Pose2D& truth
               err < 0.3 && derr < 10.0 ? "correct" : "wrong", err, derr, t, cpu);
 }
 
+// The map as pm-localize has it: read from `pmmap` (mapped, as readPmMap does), or built
+// here from the world when no file is given.
+pm::mapfile::MapData globalMap(const pm::sim::World& world, pm::field::FieldLayout layout,
+                               const std::string& pmmap) {
+  if (!pmmap.empty()) {
+    const Timer l;
+    pm::mapfile::MapData m = pm::mapfile::readPmMap(pmmap);
+    std::printf("load_cpu_s: %.3f\nrss_after_load_MB: %.1f\npeak_after_load_MB: %.1f\n",
+                l.cpuElapsed(), rssMb(), peakMb());
+    return m;
+  }
+  pm::mapfile::MapData m;
+  m.occupancy = pm::sim::rasterize(world, kRes, 2.0);
+  m.field = pm::field::GridField2D::build(m.occupancy, {2.0, layout});
+  return m;
+}
+
 int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const pm::Pose2D& from,
-              int max_hypotheses, double max_log_s) {
-  const pm::field::OccupancyGrid2D occ = pm::sim::rasterize(world, kRes, 2.0);
-  const pm::field::GridField2D field = pm::field::GridField2D::build(occ, {2.0, layout});
+              int max_hypotheses, double max_log_s, const std::string& pmmap) {
+  const pm::mapfile::MapData map = globalMap(world, layout, pmmap);
+  const pm::field::OccupancyGrid2D& occ = map.occupancy;
+  const pm::field::GridField2D& field = map.field;
   pm::sim::ScanParams sp;
   sp.beams = 361;
   sp.fov_rad = pm::deg2rad(270.0);
@@ -208,7 +228,8 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
   const Timer start;
   g.start(occ, {}, /*use_compass=*/false);
   std::printf("grid_positions: %zu\nstart_cpu_s: %.2f\n", g.gridSize(), start.cpuElapsed());
-  std::printf("rss_after_start_MB: %.1f\n", rssMb());
+  std::printf("rss_after_start_MB: %.1f (anonymous %.1f, file %.1f)\npeak_after_start_MB: %.1f\n",
+              rssMb(), procKb("RssAnon:") / 1024.0, procKb("RssFile:") / 1024.0, peakMb());
   const Timer all;
   pm::Pose2D truth = from;
   const int cycles = static_cast<int>(std::lround(max_log_s * 10.0));
@@ -227,7 +248,9 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
                   cycle.wallS());
       std::printf("laid: %zu\nlive_after_first: %zu\nnearest_to_truth_m: %.2f\n",
                   r.hypotheses.size(), r.live, nearestHypothesis(g, truth));
-      std::printf("note: %s\nrss_after_first_cycle_MB: %.1f\n", r.note.c_str(), rssMb());
+      std::printf("note: %s\nrss_after_first_cycle_MB: %.1f (anonymous %.1f, file %.1f)\n",
+                  r.note.c_str(), rssMb(), procKb("RssAnon:") / 1024.0,
+                  procKb("RssFile:") / 1024.0);
     }
     if (g.decided() || c == cycles) printDecision(g, truth, t, all.cpuElapsed());
   }
@@ -253,12 +276,13 @@ int main(int argc, char** argv) {
   if (what == "hall" && argc == 4 && pm::field::parseFieldLayout(argv[2], &layout)) {
     return run(hall(), layout, std::string(argv[3]) + "/hall.pmmap", {12.0, 13.2}, {48.0, 13.2});
   }
-  if (what == "global" && (argc == 6 || argc == 7) &&
+  if (what == "global" && argc >= 6 && argc <= 8 &&
       pm::field::parseFieldLayout(argv[4], &layout)) {
     const std::string map = argv[2];
     const double side = std::atof(argv[3]);
     const int max_hyp = std::atoi(argv[5]);
-    const double max_log_s = argc == 7 ? std::atof(argv[6]) : 20.0;
+    const double max_log_s = argc >= 7 ? std::atof(argv[6]) : 20.0;
+    const std::string pmmap = argc == 8 ? argv[7] : "";
     if ((map != "campus" && map != "building") || !(side >= 100.0 && side <= 2000.0) ||
         max_hyp < 0 || !(max_log_s >= 0.0 && max_log_s <= 600.0)) {
       std::fprintf(stderr, "campus_bench global: campus|building, SIDE_M in [100, 2000], "
@@ -271,13 +295,14 @@ int main(int argc, char** argv) {
     // turn about its centre, the door's place in the wall is not; 14 degrees off the
     // nearest laid heading), or from the building's corner room through the doors of the
     // first row of rooms.
-    return map == "campus" ? runGlobal(campus(side), layout, {10.0, 28.0, 0.25}, max_hyp, max_log_s)
-                           : runGlobal(buildingWorld(side), layout, {1.0, 2.5, 0.0}, max_hyp,
-                                       max_log_s);
+    return map == "campus"
+               ? runGlobal(campus(side), layout, {10.0, 28.0, 0.25}, max_hyp, max_log_s, pmmap)
+               : runGlobal(buildingWorld(side), layout, {1.0, 2.5, 0.0}, max_hyp, max_log_s, pmmap);
   }
   std::fprintf(stderr,
                "usage: campus_bench campus SIDE_M blocks4|dense16 DIR\n"
-               "       campus_bench global campus|building SIDE_M blocks4|dense16 MAX_HYP [MAX_LOG_S]\n"
+               "       campus_bench global campus|building SIDE_M blocks4|dense16 MAX_HYP "
+               "[MAX_LOG_S [PMMAP]]\n"
                "       campus_bench hall blocks4|dense16 DIR\n");
   return 2;
 }

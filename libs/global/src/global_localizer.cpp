@@ -312,6 +312,11 @@ struct ScreenPoints {
 // res / sqrt(2) + kCoarseStep / 2 (the distance is 1-Lipschitz): a ranking, not a match.
 constexpr float kCoarseStep = 0.02f;  // m; 255 steps = 5.1 m, above any d_max used
 
+// A walk over a whole large map (the grid's clearance, the coarse field) hands the field's
+// pages back every this many metres of rows (DistanceField::releaseResident), so that its
+// resident set stays a band of the map, not the map (a 1 km² site's 520 MB of blocks).
+constexpr double kReleaseRowsM = 64.0;
+
 class CoarseField {
  public:
   CoarseField(const field::DistanceField& field, const std::vector<Eigen::Vector2d>& positions,
@@ -330,7 +335,9 @@ class CoarseField {
     cells_.resize(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_));
     Eigen::Matrix3Xf row(3, w_);
     std::vector<field::Sample> s(static_cast<std::size_t>(w_));
+    const int release_rows = std::max(1, static_cast<int>(kReleaseRowsM / res));
     for (int iy = 0; iy < h_; ++iy) {
+      if (iy % release_rows == release_rows - 1) field.releaseResident();
       for (int ix = 0; ix < w_; ++ix) {
         row.col(ix) << static_cast<float>(x0_ + (ix + 0.5) * res),
             static_cast<float>(y0_ + (iy + 0.5) * res), 0.0f;
@@ -342,6 +349,7 @@ class CoarseField {
         out[ix] = static_cast<std::uint8_t>(std::round(d / kCoarseStep));
       }
     }
+    field.releaseResident();
     for (int q = 0; q < 256; ++q) {
       const double d = q * static_cast<double>(kCoarseStep);
       cost_[q] = static_cast<float>(d * d / (lc2 + d * d));
@@ -473,10 +481,12 @@ std::vector<Eigen::Vector2d> gridPositions(const field::OccupancyGrid2D& occ,
   }
   int iy0 = 0;
   std::int64_t row0 = saturatingFloor<std::int64_t>(g.cellCenterY(0) / s);
+  const auto release_rows = std::max<std::int64_t>(1, std::llround(kReleaseRowsM / s));
   for (int iy = 1; iy <= g.height; ++iy) {
     const std::int64_t row =
         iy < g.height ? saturatingFloor<std::int64_t>(g.cellCenterY(iy) / s) : row0 + 1;
     if (row == row0) continue;
+    if (row % release_rows == 0) field.releaseResident();
     grid.addBlockRow(occ, iy0, iy, column, bx0, row0);
     iy0 = iy;
     row0 = row;
@@ -505,6 +515,9 @@ GlobalLocalizer::GlobalLocalizer(const field::DistanceField& field, GlobalParams
 void GlobalLocalizer::start(const field::OccupancyGrid2D& occ, std::optional<Pose2D> seed,
                             bool use_compass) {
   std::vector<Eigen::Vector2d> pos = gridPositions(occ, *field_, params_);
+  // The walk looked up a cell of every block with free cells: on a large site nearly the
+  // whole field, which matching then touches only near the hypotheses.
+  field_->releaseResident();
   if (pos.empty()) {
     const std::size_t n_free = occ.count(field::kFree);
     std::ostringstream msg;

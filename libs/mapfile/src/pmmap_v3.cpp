@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -278,13 +279,24 @@ void checkTable(const char* bytes, std::size_t size, const Layout& l, const std:
   }
 }
 
-void checkBlocks(const char* bytes, const Layout& l, const std::string& name) {
+// The checks read every page of the file once; a mapped file's pages are handed back
+// every kReleaseBytes as they go (ReleasePages), so the load's peak is one chunk, not the
+// file (a 1 km² site's 905 MB).
+constexpr std::uint64_t kReleaseBytes = std::uint64_t(16) << 20;
+
+void checkBlocks(const char* bytes, const Layout& l, const std::string& name,
+                 const ReleasePages& release) {
+  constexpr std::uint64_t kChunk = kReleaseBytes / kBlockBytes;
   for (std::uint64_t k = 0; k < l.block_count; ++k) {
     const std::size_t off = l.blocks + k * kBlockBytes;
     const auto stored = get<std::uint32_t>(bytes, l.block_crc + 4 * k);
     if (stored != crc32Of(bytes + off, kBlockBytes)) {
       throw InputError(name, at(off), "checksum mismatch in field block " + num(k) +
                                           " (the file is corrupt)");
+    }
+    if ((k + 1) % kChunk == 0 || k + 1 == l.block_count) {
+      const std::uint64_t first = (k + 1 - ((k + 1) % kChunk == 0 ? kChunk : (k + 1) % kChunk));
+      release(bytes + l.blocks + first * kBlockBytes, (k + 1 - first) * kBlockBytes);
     }
   }
 }
@@ -307,14 +319,18 @@ void checkIndex(const char* bytes, const Layout& l, const std::string& name) {
 }
 
 pm::field::FieldBlocks blocksOf(const char* bytes, const Layout& l,
-                                const std::shared_ptr<const void>& owner) {
+                                const std::shared_ptr<const void>& owner,
+                                const ReleasePages& release) {
   FieldBlocks b;
   b.blocks_x = static_cast<int>(l.blocks_x);
   b.blocks_y = static_cast<int>(l.blocks_y);
   const std::size_t n_index = l.blocks_x * l.blocks_y, n_cells = l.block_count * FieldBlocks::kCells;
   if (hostIsLittleEndian()) {
-    b.index = {owner, reinterpret_cast<const std::uint32_t*>(bytes + l.index), n_index};
-    b.cells = {owner, reinterpret_cast<const QuantCell*>(bytes + l.blocks), n_cells};
+    const auto hand_back = [release](const void* p, std::size_t n) {
+      release(static_cast<const char*>(p), n);
+    };
+    b.index = {owner, reinterpret_cast<const std::uint32_t*>(bytes + l.index), n_index, hand_back};
+    b.cells = {owner, reinterpret_cast<const QuantCell*>(bytes + l.blocks), n_cells, hand_back};
     return b;
   }
   std::vector<std::uint32_t> index(n_index);
@@ -330,26 +346,39 @@ pm::field::FieldBlocks blocksOf(const char* bytes, const Layout& l,
   return b;
 }
 
-void decodeOccupancyV3(const char* bytes, const Layout& l, MapData& map, const std::string& name) {
-  const std::size_t t = l.table;
-  const auto stored = get<std::uint32_t>(bytes, t + kTabOccCrc);
-  if (stored != crc32Of(bytes + l.occ, l.cells)) {
+// Copied out a chunk at a time, each chunk's pages handed back once read. The checksum is
+// judged before the states, as a reader that checks first and then copies would.
+void decodeOccupancyV3(const char* bytes, const Layout& l, MapData& map, const std::string& name,
+                       const ReleasePages& release) {
+  std::vector<std::uint8_t>& state = map.occupancy.state;
+  state.resize(l.cells);
+  uLong crc = crc32(0L, Z_NULL, 0);
+  std::optional<std::uint64_t> bad;  // the first cell with an invalid state
+  for (std::uint64_t i0 = 0; i0 < l.cells; i0 += kReleaseBytes) {
+    const std::uint64_t n = std::min(kReleaseBytes, l.cells - i0);
+    const char* from = bytes + l.occ + i0;
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(from), static_cast<uInt>(n));
+    std::memcpy(state.data() + i0, from, n);
+    release(from, n);
+    for (std::uint64_t i = i0; i < i0 + n && !bad; ++i) {
+      if (state[i] > pm::field::kOccupied) bad = i;
+    }
+  }
+  if (get<std::uint32_t>(bytes, l.table + kTabOccCrc) != static_cast<std::uint32_t>(crc)) {
     throw InputError(name, at(l.occ), "checksum mismatch in the occupancy (the file is corrupt)");
   }
-  map.occupancy.state.assign(bytes + l.occ, bytes + l.occ + l.cells);
-  for (std::size_t i = 0; i < l.cells; ++i) {
-    if (map.occupancy.state[i] > pm::field::kOccupied) {
-      throw InputError(name, at(l.occ + i),
-                       "cell state " + num(map.occupancy.state[i]) +
-                           ", expected 0 (unknown), 1 (free) or 2 (occupied)");
-    }
+  if (bad) {
+    throw InputError(name, at(l.occ + *bad),
+                     "cell state " + num(state[*bad]) +
+                         ", expected 0 (unknown), 1 (free) or 2 (occupied)");
   }
 }
 
 }  // namespace
 
 MapData decodeV3(const char* bytes, std::size_t size, std::shared_ptr<const void> owner,
-                 const std::string& name, const ReadOptions& options) {
+                 const std::string& name, const ReadOptions& options,
+                 const ReleasePages& release) {
   const Layout l = checkHeaderV3(bytes, size, name);
   checkTable(bytes, size, l, name);
   pm::field::GridGeometry2D g;
@@ -371,13 +400,15 @@ MapData decodeV3(const char* bytes, std::size_t size, std::shared_ptr<const void
   decodeText(std::string(bytes + kHeaderBytes, l.text_bytes), map.meta, name);
   checkIndex(bytes, l, name);
   map.occupancy.geometry = g;
-  decodeOccupancyV3(bytes, l, map, name);
+  decodeOccupancyV3(bytes, l, map, name, release);
   if (options.check_blocks) {
-    checkBlocks(bytes, l, name);
+    checkBlocks(bytes, l, name, release);
   } else {
-    map.deferred_block_check = [owner, bytes, l, name] { checkBlocks(bytes, l, name); };
+    map.deferred_block_check = [owner, bytes, l, name, release] {
+      checkBlocks(bytes, l, name, release);
+    };
   }
-  map.field = pm::field::GridField2D::fromBlocks(g, d_max, blocksOf(bytes, l, owner));
+  map.field = pm::field::GridField2D::fromBlocks(g, d_max, blocksOf(bytes, l, owner, release));
   return map;
 }
 
@@ -417,17 +448,18 @@ MapData mapV3(const std::string& path, const ReadOptions& options) {
     throw InputError(path, "", std::string("cannot map the file: ") + std::strerror(err));
   }
   const char* bytes = static_cast<const char*>(m->data);
-  MapData map = decodeV3(bytes, m->size, m, path, options);
-  // The checks above read every page (CRCs, the occupancy copied out): let them go from
-  // this process's resident set. The pages stay in the page cache, and a lookup that needs
-  // one maps it back (a minor fault), so memory follows what the robot actually uses.
+  // The checks read every page (CRCs, the occupancy copied out): each chunk leaves this
+  // process's resident set once checked. The pages stay in the page cache, and a lookup
+  // that needs one maps it back (a minor fault), so memory follows what the robot uses.
+  const ReleasePages release = [base = static_cast<const char*>(m->data)](const char* p,
+                                                                          std::size_t n) {
+    const auto first = static_cast<std::size_t>(p - base) / kPage * kPage;  // page-aligned
+    ::madvise(const_cast<char*>(base) + first, static_cast<std::size_t>(p - base) + n - first,
+              MADV_DONTNEED);
+  };
+  MapData map = decodeV3(bytes, m->size, m, path, options, release);
+  // The header, table and index (a few MB, read by the checks) go too.
   ::madvise(m->data, m->size, MADV_DONTNEED);
-  if (map.deferred_block_check) {  // the same after the deferred check, whenever it runs
-    map.deferred_block_check = [check = std::move(map.deferred_block_check), m] {
-      check();
-      ::madvise(m->data, m->size, MADV_DONTNEED);
-    };
-  }
   return map;
 }
 

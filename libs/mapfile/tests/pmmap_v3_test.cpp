@@ -1,12 +1,18 @@
 // .pmmap version 3: a 2D field in sparse blocks, mapped rather than read. Round trip
 // through the file (the blocks live in the mapping, page-aligned), the documented layout,
-// per-block CRCs checked at load or deferred, each kind of damage named, the version-1
-// files of the fuzz corpus and a written version 2 still loaded.
+// per-block CRCs checked at load or deferred, each kind of damage named, the pages handed
+// back after the checks and after a walk, the version-1 files of the fuzz corpus and a
+// written version 2 still loaded.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "pm/io/error.hpp"
 #include "pm/mapfile/pmmap.hpp"
@@ -153,6 +159,57 @@ TEST(PmMapV3, DamageOutsideTheBlocksIsNamed) {
   std::string b3 = good;
   b3[12] = 3;  // dimensions
   EXPECT_NE(errorOf(b3).find("expected 2 (version 3 holds 2D maps)"), std::string::npos);
+}
+
+// The mapping's resident kB, from /proc/self/smaps (the entry whose path is `file`'s);
+// -1 when the file is not mapped.
+long mappedRssKb(const std::string& file) {
+  const std::string path = std::filesystem::canonical(file).string();  // as the kernel names it
+  std::ifstream f("/proc/self/smaps");
+  std::string line;
+  bool in = false;
+  long kb = -1;
+  while (std::getline(f, line)) {
+    if (!line.empty() && std::isxdigit(static_cast<unsigned char>(line[0])) &&
+        line.find('-') != std::string::npos && line.find(' ') > line.find('-')) {
+      in = line.size() >= path.size() && line.compare(line.size() - path.size(), path.size(), path) == 0;
+    } else if (in && line.rfind("Rss:", 0) == 0) {
+      kb = std::max(kb, 0L) + std::stol(line.substr(4));
+    }
+  }
+  return kb;
+}
+
+TEST(PmMapV3, AMappedFieldHandsItsPagesBackAndLooksUpTheSame) {
+  const MapData a = blocksMap();
+  const std::string path = makeTempDir("v3rss") + "/r.pmmap";
+  writePmMap(path, a);
+  const MapData b = readPmMap(path);
+  // The load's checks read every page and handed each back: none stays with the process.
+  EXPECT_EQ(mappedRssKb(path), 0);
+  const auto& g = b.field.geometry();
+  Eigen::Matrix3Xf pts(3, static_cast<Eigen::Index>(g.cells()));
+  for (std::size_t i = 0; i < g.cells(); ++i) {
+    pts.col(static_cast<Eigen::Index>(i)) << float(g.cellCenterX(int(i % g.width))),
+        float(g.cellCenterY(int(i / g.width))), 0.0f;
+  }
+  std::vector<pm::field::Sample> before(g.cells()), after(g.cells());
+  b.field.sample(pts, before.data());
+  const long touched = mappedRssKb(path);
+  EXPECT_GE(touched, long(4 * b.field.blocks().blockCount()));  // every stored block read
+  b.field.releaseResident();
+  // What stays is outside the field's cells: the kernel maps a fault's neighbours with it
+  // (fault-around, 64 kB by default), here occupancy pages after the last block.
+  EXPECT_LE(mappedRssKb(path), 64);
+  b.field.sample(pts, after.data());
+  for (std::size_t i = 0; i < g.cells(); ++i) {
+    ASSERT_EQ(after[i].d, before[i].d) << i;
+    ASSERT_EQ(after[i].gx, before[i].gx) << i;
+    ASSERT_EQ(after[i].gy, before[i].gy) << i;
+  }
+  // A field built in memory owns its cells: the hint leaves them be.
+  a.field.releaseResident();
+  EXPECT_EQ(a.field.cellAt(0).d, b.field.cellAt(0).d);
 }
 
 TEST(PmMapV3, TheCorpusVersion1FilesAndAWrittenVersion2StillLoad) {

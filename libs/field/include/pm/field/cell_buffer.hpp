@@ -4,6 +4,7 @@
 // so the cells are never copied a second time).
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -22,6 +23,18 @@ class CellBuffer {
   // `data` must stay valid as long as `owner` lives.
   CellBuffer(std::shared_ptr<const void> owner, const T* data, std::size_t size)
       : owner_(std::move(owner)), data_(data), size_(size) {}
+  // Cells in a mapped file: `release(first, bytes)` hands pages read once back to the page
+  // cache (docs/performance.md, "Scaling").
+  using Release = std::function<void(const void* first, std::size_t bytes)>;
+  CellBuffer(std::shared_ptr<const void> owner, const T* data, std::size_t size, Release release)
+      : owner_(std::move(owner)), data_(data), size_(size), release_(std::move(release)) {}
+
+  // After a walk that read the whole buffer once (the global grid's clearance lookups on a
+  // 1 km² site touch every stored block), its pages leave this process's resident set; a
+  // later lookup maps a page back (a minor fault). Owned cells stay as they are.
+  void releaseResident() const {
+    if (release_ && size_ > 0) release_(data_, size_ * sizeof(T));
+  }
 
   const T* data() const { return data_; }
   std::size_t size() const { return size_; }
@@ -34,6 +47,7 @@ class CellBuffer {
   std::shared_ptr<const void> owner_;
   const T* data_ = nullptr;
   std::size_t size_ = 0;
+  Release release_;
 };
 
 }  // namespace pm::field

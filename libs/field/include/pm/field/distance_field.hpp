@@ -57,6 +57,10 @@ class DistanceField {
   // Cap of D, in metres; also the value outside the grid (METHOD §1).
   virtual float dMax() const = 0;
 
+  // A hint after a walk over the whole field (see CellBuffer::releaseResident): the cells'
+  // pages, when they are a mapped file's, leave the resident set. Lookups are unchanged.
+  virtual void releaseResident() const {}
+
   // Cell size in metres (finite-difference steps are chosen from it).
   virtual double resolution() const = 0;
 

@@ -166,6 +166,11 @@ class GridField2D final : public DistanceField {
   const FieldBlocks& blocks() const { return blocks_; }
   // Bytes the cells take (the blocks and their index, or the dense array).
   std::size_t memoryBytes() const;
+  void releaseResident() const override {
+    cells_.releaseResident();
+    blocks_.index.releaseResident();
+    blocks_.cells.releaseResident();
+  }
   bool empty() const { return geometry_.width <= 0 || geometry_.height <= 0; }
 
  private:
