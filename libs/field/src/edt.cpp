@@ -69,7 +69,7 @@ std::vector<double> squaredDistanceTransform2D(const std::vector<std::uint8_t>& 
   return grid;
 }
 
-std::vector<float> cappedSquaredDistanceTransform2D(const std::vector<std::uint8_t>& state,
+std::vector<float> cappedSquaredDistanceTransform2D(const CellStates& state,
                                                     std::uint8_t site, int width, int height,
                                                     double cap) {
   if (!(cap > 0.0 && cap <= double(1 << 24))) {

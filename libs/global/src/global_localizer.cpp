@@ -486,7 +486,10 @@ std::vector<Eigen::Vector2d> gridPositions(const field::OccupancyGrid2D& occ,
     const std::int64_t row =
         iy < g.height ? saturatingFloor<std::int64_t>(g.cellCenterY(iy) / s) : row0 + 1;
     if (row == row0) continue;
-    if (row % release_rows == 0) field.releaseResident();
+    if (row % release_rows == 0) {
+      field.releaseResident();
+      occ.state.releaseResident();
+    }
     grid.addBlockRow(occ, iy0, iy, column, bx0, row0);
     iy0 = iy;
     row0 = row;
@@ -530,6 +533,7 @@ void GlobalLocalizer::start(const field::OccupancyGrid2D& occ, std::optional<Pos
   }
   begin(std::move(pos), seed, use_compass);
   free_ = FreeMask(occ);
+  occ.state.releaseResident();  // the walks read it all; the grid and the mask hold it now
 }
 
 void GlobalLocalizer::start(const std::vector<Eigen::Vector2d>& free_positions,
@@ -917,10 +921,18 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
   };
   std::vector<KillReason> why(live_.size(), KillReason::kNone);
   // A hypothesis' match takes about 10 us (24 points, up to 25 iterations): a thread is
-  // worth starting for 32 of them.
-  parallelFor(live_.size(), matchers_.size(), 32, [&](std::size_t i, std::size_t t) {
-    why[i] = update(live_[i], matchers_[t]);
-  });
+  // worth starting for 32 of them. On a large site the live hypotheses (row-major, as the
+  // grid lays them) cover the whole map: the field's pages are handed back after every
+  // kReleaseHypotheses of them, so the resident set is the band being matched, not the
+  // map (a 1 km² site's 520 MB of blocks; docs/performance.md, "Scaling").
+  constexpr std::size_t kReleaseHypotheses = 8192;
+  for (std::size_t c0 = 0; c0 < live_.size(); c0 += kReleaseHypotheses) {
+    const std::size_t n = std::min(kReleaseHypotheses, live_.size() - c0);
+    parallelFor(n, matchers_.size(), 32, [&](std::size_t i, std::size_t t) {
+      why[c0 + i] = update(live_[c0 + i], matchers_[t]);
+    });
+    if (live_.size() > kReleaseHypotheses) field_->releaseResident();
+  }
   for (std::size_t i = 0; i < live_.size(); ++i) {
     if (why[i] != KillReason::kNone) kills(live_[i], why[i]);
   }

@@ -154,7 +154,12 @@ std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
 
 FreeMask::FreeMask(const field::OccupancyGrid2D& occ)
     : geometry_(occ.geometry), free_(occ.state.size(), false) {
-  for (std::size_t i = 0; i < occ.state.size(); ++i) free_[i] = occ.state[i] == field::kFree;
+  // A mapped grid's pages go back as the walk passes (CellStates::releaseResident).
+  constexpr std::size_t kRelease = std::size_t{16} << 20;
+  for (std::size_t i = 0; i < occ.state.size(); ++i) {
+    free_[i] = occ.state[i] == field::kFree;
+    if (i % kRelease == kRelease - 1) occ.state.releaseResident();
+  }
 }
 
 bool FreeMask::isFree(const Pose2D& p) const {

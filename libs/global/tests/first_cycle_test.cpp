@@ -3,12 +3,15 @@
 // every hypothesis the unscreened localiser lays), the same on any number of threads, and
 // the robot is still localised right when only a sixth of them are laid. And the grid's
 // positions from an occupancy grid (a row of blocks at a time, each block's nearest cell
-// looked up first) are those of the plain choice over the list of every free cell.
+// looked up first) are those of the plain choice over the list of every free cell, and
+// the walk hands a mapped map's pages back.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -236,6 +239,40 @@ TEST(GridPositions, FromTheGridTheSameAsFromTheListOfEveryFreeCell) {
       }
     }
   }
+}
+
+// The map's pages, when they are a mapped file's, go back once start() has walked them
+// (DistanceField::releaseResident, CellStates::releaseResident): here the rooms map's
+// blocks and states are views with a hook that counts what is handed back.
+TEST(GridPositions, StartHandsTheWalkedPagesOfTheFieldAndTheOccupancyBack) {
+  const field::GridField2D blocks =
+      field::GridField2D::build(rooms().occ, {2.0, field::FieldLayout::kBlocks4});
+  auto released = std::make_shared<std::map<const void*, std::size_t>>();
+  const auto hook = [released](const void* p, std::size_t n) { (*released)[p] += n; };
+  const auto view = [&](const auto& buffer) {
+    using T = std::remove_cv_t<std::remove_reference_t<decltype(buffer[0])>>;
+    return field::CellBuffer<T>(nullptr, buffer.data(), buffer.size(), hook);
+  };
+  field::FieldBlocks fb;
+  fb.blocks_x = blocks.blocks().blocks_x;
+  fb.blocks_y = blocks.blocks().blocks_y;
+  fb.index = view(blocks.blocks().index);
+  fb.cells = view(blocks.blocks().cells);
+  const field::GridField2D mapped =
+      field::GridField2D::fromBlocks(blocks.geometry(), blocks.dMax(), fb);
+  field::OccupancyGrid2D occ;
+  occ.geometry = rooms().occ.geometry;
+  occ.state = field::CellStates(view(rooms().occ.state));
+  GlobalLocalizer g(mapped, GlobalParams{});
+  g.start(occ, {}, false);
+  EXPECT_GT(g.gridSize(), 0u);
+  EXPECT_EQ(g.gridSize(), gridPositions(rooms().occ, rooms().field, GlobalParams{}).size());
+  EXPECT_GE((*released)[blocks.blocks().cells.data()],
+            blocks.blocks().cells.size() * sizeof(field::QuantCell));
+  EXPECT_GE((*released)[blocks.blocks().index.data()],
+            blocks.blocks().index.size() * sizeof(std::uint32_t));
+  EXPECT_GE((*released)[rooms().occ.state.data()], rooms().occ.state.size());
+  EXPECT_TRUE(occ.state.isView());  // read, never copied
 }
 
 }  // namespace

@@ -216,7 +216,7 @@ pm::field::GridGeometry2D placedGeometry(int width, int height, double res,
   return g;
 }
 
-pm::field::OccupancyGrid2D placeLocalGrid(const std::vector<std::uint8_t>& local, int width,
+pm::field::OccupancyGrid2D placeLocalGrid(const pm::field::CellStates& local, int width,
                                           int height, double res, const pm::Pose2D& o,
                                           double target_res) {
   const pm::field::GridGeometry2D g = placedGeometry(width, height, res, o, target_res);

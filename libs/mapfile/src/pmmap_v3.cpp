@@ -346,32 +346,34 @@ pm::field::FieldBlocks blocksOf(const char* bytes, const Layout& l,
   return b;
 }
 
-// Copied out a chunk at a time, each chunk's pages handed back once read. The checksum is
-// judged before the states, as a reader that checks first and then copies would.
+// The states stay in the file (a view kept alive by `owner`: a 1 km² site's 385 MB are
+// not copied), checked a chunk at a time, each chunk's pages handed back once read. The
+// checksum is judged before the states, as a reader that checks first would.
 void decodeOccupancyV3(const char* bytes, const Layout& l, MapData& map, const std::string& name,
-                       const ReleasePages& release) {
-  std::vector<std::uint8_t>& state = map.occupancy.state;
-  state.resize(l.cells);
+                       const std::shared_ptr<const void>& owner, const ReleasePages& release) {
+  const auto* cells = reinterpret_cast<const std::uint8_t*>(bytes + l.occ);
   uLong crc = crc32(0L, Z_NULL, 0);
   std::optional<std::uint64_t> bad;  // the first cell with an invalid state
   for (std::uint64_t i0 = 0; i0 < l.cells; i0 += kReleaseBytes) {
     const std::uint64_t n = std::min(kReleaseBytes, l.cells - i0);
-    const char* from = bytes + l.occ + i0;
-    crc = crc32(crc, reinterpret_cast<const Bytef*>(from), static_cast<uInt>(n));
-    std::memcpy(state.data() + i0, from, n);
-    release(from, n);
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(cells + i0), static_cast<uInt>(n));
     for (std::uint64_t i = i0; i < i0 + n && !bad; ++i) {
-      if (state[i] > pm::field::kOccupied) bad = i;
+      if (cells[i] > pm::field::kOccupied) bad = i;
     }
+    release(bytes + l.occ + i0, n);
   }
   if (get<std::uint32_t>(bytes, l.table + kTabOccCrc) != static_cast<std::uint32_t>(crc)) {
     throw InputError(name, at(l.occ), "checksum mismatch in the occupancy (the file is corrupt)");
   }
   if (bad) {
     throw InputError(name, at(l.occ + *bad),
-                     "cell state " + num(state[*bad]) +
+                     "cell state " + num(cells[*bad]) +
                          ", expected 0 (unknown), 1 (free) or 2 (occupied)");
   }
+  map.occupancy.state = pm::field::CellStates(pm::field::CellBuffer<std::uint8_t>(
+      owner, cells, l.cells, [release](const void* p, std::size_t n) {
+        release(static_cast<const char*>(p), n);
+      }));
 }
 
 }  // namespace
@@ -400,7 +402,7 @@ MapData decodeV3(const char* bytes, std::size_t size, std::shared_ptr<const void
   decodeText(std::string(bytes + kHeaderBytes, l.text_bytes), map.meta, name);
   checkIndex(bytes, l, name);
   map.occupancy.geometry = g;
-  decodeOccupancyV3(bytes, l, map, name, release);
+  decodeOccupancyV3(bytes, l, map, name, owner, release);
   if (options.check_blocks) {
     checkBlocks(bytes, l, name, release);
   } else {

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "pm/field/cell_states.hpp"
+
 namespace pm::field {
 
 // Lower envelope of parabolas: out[q] = min_p ((q - p)^2 + f[p]) over p in [0, n).
@@ -27,7 +29,7 @@ std::vector<double> squaredDistanceTransform2D(const std::vector<std::uint8_t>& 
 // every integer below 2^24 exactly, so the values are the uncapped transform's below the
 // cap. Half the memory of the double transform and no separate site array: the 2D
 // field's build uses it. Needs 0 < cap <= 2^24 (throws std::invalid_argument otherwise).
-std::vector<float> cappedSquaredDistanceTransform2D(const std::vector<std::uint8_t>& state,
+std::vector<float> cappedSquaredDistanceTransform2D(const CellStates& state,
                                                     std::uint8_t site, int width, int height,
                                                     double cap);
 

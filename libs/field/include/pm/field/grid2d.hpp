@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pm/field/cell_buffer.hpp"
+#include "pm/field/cell_states.hpp"
 #include "pm/field/distance_field.hpp"
 
 namespace pm::field {
@@ -37,7 +38,7 @@ enum CellState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
 struct OccupancyGrid2D {
   GridGeometry2D geometry;
-  std::vector<std::uint8_t> state;  // one CellState per cell, row-major
+  CellStates state;  // one CellState per cell, row-major
 
   OccupancyGrid2D() = default;
   OccupancyGrid2D(const GridGeometry2D& g, CellState fill)

@@ -47,7 +47,7 @@ std::vector<std::uint8_t> classifyPixels(const GreyImage& image, const RosMapYam
 // Without rotation and at the same resolution the cells are copied; otherwise every
 // target cell takes its nearest source cell, and every occupied source cell also marks
 // the target cell under its centre, so a thin wall survives downsampling.
-pm::field::OccupancyGrid2D placeLocalGrid(const std::vector<std::uint8_t>& local, int width,
+pm::field::OccupancyGrid2D placeLocalGrid(const pm::field::CellStates& local, int width,
                                           int height, double resolution,
                                           const pm::Pose2D& origin, double target_resolution);
 
