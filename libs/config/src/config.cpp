@@ -94,6 +94,7 @@ void readTracking(io::ConfigReader& r, track::TrackingParams& p) {
   r.getDegrees(s, "max_correction_theta_deg", p.max_correction_theta_rad);
   r.get(s, "large_correction_min_inlier_fraction", p.large_correction_min_inlier_fraction);
   r.get(s, "match_lc_m", p.match_lc_m);  // 0 = [match] lc_m
+  r.get(s, "match_effective_points", p.match_effective_points);  // 0 = off
   r.validate(s, [&] { p.validate(); });
 }
 

@@ -158,6 +158,16 @@ TEST(Config, TheTrackersOwnLcIsReadAndRangeChecked) {
   EXPECT_NE(msg.find("[tracking] match_lc_m"), std::string::npos) << msg;
 }
 
+TEST(Config, TheEffectivePointCountIsReadAndRangeChecked) {
+  EXPECT_DOUBLE_EQ(fromText("").localizer.tracking.tracking.match_effective_points, 0.0);
+  EXPECT_DOUBLE_EQ(fromText("[tracking]\nmatch_effective_points = 180\n")
+                       .localizer.tracking.tracking.match_effective_points,
+                   180.0);
+  const std::string msg = test::thrownMessage<io::ConfigError>(
+      [] { fromText("[tracking]\nmatch_effective_points = 0.5\n"); });
+  EXPECT_NE(msg.find("[tracking] match_effective_points"), std::string::npos) << msg;
+}
+
 // The checks of a params struct are its own (validate()); the loader only places their
 // error at the file's line. One case per struct, and the cross-field ones: the INI
 // message carries exactly what the struct says when the same value comes from C++.

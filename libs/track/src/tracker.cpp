@@ -26,6 +26,10 @@ void TrackingParams::validate() const {
   // The tracker's matcher takes it as lc_m, whose range starts at 0.01.
   checkThat(match_lc_m == 0.0 || match_lc_m >= 0.01, "match_lc_m",
             "0 (the [match] lc_m) or a value in [0.01, 100]");
+  // Below one point the cap would scale every match up; 1e6 is past any scan's count.
+  checkThat(match_effective_points == 0.0 ||
+                (match_effective_points >= 1.0 && match_effective_points <= 1e6),
+            "match_effective_points", "0 (off) or a value in [1, 1e6]");
 }
 
 void TrackerParams::validate() const {
@@ -88,6 +92,12 @@ void Tracker::reset(const EkfState& state) {
   odometry_.restart();
 }
 
+match::MatchResult Tracker::matchFrom(const PointCloud& points, const Pose2D& start) {
+  match::MatchResult m = matcher_.match(*field_, points, start);
+  effectivePoints(m, params_.tracking);
+  return m;
+}
+
 void Tracker::addOdometry(double t, const Pose2D& odometry) { odometry_.add(t, odometry); }
 
 StepResult Tracker::addScan(double t, const PointCloud& points) {
@@ -98,7 +108,7 @@ StepResult Tracker::addScan(double t, const PointCloud& points) {
   const std::optional<OdometryIncrement> inc = odometry_.take(params_.odometry.omnidirectional);
   predictStep(state_, inc, params_);  // METHOD §3 prediction
   out.points = static_cast<std::size_t>(points.cols());
-  out.match = matcher_.match(*field_, points, state_.pose);
+  out.match = matchFrom(points, state_.pose);
   const std::string gap_note = searchAfterGap(points, inc.has_value(), interval, out);
   const OdometryFault time_fault = odometry_.takeTimeFault();
   if (params_.odometry_check.enabled && inc) {
@@ -122,6 +132,7 @@ std::string Tracker::searchAfterGap(const PointCloud& points, bool has_increment
       gap.search(matcher_, *field_, points, state_.pose, out.match, acceptance());
   if (!best) return "";
   out.match = std::move(*best);
+  effectivePoints(out.match, params_.tracking);
   state_.covariance += gap.searchVariances().asDiagonal();
   return format("after a gap of %.2f s in the scans (typical interval %.2f s): the match "
                 "from the search around the prediction",
@@ -136,7 +147,7 @@ void Tracker::handleDoubt(const PointCloud& points, const OdometryIncrement& inc
   const Recheck recheck{&oc};
   const bool rechecked = recheck.worthwhile(doubt.fault, inc);
   match::MatchResult alt;
-  if (rechecked) alt = matcher_.match(*field_, points, prior.pose);
+  if (rechecked) alt = matchFrom(points, prior.pose);
   OdometryFault fault = doubt.fault;
   std::string what;
   if (rechecked && recheck.better(doubt.fault, alt, prior.pose, out.match, state_.pose,
@@ -192,6 +203,7 @@ OdometryFault Tracker::giveWay(const PointCloud& points, const Doubt& doubt, Ste
       matcher_, *field_, points, out.match, state_.pose, acceptance());
   if (trimmed) {
     out.match = std::move(*trimmed);
+    effectivePoints(out.match, params_.tracking);
     *what = few + ": matched again without the points far from the map, which fits";
     return OdometryFault::kOutliersRemoved;
   }

@@ -59,6 +59,12 @@ void predictStep(EkfState& state, const std::optional<OdometryIncrement>& inc,
   }
 }
 
+void effectivePoints(match::MatchResult& m, const TrackingParams& p) {
+  if (!(p.match_effective_points > 0) || !m.ok()) return;
+  const double inliers = m.inlier_fraction * static_cast<double>(m.points_used);
+  if (inliers > p.match_effective_points) m.covariance *= inliers / p.match_effective_points;
+}
+
 std::string describe(Refusal r, const match::MatchResult& m) {
   switch (r) {
     case Refusal::kNone: return "";

@@ -120,6 +120,27 @@ TEST(Acceptance, RefusesInTheOrderOfItsReasonsAndExemptsAGoodFitFromTheLimits) {
   EXPECT_FALSE(a.accepts(result({std::nan(""), 0.0, 0.0}, 100, 0.5), start));
 }
 
+TEST(EffectivePoints, ScalesPMatchByTheInliersBeyondTheCountAndLeavesTheRestAlone) {
+  TrackingParams tp;
+  const Pose2D at{0.0, 0.0, 0.0};
+  const match::MatchResult plain = result(at, 200, 0.9);  // 180 inliers, P_match 1e-4 I
+  match::MatchResult m = plain;
+  effectivePoints(m, tp);  // off by default: METHOD §2 as it is
+  EXPECT_TRUE(m.covariance == plain.covariance);
+  tp.match_effective_points = 90.0;  // 180 inliers carry the information of 90
+  effectivePoints(m, tp);
+  EXPECT_TRUE(m.covariance.isApprox(2.0 * plain.covariance, 1e-12)) << m.covariance;
+  tp.match_effective_points = 180.0;  // no more inliers than the count: unchanged
+  m = plain;
+  effectivePoints(m, tp);
+  EXPECT_TRUE(m.covariance == plain.covariance);
+  tp.match_effective_points = 10.0;
+  match::MatchResult failed = plain;
+  failed.status = match::MatchStatus::kOutsideMap;
+  effectivePoints(failed, tp);  // a failed match keeps the matcher's caps
+  EXPECT_TRUE(failed.covariance == plain.covariance);
+}
+
 TEST(GapSearch, AppliesAfterAGapWithAnIncrementAndWinsOnlyWhenClearlyCheaper) {
   OdometryCheckParams p;  // 0.3 m, 10 deg, recheck_cost_ratio 0.8
   const GapSearch gap{&p};

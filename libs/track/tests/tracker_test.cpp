@@ -140,6 +140,44 @@ TEST(Tracker, ScanWithNoValidPointIsPredictionOnly) {
   EXPECT_GT(step.state.covariance(0, 0), 0.2 * 0.2);
 }
 
+// [tracking] match_effective_points: the step's match is the matcher's own from the
+// prediction with P_match scaled by inliers / count, and the EKF update uses that
+// covariance (oracle: the matcher and update() of pm/track/ekf.hpp run by hand).
+TEST(Tracker, EffectivePointsScalesTheMatchCovarianceTheUpdateUses) {
+  const pm::sim::World world = pm::sim::roomsWorld();
+  const auto field = pm::field::GridField2D::build(pm::sim::rasterize(world, 0.05, 1.0), {2.0});
+  pm::track::TrackerParams params;
+  params.tracking.match_effective_points = 20.0;
+  pm::track::Tracker tracker(field, params);
+  const pm::Pose2D truth{5.0, 4.0, 0.3};
+  const pm::Pose2D start{5.03, 3.98, 0.31};
+  tracker.reset(start);  // no odometry: the prediction stays at the start
+  pm::sim::ScanParams sp;
+  sp.range_noise_sigma_m = 0.01;
+  sp.seed = 7;
+  const pm::PointCloud scan = pm::sim::simulateScan(world, truth, sp);
+  const auto step = tracker.addScan(0.1, scan);
+  ASSERT_EQ(step.step_state, pm::track::StepState::kTracking) << step.note;
+
+  pm::match::PerfectMatcher matcher(params.match);
+  const pm::match::MatchResult own = matcher.match(field, scan, start);
+  const double inliers = own.inlier_fraction * static_cast<double>(own.points_used);
+  ASSERT_GT(inliers, 40.0);  // well past the count, so the scaling shows
+  EXPECT_NEAR(step.match.pose.x, own.pose.x, 1e-12);
+  EXPECT_TRUE(step.match.covariance.isApprox(own.covariance * (inliers / 20.0), 1e-12))
+      << step.match.covariance << "\nagainst\n" << own.covariance;
+  const double sxy = params.tracking.init_sigma_xy_m, sth = params.tracking.init_sigma_theta_rad;
+  pm::track::EkfState expected;
+  expected.pose = start;
+  expected.covariance = Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+  pm::track::predictStatic(expected,
+                           pm::track::noOdometryVariances(params.tracking).asDiagonal());
+  pm::track::update(expected, own.pose, own.covariance * (inliers / 20.0));
+  EXPECT_NEAR(step.state.pose.x, expected.pose.x, 1e-12);
+  EXPECT_NEAR(step.state.pose.theta, expected.pose.theta, 1e-12);
+  EXPECT_TRUE(step.state.covariance.isApprox(expected.covariance, 1e-9));
+}
+
 // CONVENTIONS §11: the Tracker checks its params where it is made. What it throws names
 // the INI section and key, and the range in the file's units.
 std::string constructorError(const pm::track::TrackerParams& params) {
@@ -190,6 +228,10 @@ TEST(TrackerParams, CrossFieldConditionsNameTheKeyThatBreaksThem) {
   p.tracking.match_lc_m = 0.005;  // in [0, 100] but below the matcher's 0.01
   EXPECT_EQ(constructorError(p),
             "[tracking] match_lc_m: expected 0 (the [match] lc_m) or a value in [0.01, 100]");
+  p = {};
+  p.tracking.match_effective_points = 0.5;  // would scale every match up
+  EXPECT_EQ(constructorError(p),
+            "[tracking] match_effective_points: expected 0 (off) or a value in [1, 1e6]");
 }
 
 }  // namespace

@@ -62,6 +62,8 @@ class Tracker {
   StepResult addScan(double t, const PointCloud& points);
 
  private:
+  // The tracker's Perfect Match from a start, its P_match through effectivePoints().
+  match::MatchResult matchFrom(const PointCloud& points, const Pose2D& start);
   // The steps of addScan after the prediction and the match, in order. searchAfterGap
   // returns its note ("" when the prediction's own match stands).
   std::string searchAfterGap(const PointCloud& points, bool has_increment,

@@ -40,6 +40,14 @@ struct TrackingParams {
   // at Lc = 1 m and with 25 % at Lc = 0.3 m. A tracker starts within centimetres of the
   // minimum and needs the second more than the first (docs/accuracy.md, ablation).
   double match_lc_m = 0.0;
+  // Not in METHOD: P_match = K / d2E (METHOD §2) shrinks as 1/N with the N points that
+  // shape the cost's minimum, as if their errors were independent. Neighbouring beams
+  // share theirs (the same wall, the map's cells, the reference), so past a count the
+  // scan carries no more information: when > 0, a match with more inliers than this
+  // has its P_match scaled by inliers / match_effective_points (effectivePoints() of
+  // pm/track/tracker_rules.hpp; docs/accuracy.md, "Every config's NEES"). 0: METHOD §2
+  // as it is, P_match for every count.
+  double match_effective_points = 0.0;
 
   // ParamError for the first value out of range (pm/common/params.hpp).
   void validate() const;

@@ -107,6 +107,14 @@ struct Acceptance {
   }
 };
 
+// [tracking] match_effective_points: a match with more inliers (inlier_fraction x
+// points_used) than match_effective_points has its P_match scaled by inliers /
+// match_effective_points, the information K / d2E of METHOD §2 held at that count
+// instead of growing with every neighbouring beam. Off (0), a match with no more inliers
+// than that, or a failed match: unchanged. Each fresh match of the tracker goes through
+// it once, before the gate of the odometry check sees it.
+void effectivePoints(match::MatchResult& m, const TrackingParams& params);
+
 // ---- After a gap ---------------------------------------------------------------------
 
 // docs/odometry-faults.md, "after a gap": the prediction holds the odometry of the whole
