@@ -17,7 +17,7 @@ void OdometryCheckParams::validate() const {
   // > 0: rule 2 divides by the interval (a 0 made every increment NaN m/s).
   checkRange("min_step_dt_s", min_step_dt_s, 1e-3, 10.0);
   // Down to 1e-4: a config whose covariance is calibrated by a factor F states the gate
-  // as the chi-square quantile / F (configs/radish.ini: 16.27 / 861).
+  // as the chi-square quantile / F (configs/radish.ini: 16.27 / 650).
   checkRange("gate_chi2", gate_chi2, 1e-4, 1e6);
   checkRange("still_xy_m", still_xy_m, 0.0, 1.0);
   checkDegrees("still_theta_deg", still_theta_rad, 0.0, 90.0);
