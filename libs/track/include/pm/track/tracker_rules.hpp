@@ -6,6 +6,7 @@
 //   ScanClock       the interval since the previous scan, and whether it ends a gap
 //   OdometryFeed    the odometry as it arrives: the step's increment, its timestamps
 //   predictStep     METHOD §3 prediction (static growth for a log without odometry)
+//   effectivePoints each match's P_match held at [tracking] match_effective_points inliers
 //   GapSearch       after a gap: the cheapest match of a grid of starts around it
 //   doubtIncrement  rules 1-3: timestamps, the robot's limits, the prediction's gate
 //   Recheck         a doubt matched again from the last corrected pose
