@@ -6,6 +6,7 @@
 //   ScanClock       the interval since the previous scan, and whether it ends a gap
 //   OdometryFeed    the odometry as it arrives: the step's increment, its timestamps
 //   predictStep     METHOD §3 prediction (static growth for a log without odometry)
+//   effectivePoints each match's P_match held at [tracking] match_effective_points inliers
 //   GapSearch       after a gap: the cheapest match of a grid of starts around it
 //   doubtIncrement  rules 1-3: timestamps, the robot's limits, the prediction's gate
 //   Recheck         a doubt matched again from the last corrected pose
@@ -106,6 +107,14 @@ struct Acceptance {
     return refusal(m, start) == Refusal::kNone;
   }
 };
+
+// [tracking] match_effective_points: a match with more inliers (inlier_fraction x
+// points_used) than match_effective_points has its P_match scaled by inliers /
+// match_effective_points, the information K / d2E of METHOD §2 held at that count
+// instead of growing with every neighbouring beam. Off (0), a match with no more inliers
+// than that, or a failed match: unchanged. Each fresh match of the tracker goes through
+// it once, before the gate of the odometry check sees it.
+void effectivePoints(match::MatchResult& m, const TrackingParams& params);
 
 // ---- After a gap ---------------------------------------------------------------------
 
