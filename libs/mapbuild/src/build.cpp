@@ -213,14 +213,30 @@ std::string inputTypesHelp() {
          "                             the free space at the robot's height\n";
 }
 
-double estimatedBuildBytes(std::size_t cells, double extra_bytes_per_cell) {
+double estimatedBuildBytes(std::size_t cells, double extra_bytes_per_cell,
+                           pm::field::FieldLayout layout) {
+  if (layout == pm::field::FieldLayout::kBlocks4) {
+    // occupancy 1 + capped squared distances in float 4 + blocks at most 4 x (32/31)^2 +
+    // the cells of a row of blocks; the file is streamed (measured: 7.3 bytes a cell on
+    // the 1 km² campus, docs/performance.md).
+    return double(cells) * (10.0 + extra_bytes_per_cell);
+  }
   // occupancy 1 + field 16 + EDT sites 1 + squared distances 8 + encoded file 17.
   return double(cells) * (43.0 + extra_bytes_per_cell);
 }
 
+pm::field::FieldLayout layoutFor(std::size_t cells, const BuildParams& p) {
+  if (p.field_layout) return *p.field_layout;
+  const double dense_mb = double(cells) * sizeof(pm::field::FieldCell) / (1024.0 * 1024.0);
+  return dense_mb <= kAutoDenseMaxMb ? pm::field::FieldLayout::kDense16
+                                     : pm::field::FieldLayout::kBlocks4;
+}
+
 void checkMemory(const pm::field::GridGeometry2D& g, const BuildParams& p,
                  const std::string& source, double extra_bytes_per_cell) {
-  const double need_mb = estimatedBuildBytes(g.cells(), extra_bytes_per_cell) / (1024.0 * 1024.0);
+  const double need_mb =
+      estimatedBuildBytes(g.cells(), extra_bytes_per_cell, layoutFor(g.cells(), p)) /
+      (1024.0 * 1024.0);
   if (g.width > 0 && g.height > 0 && need_mb <= p.max_memory_mb) return;
   std::ostringstream msg;
   msg << source << ": the map would be " << g.width << " x " << g.height << " cells at "
@@ -295,14 +311,15 @@ pm::mapfile::MapData buildMapFromGrid(SourceGrid grid, const BuildParams& p,
                      "(wrong thresholds, negate, or an empty log?)");
   }
   pm::mapfile::MapData map;
+  const pm::field::FieldLayout layout = layoutFor(grid.occupancy.geometry.cells(), p);
   map.field = pm::field::GridField2D::build(grid.occupancy,
-                                            pm::field::FieldParams{p.d_max_m, p.field_layout});
+                                            pm::field::FieldParams{p.d_max_m, layout});
   map.occupancy = std::move(grid.occupancy);
   map.meta.source = std::move(grid.description);
   map.meta.parameters = {{"input", fileName(path)},
                          {"resolution_m", num(map.occupancy.geometry.resolution)},
                          {"d_max_m", num(p.d_max_m)},
-                         {"field_layout", pm::field::toString(p.field_layout)},
+                         {"field_layout", pm::field::toString(layout)},
                          {"builder", "pm-map-build"}};
   for (auto& kv : grid.parameters) map.meta.parameters.push_back(std::move(kv));
   return map;

@@ -58,8 +58,9 @@ std::string help() {
          "  --origin X,Y         plain images: world position of the lower-left corner (m)\n"
          "  --d-max M            cap of the distance field in metres (default 2)\n"
          "  --field-layout L     2D field cells: blocks4 (4-byte cells in sparse 32 x 32\n"
-         "                       blocks, .pmmap version 3) or dense16 (16 bytes a cell,\n"
-         "                       version 2); default dense16 (docs/performance.md)\n"
+         "                       blocks, .pmmap version 3), dense16 (16 bytes a cell,\n"
+         "                       version 2) or auto (the default: dense16 while its cells\n"
+         "                       take at most 128 MB, blocks4 above; docs/performance.md)\n"
          "  --max-memory-mb N    refuse maps whose build would need more (default 2048)\n"
          "  --preview OUT.png    also write a picture of the field with a metre scale\n"
          "  --ros-yaml MAP.yaml  also write the occupancy grid as a ROS map_server map\n"
@@ -147,8 +148,14 @@ cli::CommandLine commandLine(Options& o) {
                 o.params.d_max_m = parseInRange("--d-max", v, 1e-3, 100.0);
               }))
       .option("--field-layout", build([&o](const std::string& v) {
-                if (!pm::field::parseFieldLayout(v, &o.params.field_layout)) {
-                  throw UsageError("--field-layout must be blocks4 or dense16, got \"" + v + "\"");
+                pm::field::FieldLayout layout{};
+                if (v == "auto") {
+                  o.params.field_layout.reset();
+                } else if (pm::field::parseFieldLayout(v, &layout)) {
+                  o.params.field_layout = layout;
+                } else {
+                  throw UsageError("--field-layout must be auto, blocks4 or dense16, got \"" + v +
+                                   "\"");
                 }
               }))
       .option("--max-memory-mb", build([&o](const std::string& v) {

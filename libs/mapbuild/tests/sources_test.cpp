@@ -383,6 +383,30 @@ TEST(SourceKind, ChosenByExtension) {
   EXPECT_THROW(sourceKindOf("noextension"), pm::io::InputError);
 }
 
+// The default layout follows the map's size: the dense cells up to 128 MB of them (8 Mi
+// cells of 16 bytes), the blocks above; a layout asked for is the layout built.
+TEST(Memory, TheAutomaticLayoutIsDenseUpTo128MBAndBlocksAbove) {
+  BuildParams p;
+  const std::size_t at_limit = std::size_t{128} << 20 >> 4;  // 8,388,608 cells
+  EXPECT_EQ(layoutFor(at_limit, p), pm::field::FieldLayout::kDense16);
+  EXPECT_EQ(layoutFor(at_limit + 1, p), pm::field::FieldLayout::kBlocks4);
+  EXPECT_EQ(layoutFor(403'200'000, p), pm::field::FieldLayout::kBlocks4);  // 1 km² at 0.05 m
+  p.field_layout = pm::field::FieldLayout::kDense16;
+  EXPECT_EQ(layoutFor(403'200'000, p), pm::field::FieldLayout::kDense16);
+  p.field_layout = pm::field::FieldLayout::kBlocks4;
+  EXPECT_EQ(layoutFor(100, p), pm::field::FieldLayout::kBlocks4);
+  // The blocks' build needs a quarter of the dense one's memory: a 1 km² site at 0.05 m
+  // passes a 4 GB limit with them and not with the dense cells (16.6 GB).
+  pm::field::GridGeometry2D g;
+  g.width = g.height = 20080;
+  g.resolution = 0.05;
+  p.max_memory_mb = 4096;
+  p.field_layout.reset();
+  EXPECT_NO_THROW(checkMemory(g, p, "campus.png"));
+  p.field_layout = pm::field::FieldLayout::kDense16;
+  EXPECT_THROW(checkMemory(g, p, "campus.png"), MemoryLimitError);
+}
+
 TEST(Memory, LimitMessageSaysHowMuchIsNeeded) {
   BuildParams p;
   p.max_memory_mb = 1;

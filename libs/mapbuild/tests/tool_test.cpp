@@ -93,6 +93,35 @@ TEST_F(MapBuildTool, BuildsAYamlMapAndInfoDescribesIt) {
   EXPECT_EQ(r.err, "");
 }
 
+// --field-layout: auto (the default) keeps a small map's dense cells, blocks4 writes the
+// sparse blocks (.pmmap version 3, its occupancy a view of the file), anything else is a
+// usage error naming the three values.
+TEST_F(MapBuildTool, TheFieldLayoutIsChosenBySizeOrAsAskedFor) {
+  writeRoomPgm("room.pgm");
+  const std::string yaml = writeYaml(
+      "room.yaml",
+      "image: room.pgm\nresolution: 0.05\norigin: [0, 0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  ToolRun r = run({yaml, "--out", path("auto.pmmap"), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const pm::mapfile::MapData a = pm::mapfile::readPmMap(path("auto.pmmap"));
+  EXPECT_EQ(a.field.layout(), pm::field::FieldLayout::kDense16);
+  r = run({yaml, "--out", path("blocks.pmmap"), "--field-layout", "blocks4", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const pm::mapfile::MapData b = pm::mapfile::readPmMap(path("blocks.pmmap"));
+  EXPECT_EQ(b.field.layout(), pm::field::FieldLayout::kBlocks4);
+  EXPECT_TRUE(b.occupancy.state.isView());
+  EXPECT_EQ(b.occupancy.state, a.occupancy.state);
+  r = run({"--info", path("blocks.pmmap")});
+  EXPECT_TRUE(has(r.out, "pmmap version 3")) << r.out;
+  EXPECT_TRUE(has(r.out, "field_layout: blocks4")) << r.out;
+  r = run({yaml, "--out", path("bad.pmmap"), "--field-layout", "sparse"});
+  EXPECT_NE(r.code, 0);
+  EXPECT_TRUE(has(r.err, "--field-layout must be auto, blocks4 or dense16, got \"sparse\""))
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("bad.pmmap")));
+}
+
 TEST_F(MapBuildTool, NumbersOutOfRangeNameTheOptionAndTheRange) {
   for (const auto& [opt, v, expected] :
        {std::tuple<std::string, std::string, std::string>{"--resolution", "1e-12",
@@ -173,13 +202,19 @@ TEST_F(MapBuildTool, EmptyMapHasNoOccupiedCell) {
 }
 
 TEST_F(MapBuildTool, FieldOverTheMemoryLimitSaysWhatItNeeds) {
-  const ToolRun r = run({PM_SOURCE_DIR "/configs/msl-field-official.ini", "--out", path("m.pmmap"),
+  ToolRun r = run({PM_SOURCE_DIR "/configs/msl-field-official.ini", "--out", path("m.pmmap"),
                      "--resolution", "0.002", "--max-memory-mb", "64"});
   EXPECT_EQ(r.code, 1);
-  // 12000 x 8000 cells at 43 bytes each is about 3936.8 MB.
+  // 12000 x 8000 cells: above 128 MB of dense cells the automatic layout is the blocks,
+  // 10 bytes a cell to build, about 915.5 MB.
   EXPECT_TRUE(has(r.err, "12000 x 8000 cells")) << r.err;
-  EXPECT_TRUE(has(r.err, "need about 3936.8 MB")) << r.err;
+  EXPECT_TRUE(has(r.err, "need about 915.5 MB")) << r.err;
   EXPECT_TRUE(has(r.err, "--max-memory-mb 64")) << r.err;
+  // The dense cells asked for: 43 bytes a cell, about 3936.8 MB.
+  r = run({PM_SOURCE_DIR "/configs/msl-field-official.ini", "--out", path("m.pmmap"),
+           "--resolution", "0.002", "--max-memory-mb", "64", "--field-layout", "dense16"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(has(r.err, "need about 3936.8 MB")) << r.err;
   expectOnlyInputs({});
 }
 

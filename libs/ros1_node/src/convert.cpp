@@ -13,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "pm/field/grid2d.hpp"
@@ -169,7 +170,7 @@ mapbuild::SourceGrid fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg,
     if (msg.data[i] == 100) local[i] = field::kOccupied;
   }
   mapbuild::SourceGrid out;
-  out.occupancy = mapbuild::placeLocalGrid(local, w, h, cell, origin, res);
+  out.occupancy = mapbuild::placeLocalGrid(std::move(local), w, h, cell, origin, res);
   out.description = "ROS OccupancyGrid from " + source + " (" + std::to_string(w) + " x " +
                     std::to_string(h) + " cells at " + std::to_string(cell) + " m)";
   return out;

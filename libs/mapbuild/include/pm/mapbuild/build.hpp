@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <functional>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,8 +44,9 @@ struct BuildParams {
   double origin_y_m = 0.0;
   double d_max_m = 2.0;  // METHOD §1: >= Lc
   // How a 2D field keeps its cells (pm::field::FieldLayout; docs/performance.md
-  // "Scaling"); an OctoMap's 3D field is always 4-byte voxels.
-  pm::field::FieldLayout field_layout = pm::field::FieldParams{}.layout;
+  // "Scaling"); empty = by the map's size (layoutFor). An OctoMap's 3D field is always
+  // 4-byte voxels.
+  std::optional<pm::field::FieldLayout> field_layout;
   double max_memory_mb = 2048.0;
   double occupied_thresh = 0.65;  // MRPT grids: occupancy probability thresholds
   double free_thresh = 0.196;
@@ -60,7 +62,15 @@ class MemoryLimitError : public std::runtime_error {
 
 // Bytes a build of this many cells needs at its peak (occupancy, field, EDT scratch,
 // encoded file), plus extra_bytes_per_cell for source-specific buffers.
-double estimatedBuildBytes(std::size_t cells, double extra_bytes_per_cell = 0.0);
+double estimatedBuildBytes(std::size_t cells, double extra_bytes_per_cell = 0.0,
+                           pm::field::FieldLayout layout = pm::field::FieldLayout::kDense16);
+
+// The layout a build of `cells` cells gets: params.field_layout when given, else the dense
+// cells while they take at most kAutoDenseMaxMb (every Radish building, a 140 x 140 m
+// floor at 0.05 m: exact cells, memory no concern) and the sparse quantised blocks above
+// (a campus, a logistics hall: docs/performance.md, "Scaling").
+constexpr double kAutoDenseMaxMb = 128.0;
+pm::field::FieldLayout layoutFor(std::size_t cells, const BuildParams& params);
 // Throws MemoryLimitError when estimatedBuildBytes exceeds params.max_memory_mb.
 void checkMemory(const pm::field::GridGeometry2D& g, const BuildParams& params,
                  const std::string& source, double extra_bytes_per_cell = 0.0);
