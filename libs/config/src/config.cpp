@@ -190,6 +190,9 @@ void readGlobal(io::ConfigReader& r, global::GlobalParams& g) {
   r.get(s, "margin_ratio", g.margin_ratio);
   r.get(s, "margin_window_s", g.margin_window_s);
   r.get(s, "margin_min_time_s", g.margin_min_time_s);
+  r.get(s, "window_scans", g.window_scans);
+  r.get(s, "window_max_age_s", g.window_max_age_s);
+  r.get(s, "window_match", g.window_match);
   r.get(s, "polish_radius_m", g.polish_radius_m);
   r.get(s, "polish_step_m", g.polish_step_m);
   r.getDegrees(s, "polish_heading_deg", g.polish_heading_rad);

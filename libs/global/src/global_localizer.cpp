@@ -558,6 +558,8 @@ void GlobalLocalizer::begin(std::vector<Eigen::Vector2d> positions, std::optiona
   decision_.reset();
   held_ = 0;
   odom_last_cycle_ = odom_latest_;
+  window_.clear();  // a restart elsewhere (the background search) is no continuation
+  use_window_ = false;
 }
 
 void GlobalLocalizer::addOdometry(double /*t*/, const Pose2D& odometry) {
@@ -786,6 +788,8 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   }
   const bool empty_scan = points.cols() == 0;
   choosePoints(points, out);
+  use_window_ = !empty_scan && composeWindow(t, subset_, per_scan_, window_cloud_);
+  if (use_window_) out.points = static_cast<std::size_t>(window_cloud_.cols());
 
   const CycleContext cycle{t, dt, with_compass_ ? freshCompass(t) : std::nullopt};
   CycleKills kills{&out, &params_};
@@ -811,6 +815,7 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
                         : (converged_ ? GlobalPhase::kScoring : GlobalPhase::kConverging);
   out.decision = decision_;
   if (!decision_) restartIfStuck(t, kills.killed, points, out);
+  rememberScan(t, points);
   return out;
 }
 
@@ -857,7 +862,70 @@ void GlobalLocalizer::choosePoints(const PointCloud& points, GlobalCycle& out) {
     n = std::min(n, static_cast<std::size_t>(params_.max_points_per_hypothesis));
   }
   evenSubset(points, n, subset_);
+  per_scan_ = n;
   out.points = std::min(n, all_points);
+}
+
+// The older scans' points x_j in the robot frame of their time j land in this scan's
+// frame at between(o_now, o_j) (+) x_j, o the odometry poses: the robot's motion between
+// the two scans as its odometry measured it. A hypothesis' pose (+) that is where the
+// point would be in the map if the hypothesis is the robot.
+bool GlobalLocalizer::composeWindow(double t, const PointCloud& current, std::size_t per_scan,
+                                    PointCloud& out) const {
+  if (window_.empty() || !odom_latest_) return false;
+  std::vector<const WindowScan*> older;
+  for (const WindowScan& w : window_) {
+    if (t - w.t <= params_.window_max_age_s) older.push_back(&w);
+  }
+  if (older.empty()) return false;
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < current.cols(); ++i) n += current.col(i).allFinite();
+  std::vector<PointCloud> parts(older.size());
+  for (std::size_t j = 0; j < older.size(); ++j) {
+    const PointCloud& all = older[j]->points;
+    evenSubset(all, per_scan > 0 ? per_scan : static_cast<std::size_t>(all.cols()), parts[j]);
+    n += parts[j].cols();
+  }
+  out.resize(3, n);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < current.cols(); ++i) {
+    if (current.col(i).allFinite()) out.col(k++) = current.col(i);
+  }
+  for (std::size_t j = 0; j < older.size(); ++j) {
+    const Pose2D rel = between(*odom_latest_, older[j]->odometry);
+    const double c = std::cos(rel.theta), s = std::sin(rel.theta);
+    for (Eigen::Index i = 0; i < parts[j].cols(); ++i) {
+      const auto p = parts[j].col(i);
+      out.col(k++) << static_cast<float>(rel.x + c * p.x() - s * p.y()),
+          static_cast<float>(rel.y + s * p.x() + c * p.y()), p.z();
+    }
+  }
+  return true;
+}
+
+// Only scans with odometry (without it the older scans cannot be placed) and with points;
+// at most window_scans - 1 are kept, the current scan being the window's last.
+void GlobalLocalizer::rememberScan(double t, const PointCloud& points) {
+  if (params_.window_scans <= 1) return;
+  if (!odom_latest_) {
+    window_.clear();
+    return;
+  }
+  if (points.cols() == 0) return;
+  WindowScan w;
+  w.t = t;
+  w.odometry = *odom_latest_;
+  w.points.resize(3, points.cols());
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    if (points.col(i).allFinite()) w.points.col(n++) = points.col(i);
+  }
+  w.points.conservativeResize(3, n);
+  window_.push_back(std::move(w));
+  while (window_.size() > static_cast<std::size_t>(params_.window_scans - 1) ||
+         (!window_.empty() && t - window_.front().t > params_.window_max_age_s)) {
+    window_.pop_front();
+  }
 }
 
 // Per hypothesis: the compass rule (METHOD §4.2.1), odometry propagation with the model
@@ -882,13 +950,21 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
     track::predict(s, inc, odometry_params_);
     h.pose = s.pose;
     if (empty_scan) return KillReason::kNone;
-    const match::MatchResult r = matcher.match(*field_, subset_, h.pose);
+    const bool match_window = use_window_ && params_.window_match;
+    const match::MatchResult r = matcher.match(*field_, match_window ? window_cloud_ : subset_, h.pose);
     if (r.status == match::MatchStatus::kOutsideMap) return KillReason::kOutsideMap;
     if (!r.ok()) return KillReason::kNone;
     h.pose = r.pose;
     h.cost = r.cost;
     h.inlier_fraction = static_cast<float>(r.inlier_fraction);
-    const double mean = r.points_used ? r.cost / static_cast<double>(r.points_used) : 0.0;
+    std::size_t used = r.points_used;
+    if (use_window_ && !match_window) {  // the costs on the window at the matched pose
+      const match::CostAndGradient e = matcher.evaluate(*field_, window_cloud_, h.pose, false);
+      used = static_cast<std::size_t>(window_cloud_.cols());
+      h.cost = e.cost;
+      h.inlier_fraction = static_cast<float>(static_cast<double>(e.inliers) / static_cast<double>(used));
+    }
+    const double mean = used ? h.cost / static_cast<double>(used) : 0.0;
     if (h.mean_cost_filtered < 0) {
       h.mean_cost_filtered = static_cast<float>(mean);
     } else {
@@ -959,7 +1035,10 @@ void GlobalLocalizer::decide(std::size_t index, const PointCloud& points, Global
   Hypothesis* chosen = &live_[index];
   GlobalDecision d;
   std::string why;
-  if (polish(*chosen, points, &d, &why)) {
+  // With the window, the polish and its local check weigh every point of it too.
+  PointCloud window;
+  const bool windowed = use_window_ && composeWindow(last_t_.value_or(0.0), points, 0, window);
+  if (polish(*chosen, windowed ? window : points, &d, &why)) {
     chosen->state = HypothesisState::kChosen;
     d.held = held_;
     decision_ = d;

@@ -32,6 +32,8 @@ void GlobalParams::validate() const {
   checkRange("margin_ratio", margin_ratio, 0.0, 1.0);
   checkRange("margin_window_s", margin_window_s, 0.0, 3600.0);
   checkRange("margin_min_time_s", margin_min_time_s, 0.0, 3600.0);
+  checkRange("window_scans", window_scans, 1, 100);
+  checkRange("window_max_age_s", window_max_age_s, 0.0, 60.0);
   checkRange("polish_radius_m", polish_radius_m, 0.0, 5.0);
   checkRange("polish_step_m", polish_step_m, 0.001, 5.0);
   checkDegrees("polish_heading_deg", polish_heading_rad, 0.0, 180.0);

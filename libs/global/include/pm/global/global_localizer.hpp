@@ -5,6 +5,7 @@
 // per scan, odometry and compass as they arrive); no I/O, no clock. docs/global-localisation.md.
 
 #include <Eigen/Core>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -86,6 +87,14 @@ class GlobalLocalizer {
   track::OdometryIncrement takeOdometryIncrement();
   bool layWhenReady(double t, const PointCloud& points, GlobalCycle& out);
   void choosePoints(const PointCloud& points, GlobalCycle& out);
+  // The window of scans (GlobalParams::window_scans). composeWindow: `current` (the
+  // scan of time t, or its subset), then per_scan points (0: all) of every older scan
+  // within window_max_age_s, composed into the current robot frame by the odometry; false
+  // when there is no older scan (then `current` alone is used). rememberScan: the cycle's
+  // scan joins the window for the next cycles.
+  bool composeWindow(double t, const PointCloud& current, std::size_t per_scan,
+                     PointCloud& out) const;
+  void rememberScan(double t, const PointCloud& points);
   void updateHypotheses(const CycleContext& cycle, const track::OdometryIncrement& inc,
                         bool empty_scan, CycleKills& kills);
   std::size_t merge(GlobalCycle& out);
@@ -126,6 +135,19 @@ class GlobalLocalizer {
   std::optional<std::pair<double, double>> compass_;  // (t, heading in the map frame)
 
   PointCloud subset_;
+  std::size_t per_scan_ = 0;  // points of each scan this cycle (choosePoints)
+
+  // The last window_scans scans with the odometry at each, the newest (this cycle's) last,
+  // and this cycle's window cloud: its points, then the older scans' composed into the
+  // robot frame of this scan.
+  struct WindowScan {
+    double t = 0.0;
+    Pose2D odometry;
+    PointCloud points;  // finite points only
+  };
+  std::deque<WindowScan> window_;
+  PointCloud window_cloud_;
+  bool use_window_ = false;  // this cycle: window_cloud_ holds older scans' points
 };
 
 }  // namespace pm::global

@@ -95,6 +95,23 @@ struct GlobalParams {
   double margin_window_s = 1.0;
   double margin_min_time_s = 2.0;
 
+  // Extension (issue 27), a window of scans: the hypotheses' match and costs use the
+  // last window_scans scans at once, not the current one alone. Each older scan's points
+  // (evenly subsampled like the current scan's, the same count) are composed into the
+  // current robot frame by the odometry between the two scans and put beside the current
+  // scan's, so that a hypothesis that fits this scan but not where the robot was a moment
+  // ago loses: a few seconds of driving separate look-alike places in one cycle instead
+  // of over many. Scans older than window_max_age_s (log time) are left out (odometry
+  // drifts; a log may pause). window_match = false: the match uses the current scan alone
+  // and only the costs (and inlier fraction) the window. The polish and local check of a
+  // decision use every point of the window. 1 = the current scan alone (the cycle before
+  // issue 27's window, bit for bit). The window starts empty at start() and holds only
+  // scans with odometry (without it, the current scan alone).
+  // The values: bench/decide (docs/global-localisation.md, "Scoring a window of scans").
+  int window_scans = 1;
+  double window_max_age_s = 3.0;
+  bool window_match = true;
+
   // Extension, polish and local check of the winner. A grid hypothesis stands for its
   // whole neighbourhood but may sit in a neighbouring, worse minimum, and a scan may not
   // fix the pose at all along a corridor. When a hypothesis reaches h_score, Perfect Match
