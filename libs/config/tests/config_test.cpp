@@ -110,6 +110,20 @@ TEST(Config, ThePriorRegionIsReadAndChecked) {
   EXPECT_NE(msg.find("prior_x_max_m"), std::string::npos) << msg;
 }
 
+// Issue 27: the window of scans' [global] keys are read, and a count out of range is an
+// error naming the key.
+TEST(Config, TheWindowOfScansKeysAreReadAndChecked) {
+  EXPECT_EQ(fromText("").localizer.global.window_scans, 1);
+  const LocalizeConfig c =
+      fromText("[global]\nwindow_scans = 10\nwindow_max_age_s = 2.5\nwindow_match = true\n");
+  EXPECT_EQ(c.localizer.global.window_scans, 10);
+  EXPECT_DOUBLE_EQ(c.localizer.global.window_max_age_s, 2.5);
+  EXPECT_TRUE(c.localizer.global.window_match);
+  const std::string msg =
+      test::thrownMessage<io::ConfigError>([] { fromText("[global]\nwindow_scans = 0\n"); });
+  EXPECT_NE(msg.find("window_scans"), std::string::npos) << msg;
+}
+
 // Issue 27: the background search's [background] keys are read (the angle in degrees), a
 // value out of range is an error naming the key, an unknown key one naming the section.
 TEST(Config, TheBackgroundSearchSectionIsReadAndChecked) {

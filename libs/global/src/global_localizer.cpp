@@ -866,6 +866,17 @@ void GlobalLocalizer::choosePoints(const PointCloud& points, GlobalCycle& out) {
   out.points = std::min(n, all_points);
 }
 
+void composeInto(const Pose2D& now, const Pose2D& then, const PointCloud& points,
+                 PointCloud& out, Eigen::Index at) {
+  const Pose2D rel = between(now, then);
+  const double c = std::cos(rel.theta), s = std::sin(rel.theta);
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    const auto p = points.col(i);
+    out.col(at + i) << static_cast<float>(rel.x + c * p.x() - s * p.y()),
+        static_cast<float>(rel.y + s * p.x() + c * p.y()), p.z();
+  }
+}
+
 // The older scans' points x_j in the robot frame of their time j land in this scan's
 // frame at between(o_now, o_j) (+) x_j, o the odometry poses: the robot's motion between
 // the two scans as its odometry measured it. A hypothesis' pose (+) that is where the
@@ -892,13 +903,8 @@ bool GlobalLocalizer::composeWindow(double t, const PointCloud& current, std::si
     if (current.col(i).allFinite()) out.col(k++) = current.col(i);
   }
   for (std::size_t j = 0; j < older.size(); ++j) {
-    const Pose2D rel = between(*odom_latest_, older[j]->odometry);
-    const double c = std::cos(rel.theta), s = std::sin(rel.theta);
-    for (Eigen::Index i = 0; i < parts[j].cols(); ++i) {
-      const auto p = parts[j].col(i);
-      out.col(k++) << static_cast<float>(rel.x + c * p.x() - s * p.y()),
-          static_cast<float>(rel.y + s * p.x() + c * p.y()), p.z();
-    }
+    composeInto(*odom_latest_, older[j]->odometry, parts[j], out, k);
+    k += parts[j].cols();
   }
   return true;
 }

@@ -50,6 +50,12 @@ TEST(GlobalParams, AValueOutOfRangeThrowsFromTheConstructorWithItsKey) {
   p = {};
   p.first_cycle_screen_resolution_m = 0.01;  // 0 is "the map's field"
   EXPECT_NE(constructorError(p).find("first_cycle_screen_resolution_m"), std::string::npos);
+  p = {};
+  p.window_scans = 0;  // 1 is the current scan alone
+  EXPECT_EQ(constructorError(p), "window_scans = 0: expected an integer in [1, 100]");
+  p = {};
+  p.window_max_age_s = -1.0;
+  EXPECT_EQ(constructorError(p), "window_max_age_s = -1: expected a value in [0, 60]");
   // The matcher's and the odometry model's params are checked too.
   match::MatchParams m;
   m.lc_m = 0.0;

@@ -30,6 +30,12 @@ std::vector<Eigen::Vector2d> gridPositions(const std::vector<Eigen::Vector2d>& f
                                            const field::DistanceField& field,
                                            const GlobalParams& params);
 
+// The window of scans (GlobalParams::window_scans): the points of a scan taken at odometry
+// pose `then`, in the robot frame of that time, appended to `out` from column `at` on in
+// the robot frame at odometry pose `now` (between(now, then) (+) point; z is kept).
+void composeInto(const Pose2D& now, const Pose2D& then, const PointCloud& points,
+                 PointCloud& out, Eigen::Index at);
+
 class GlobalLocalizer {
  public:
   // `field` must outlive the localiser. The odometry model propagates the hypotheses

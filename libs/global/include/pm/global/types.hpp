@@ -102,15 +102,16 @@ struct GlobalParams {
   // scan's, so that a hypothesis that fits this scan but not where the robot was a moment
   // ago loses: a few seconds of driving separate look-alike places in one cycle instead
   // of over many. Scans older than window_max_age_s (log time) are left out (odometry
-  // drifts; a log may pause). window_match = false: the match uses the current scan alone
-  // and only the costs (and inlier fraction) the window. The polish and local check of a
+  // drifts; a log may pause). The match uses the current scan alone and the costs (and
+  // inlier fraction) the window, at the matched pose; window_match = true matches on the
+  // window too (measured slower and costlier, see the docs). The polish and local check of a
   // decision use every point of the window. 1 = the current scan alone (the cycle before
   // issue 27's window, bit for bit). The window starts empty at start() and holds only
   // scans with odometry (without it, the current scan alone).
   // The values: bench/decide (docs/global-localisation.md, "Scoring a window of scans").
   int window_scans = 1;
   double window_max_age_s = 3.0;
-  bool window_match = true;
+  bool window_match = false;
 
   // Extension, polish and local check of the winner. A grid hypothesis stands for its
   // whole neighbourhood but may sit in a neighbouring, worse minimum, and a scan may not
