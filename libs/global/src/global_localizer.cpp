@@ -957,7 +957,8 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
     h.pose = s.pose;
     if (empty_scan) return KillReason::kNone;
     const bool match_window = use_window_ && params_.window_match;
-    const match::MatchResult r = matcher.match(*field_, match_window ? window_cloud_ : subset_, h.pose);
+    const match::MatchResult r =
+        matcher.match(*field_, match_window ? window_cloud_ : subset_, h.pose);
     if (r.status == match::MatchStatus::kOutsideMap) return KillReason::kOutsideMap;
     if (!r.ok()) return KillReason::kNone;
     h.pose = r.pose;
@@ -968,7 +969,8 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
       const match::CostAndGradient e = matcher.evaluate(*field_, window_cloud_, h.pose, false);
       used = static_cast<std::size_t>(window_cloud_.cols());
       h.cost = e.cost;
-      h.inlier_fraction = static_cast<float>(static_cast<double>(e.inliers) / static_cast<double>(used));
+      h.inlier_fraction =
+          static_cast<float>(static_cast<double>(e.inliers) / static_cast<double>(used));
     }
     const double mean = used ? h.cost / static_cast<double>(used) : 0.0;
     if (h.mean_cost_filtered < 0) {

@@ -28,8 +28,9 @@ std::vector<GlobalCycle> runRooms(const GlobalParams& gp, double max_s) {
   g.start(rooms().occ, {}, /*use_compass=*/false);
   for (std::size_t k = 0; k < p.size() && p[k].t - p[0].t <= max_s; ++k) {
     g.addOdometry(p[k].t, p[k].odometry);
-    cycles.push_back(g.addScan(p[k].t, sim::simulateScan(rooms().world, p[k].truth,
-                                                         test::scanParams(static_cast<std::uint32_t>(k)))));
+    const auto seed = static_cast<std::uint32_t>(k);
+    cycles.push_back(
+        g.addScan(p[k].t, sim::simulateScan(rooms().world, p[k].truth, test::scanParams(seed))));
     if (cycles.back().decision) break;
   }
   return cycles;
