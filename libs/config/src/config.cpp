@@ -234,7 +234,9 @@ void readLost(io::ConfigReader& r, localize::LostParams& l) {
   r.validate(s, [&] { l.validate(); });
 }
 
-void readBackground(io::ConfigReader& r, localize::BackgroundParams& b) {
+// After [global]: the search's overrides are checked against the [global] they override.
+void readBackground(io::ConfigReader& r, const global::GlobalParams& g,
+                    localize::BackgroundParams& b) {
   const std::string s = "background";
   r.get(s, "enabled", b.enabled);
   r.get(s, "suspect_fit", b.suspect_fit);
@@ -246,7 +248,13 @@ void readBackground(io::ConfigReader& r, localize::BackgroundParams& b) {
   r.get(s, "confirm_scans", b.confirm_scans);
   r.get(s, "min_distance_m", b.min_distance_m);
   r.getDegrees(s, "min_angle_deg", b.min_angle_rad);
-  r.validate(s, [&] { b.validate(); });
+  r.get(s, "min_points_per_hypothesis", b.min_points_per_hypothesis);
+  r.get(s, "max_iterations_per_cycle", b.max_iterations_per_cycle);
+  r.get(s, "headings_without_compass", b.headings_without_compass);
+  r.validate(s, [&] {
+    b.validate();
+    localize::searchGlobalParams(g, b).validate();
+  });
 }
 
 // [lut], [mirror], [scan]: an MSL camera (docs/msl.md), present with a [mirror] section.
@@ -278,7 +286,7 @@ void readConfig(io::ConfigReader& r, LocalizeConfig& c) {
   readMatch(r, c.localizer.tracking.match);
   readGlobal(r, c.localizer.global);
   readLost(r, c.localizer.lost);
-  readBackground(r, c.localizer.background);
+  readBackground(r, c.localizer.global, c.localizer.background);
   readCamera(r, c);
 }
 

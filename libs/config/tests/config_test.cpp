@@ -12,6 +12,7 @@
 #include "pm/config/config.hpp"
 #include "pm/evaluation/reference_compass.hpp"
 #include "pm/io/error.hpp"
+#include "pm/localize/background_search.hpp"
 #include "pm_test_util.hpp"
 
 namespace pm::config {
@@ -149,6 +150,37 @@ TEST(Config, TheBackgroundSearchSectionIsReadAndChecked) {
   msg = test::thrownMessage<io::ConfigError>([] { fromText("[background]\nfit_gian = 0.3\n"); });
   EXPECT_NE(msg.find("fit_gian"), std::string::npos) << msg;
   EXPECT_NE(msg.find("[background]"), std::string::npos) << msg;
+}
+
+// The search's own share of work: absent or 0 leaves [global]'s values to it, a value
+// overrides them for the search only, and an override that breaks [global]'s rules (more
+// points than its cap) is an error in [background].
+TEST(Config, TheBackgroundSearchOverridesTheGlobalWorkForItselfOnly) {
+  const LocalizeConfig plain = fromText("[global]\nmin_points_per_hypothesis = 30\n");
+  const global::GlobalParams unchanged =
+      localize::searchGlobalParams(plain.localizer.global, plain.localizer.background);
+  EXPECT_EQ(unchanged.min_points_per_hypothesis, 30);
+  EXPECT_EQ(unchanged.max_iterations_per_cycle, 25);
+  EXPECT_EQ(unchanged.headings_without_compass, 12);
+  const LocalizeConfig c = fromText(
+      "[global]\nmin_points_per_hypothesis = 30\n[background]\nmin_points_per_hypothesis = 80\n"
+      "max_iterations_per_cycle = 40\nheadings_without_compass = 0\n");
+  const global::GlobalParams g =
+      localize::searchGlobalParams(c.localizer.global, c.localizer.background);
+  EXPECT_EQ(c.localizer.global.min_points_per_hypothesis, 30);  // [global] itself unchanged
+  EXPECT_EQ(g.min_points_per_hypothesis, 80);
+  EXPECT_EQ(g.max_iterations_per_cycle, 40);
+  EXPECT_EQ(g.headings_without_compass, 12);
+  std::string msg = test::thrownMessage<io::ConfigError>(
+      [] { fromText("[background]\nheadings_without_compass = -1\n"); });
+  EXPECT_NE(msg.find("headings_without_compass"), std::string::npos) << msg;
+  msg = test::thrownMessage<io::ConfigError>([] {
+    fromText(
+        "[global]\nmax_points_per_hypothesis = 50\n"
+        "[background]\nmin_points_per_hypothesis = 80\n");
+  });
+  EXPECT_NE(msg.find("[background]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("max_points_per_hypothesis"), std::string::npos) << msg;
 }
 
 // The reference compass is not the localiser's: readConfig leaves [compass] to its own

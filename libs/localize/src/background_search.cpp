@@ -16,6 +16,21 @@ void BackgroundParams::validate() const {
   checkRange("confirm_scans", confirm_scans, 1, 1000);
   checkRange("min_distance_m", min_distance_m, 0.0, 1000.0);
   checkRange("min_angle_deg", rad2deg(min_angle_rad), 0.0, 180.0);
+  checkRange("min_points_per_hypothesis", min_points_per_hypothesis, 0, 1000000);
+  checkRange("max_iterations_per_cycle", max_iterations_per_cycle, 0, 100000);
+  checkRange("headings_without_compass", headings_without_compass, 0, 3600);
+}
+
+global::GlobalParams searchGlobalParams(const global::GlobalParams& global,
+                                        const BackgroundParams& background) {
+  global::GlobalParams g = global;
+  const auto over = [](int& value, int override_value) {
+    if (override_value > 0) value = override_value;
+  };
+  over(g.min_points_per_hypothesis, background.min_points_per_hypothesis);
+  over(g.max_iterations_per_cycle, background.max_iterations_per_cycle);
+  over(g.headings_without_compass, background.headings_without_compass);
+  return g;
 }
 
 double scanFit(match::PerfectMatcher& checker, const field::DistanceField& field,
@@ -35,7 +50,7 @@ BackgroundSearch::BackgroundSearch(const field::DistanceField& field,
       occupancy_(&occupancy),
       params_(params),
       checker_(match),
-      global_(field, global, match, odometry) {}
+      global_(field, searchGlobalParams(global, params), match, odometry) {}
 
 bool BackgroundSearch::far(const Pose2D& a, const Pose2D& b) const {
   return std::hypot(a.x - b.x, a.y - b.y) > params_.min_distance_m ||

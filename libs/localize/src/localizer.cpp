@@ -26,7 +26,11 @@ void LocalizerParams::validate() const {
   tracking.validate();  // names its sections itself
   inSection("global", [&] { global.validate(); });
   inSection("lost", [&] { lost.validate(); });
-  inSection("background", [&] { background.validate(); });
+  inSection("background", [&] {
+    background.validate();
+    // The overrides must leave [global]'s rules valid (e.g. under its max_points_per_hypothesis).
+    searchGlobalParams(global, background).validate();
+  });
 }
 
 const char* toString(LocalizerState s) {

@@ -42,10 +42,20 @@ struct BackgroundParams {
   int confirm_scans = 3;
   double min_distance_m = 1.0;
   double min_angle_rad = 0.349065850398866;  // 20 degrees (min_angle_deg in the file)
+  // The search's own share of work, where it differs from the initial global localisation's
+  // ([global]); 0 = the [global] value. Without a compass the search's hypotheses separate
+  // sooner on more points each (docs/global-localisation.md "The background search").
+  int min_points_per_hypothesis = 0;
+  int max_iterations_per_cycle = 0;
+  int headings_without_compass = 0;
 
   // ParamError for the first value out of range (pm/common/params.hpp).
   void validate() const;
 };
+
+// The [global] rules the background search runs: `global` with the search's overrides.
+global::GlobalParams searchGlobalParams(const global::GlobalParams& global,
+                                        const BackgroundParams& background);
 
 // What one step of the search concluded.
 struct BackgroundVerdict {
