@@ -185,12 +185,13 @@ TEST(RadishGlobal, IntelKidnappedRobotRecoversWithin20s) {
 }
 
 // Issue 27's kidnap figures on 10 splices spread over each log (spreadSplices; the same
-// as bench/decide/kidnap_times): with the background search (the default) the LOST comes
-// within 1 s in at least 9 of 10 with the compass and 8 of 10 without (measured 10 and 8
-// on both logs: without a compass the search's hypotheses need more cycles before one is
-// clearly the best, docs/global-localisation.md), never later than with the LOST rules
-// alone (the oracle: until the first LOST the tracker does not see the search), the right
-// pose again within a median of 5 s, and no wrong pose published after the LOST.
+// as bench/decide/kidnap_times): with the background search (radish.ini's, which gives the
+// search 80 points per hypothesis) the LOST comes within 1 s in at least 9 of 10 in both
+// modes, issue 27's target (measured 10 of 10 on both logs in both modes; with the [global]
+// 24 points, 8 of 10 without a compass, docs/global-localisation.md), never later than
+// with the LOST rules alone (the oracle: until the first LOST the tracker does not see the
+// search), the right pose again within a median of 5 s, and no wrong pose published after
+// the LOST.
 void checkKidnaps(const RadishData& d) {
   const std::vector<SpliceScans> splices = spreadSplices(d, 10);
   ASSERT_EQ(splices.size(), 10u);
@@ -218,7 +219,7 @@ void checkKidnaps(const RadishData& d) {
     std::printf("%s, %s: LOST within 1 s in %d of 10, right again after a median %.1f s\n",
                 d.name.c_str(), use_compass ? "reference compass" : "no compass", within_1s,
                 median);
-    EXPECT_GE(within_1s, use_compass ? 9 : 8);
+    EXPECT_GE(within_1s, 9);
     EXPECT_LE(median, 5.0);
   }
 }
