@@ -50,7 +50,24 @@ BackgroundSearch::BackgroundSearch(const field::DistanceField& field,
       occupancy_(&occupancy),
       params_(params),
       checker_(match),
-      global_(field, searchGlobalParams(global, params), match, odometry) {}
+      global_(field, global, match, odometry) {
+  const global::GlobalParams without = searchGlobalParams(global, params);
+  if (without.min_points_per_hypothesis != global.min_points_per_hypothesis ||
+      without.max_iterations_per_cycle != global.max_iterations_per_cycle ||
+      without.headings_without_compass != global.headings_without_compass) {
+    without_compass_.emplace(field, without, match, odometry);
+  }
+}
+
+void BackgroundSearch::addOdometry(double t, const Pose2D& odometry) {
+  global_.addOdometry(t, odometry);
+  if (without_compass_) without_compass_->addOdometry(t, odometry);
+}
+
+void BackgroundSearch::addCompass(double t, double heading_rad) {
+  global_.addCompass(t, heading_rad);
+  if (without_compass_) without_compass_->addCompass(t, heading_rad);
+}
 
 bool BackgroundSearch::far(const Pose2D& a, const Pose2D& b) const {
   return std::hypot(a.x - b.x, a.y - b.y) > params_.min_distance_m ||
@@ -82,10 +99,12 @@ BackgroundVerdict BackgroundSearch::step(double t, const PointCloud& points, con
   if (!running_) {
     if (v.tracked_fit >= params_.suspect_fit || (quiet_until_ && t < *quiet_until_)) return v;
     // The grid is the map's, laid once: a start walks the whole map.
-    if (global_.started()) {
-      global_.startAgain(tracked, use_compass);
+    use_without_ = !use_compass && without_compass_.has_value();
+    global::GlobalLocalizer& g = active();
+    if (g.started()) {
+      g.startAgain(tracked, use_compass);
     } else {
-      global_.start(*occupancy_, tracked, use_compass);
+      g.start(*occupancy_, tracked, use_compass);
     }
     running_ = true;
     with_compass_ = use_compass;
@@ -93,7 +112,7 @@ BackgroundVerdict BackgroundSearch::step(double t, const PointCloud& points, con
     calm_since_.reset();
     ++starts_;
   }
-  const global::GlobalCycle c = global_.addScan(t, points);
+  const global::GlobalCycle c = active().addScan(t, points);
   ++cycles_;
   if (c.decision) {
     // Its own rules chose: a place away from the tracked pose that beats it is the kidnap;

@@ -168,6 +168,41 @@ TEST(LocalizerSim, TheBackgroundSearchNoticesAKidnapWithinASecond) {
   }
 }
 
+// [background]'s overrides of [global] are for a search without a compass: with the compass
+// the kidnapped run is the same step for step as without overrides (the oracle; this
+// fails if they apply with the compass too, the iterations change its cycles); without it
+// the search does run on them (the steps differ) and still notices the kidnap within a
+// second. The overrides are cheap ones for the rooms world, not radish.ini's.
+TEST(LocalizerSim, TheBackgroundSearchsOverridesAreForASearchWithoutACompass) {
+  LocalizerParams more;
+  more.background.min_points_per_hypothesis = 80;
+  more.background.max_iterations_per_cycle = 30;
+  for (bool use_compass : {true, false}) {
+    Localizer plain(rooms().field, rooms().occ, LocalizerParams{});
+    Localizer over(rooms().field, rooms().occ, more);
+    plain.startTracking(path()[100].truth, use_compass);
+    over.startTracking(path()[100].truth, use_compass);
+    const std::optional<double> bias = use_compass ? std::optional<double>(0.0) : std::nullopt;
+    const LocalizerRun a = runLocalizer(plain, 100, 30.0, bias, 20.0, 600);
+    const LocalizerRun b = runLocalizer(over, 100, 30.0, bias, 20.0, 600);
+    ASSERT_EQ(a.steps.size(), b.steps.size());
+    bool same = true;
+    std::optional<double> lost_at;
+    for (std::size_t i = 0; i < a.steps.size(); ++i) {
+      const LocalizerStep& x = a.steps[i];
+      const LocalizerStep& y = b.steps[i];
+      same = same && x.state == y.state && x.note == y.note &&
+             x.estimate.pose.x == y.estimate.pose.x && x.estimate.pose.y == y.estimate.pose.y &&
+             x.estimate.pose.theta == y.estimate.pose.theta;
+      if (!lost_at && y.state == LocalizerState::kLost) lost_at = y.t - a.steps.front().t - 20.0;
+    }
+    EXPECT_EQ(same, use_compass) << "compass " << use_compass;
+    ASSERT_TRUE(lost_at) << "compass " << use_compass;
+    EXPECT_LE(*lost_at, 1.0) << "compass " << use_compass;
+    EXPECT_EQ(over.kidnaps(), 1) << "compass " << use_compass;
+  }
+}
+
 // A located robot among clutter the map does not hold (posts 0.1 m thick every 0.8 m off
 // the robot's way, as table and chair legs are): the tracked pose explains little of the scan, so the search runs, but no
 // place explains it clearly better, so nothing is declared and the track goes on.

@@ -42,9 +42,11 @@ struct BackgroundParams {
   int confirm_scans = 3;
   double min_distance_m = 1.0;
   double min_angle_rad = 0.349065850398866;  // 20 degrees (min_angle_deg in the file)
-  // The search's own share of work, where it differs from the initial global localisation's
-  // ([global]); 0 = the [global] value. Without a compass the search's hypotheses separate
-  // sooner on more points each (docs/global-localisation.md "The background search").
+  // The share of work of a search without a compass, where it differs from the initial
+  // global localisation's ([global]); 0 = the [global] value. Without a compass the search's
+  // hypotheses separate sooner on more points each; with one they separate within a cycle or
+  // two already, and the search with a compass keeps [global] as it is
+  // (docs/global-localisation.md "The background search").
   int min_points_per_hypothesis = 0;
   int max_iterations_per_cycle = 0;
   int headings_without_compass = 0;
@@ -53,7 +55,8 @@ struct BackgroundParams {
   void validate() const;
 };
 
-// The [global] rules the background search runs: `global` with the search's overrides.
+// The [global] rules a background search without a compass runs: `global` with the
+// search's overrides.
 global::GlobalParams searchGlobalParams(const global::GlobalParams& global,
                                         const BackgroundParams& background);
 
@@ -79,8 +82,8 @@ class BackgroundSearch {
                    const BackgroundParams& params, const global::GlobalParams& global,
                    const match::MatchParams& match, const track::OdometryModelParams& odometry);
 
-  void addOdometry(double t, const Pose2D& odometry) { global_.addOdometry(t, odometry); }
-  void addCompass(double t, double heading_rad) { global_.addCompass(t, heading_rad); }
+  void addOdometry(double t, const Pose2D& odometry);
+  void addCompass(double t, double heading_rad);
 
   // One tracking step: its scan, the tracker's pose this step and the fraction of the
   // scan that fits there (InliersAtEstimate::scanFit, scanFit's value). Starts the search
@@ -102,12 +105,16 @@ class BackgroundSearch {
   // Whether the search's best this cycle beats the tracked pose as a kidnap requires.
   bool beats(const PointCloud& points, const Pose2D& candidate, BackgroundVerdict& v);
   void calmDown(double t, double tracked_fit);
+  global::GlobalLocalizer& active() { return use_without_ ? *without_compass_ : global_; }
 
   const field::DistanceField* field_;
   const field::OccupancyGrid2D* occupancy_;
   BackgroundParams params_;
   match::PerfectMatcher checker_;
-  global::GlobalLocalizer global_;
+  global::GlobalLocalizer global_;  // [global] as it is: a search with a compass
+  // [global] with the overrides, for a search without a compass; only when they change it.
+  std::optional<global::GlobalLocalizer> without_compass_;
+  bool use_without_ = false;  // the search running (or the last) uses without_compass_
   bool running_ = false;
   bool with_compass_ = false;
   int confirmed_ = 0;  // scans in a row the best beat the tracked pose
