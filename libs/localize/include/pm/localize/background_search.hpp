@@ -44,8 +44,8 @@ struct BackgroundParams {
   double min_angle_rad = 0.349065850398866;  // 20 degrees (min_angle_deg in the file)
   // The share of work of a search without a compass, where it differs from the initial
   // global localisation's ([global]); 0 = the [global] value. Without a compass the search's
-  // hypotheses separate sooner on more points each; with one they separate within a cycle or
-  // two already, and the search with a compass keeps [global] as it is
+  // hypotheses separate sooner on more points each; with one the Radish splices are all
+  // declared within 0.9 s already, so a search with a compass keeps [global] as it is
   // (docs/global-localisation.md "The background search").
   int min_points_per_hypothesis = 0;
   int max_iterations_per_cycle = 0;
