@@ -199,8 +199,9 @@ TEST(PmMapV3, AMappedFieldHandsItsPagesBackAndLooksUpTheSame) {
   EXPECT_GE(touched, long(4 * b.field.blocks().blockCount()));  // every stored block read
   b.field.releaseResident();
   // What stays is outside the field's cells: the kernel maps a fault's neighbours with it
-  // (fault-around, 64 kB by default), here occupancy pages after the last block.
-  EXPECT_LE(mappedRssKb(path), 64);
+  // (fault-around, an aligned 64 kB window by default), so the block CRCs before the first
+  // block and the occupancy after the last can stay: at most one window at each end.
+  EXPECT_LE(mappedRssKb(path), 128);
   b.field.sample(pts, after.data());
   for (std::size_t i = 0; i < g.cells(); ++i) {
     ASSERT_EQ(after[i].d, before[i].d) << i;
