@@ -262,6 +262,17 @@ void parallelFor(std::size_t n, std::size_t workers, std::size_t min_per_worker,
   }
 }
 
+// The columns of `points` with no NaN or infinity (a laser's no-returns), in order.
+PointCloud finiteColumns(const PointCloud& points) {
+  PointCloud out(3, points.cols());
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    if (points.col(i).allFinite()) out.col(n++) = points.col(i);
+  }
+  out.conservativeResize(3, n);
+  return out;
+}
+
 // n points evenly spread over the scan, so every part of the field of view keeps its share
 // (all of them when there are no more than n).
 void evenSubset(const PointCloud& points, std::size_t n, PointCloud& out) {
@@ -665,14 +676,8 @@ std::vector<std::size_t> GlobalLocalizer::screenFirstCycle(const std::vector<dou
   const std::size_t all = positions_.size() * headings.size();
   const auto k = static_cast<std::size_t>(std::max(0, params_.first_cycle_max_hypotheses));
   if (k == 0 || all <= k || points.cols() == 0) return {};
-  PointCloud finite(3, points.cols());
-  Eigen::Index n = 0;
-  for (Eigen::Index i = 0; i < points.cols(); ++i) {
-    if (points.col(i).allFinite()) finite.col(n++) = points.col(i);
-  }
-  finite.conservativeResize(3, n);
   PointCloud pts;
-  evenSubset(finite, static_cast<std::size_t>(params_.first_cycle_screen_points), pts);
+  evenSubset(finiteColumns(points), static_cast<std::size_t>(params_.first_cycle_screen_points), pts);
   const double lc2 = matchers_.front().params().lc_m * matchers_.front().params().lc_m;
   const ScreenPoints turned(headings, pts);
   std::optional<CoarseField> coarse;
@@ -906,8 +911,8 @@ bool GlobalLocalizer::composeWindow(double t, const PointCloud& current, std::si
     if (t - w.t <= params_.window_max_age_s) older.push_back(&w);
   }
   if (older.empty()) return false;
-  Eigen::Index n = 0;
-  for (Eigen::Index i = 0; i < current.cols(); ++i) n += current.col(i).allFinite();
+  const PointCloud now = finiteColumns(current);
+  Eigen::Index n = now.cols();
   std::vector<PointCloud> parts(older.size());
   for (std::size_t j = 0; j < older.size(); ++j) {
     const PointCloud& all = older[j]->points;
@@ -915,10 +920,8 @@ bool GlobalLocalizer::composeWindow(double t, const PointCloud& current, std::si
     n += parts[j].cols();
   }
   out.resize(3, n);
-  Eigen::Index k = 0;
-  for (Eigen::Index i = 0; i < current.cols(); ++i) {
-    if (current.col(i).allFinite()) out.col(k++) = current.col(i);
-  }
+  out.leftCols(now.cols()) = now;
+  Eigen::Index k = now.cols();
   for (std::size_t j = 0; j < older.size(); ++j) {
     composeInto(*odom_latest_, older[j]->odometry, parts[j], out, k);
     k += parts[j].cols();
@@ -938,12 +941,7 @@ void GlobalLocalizer::rememberScan(double t, const PointCloud& points) {
   WindowScan w;
   w.t = t;
   w.odometry = *odom_latest_;
-  w.points.resize(3, points.cols());
-  Eigen::Index n = 0;
-  for (Eigen::Index i = 0; i < points.cols(); ++i) {
-    if (points.col(i).allFinite()) w.points.col(n++) = points.col(i);
-  }
-  w.points.conservativeResize(3, n);
+  w.points = finiteColumns(points);
   window_.push_back(std::move(w));
   while (window_.size() > static_cast<std::size_t>(params_.window_scans - 1) ||
          (!window_.empty() && t - window_.front().t > params_.window_max_age_s)) {
