@@ -287,17 +287,17 @@ constexpr std::uint64_t kReleaseBytes = std::uint64_t(16) << 20;
 void checkBlocks(const char* bytes, const Layout& l, const std::string& name,
                  const ReleasePages& release) {
   constexpr std::uint64_t kChunk = kReleaseBytes / kBlockBytes;
-  for (std::uint64_t k = 0; k < l.block_count; ++k) {
-    const std::size_t off = l.blocks + k * kBlockBytes;
-    const auto stored = get<std::uint32_t>(bytes, l.block_crc + 4 * k);
-    if (stored != crc32Of(bytes + off, kBlockBytes)) {
-      throw InputError(name, at(off), "checksum mismatch in field block " + num(k) +
-                                          " (the file is corrupt)");
+  for (std::uint64_t k0 = 0; k0 < l.block_count; k0 += kChunk) {
+    const std::uint64_t k1 = std::min(l.block_count, k0 + kChunk);
+    for (std::uint64_t k = k0; k < k1; ++k) {
+      const std::size_t off = l.blocks + k * kBlockBytes;
+      const auto stored = get<std::uint32_t>(bytes, l.block_crc + 4 * k);
+      if (stored != crc32Of(bytes + off, kBlockBytes)) {
+        throw InputError(name, at(off), "checksum mismatch in field block " + num(k) +
+                                            " (the file is corrupt)");
+      }
     }
-    if ((k + 1) % kChunk == 0 || k + 1 == l.block_count) {
-      const std::uint64_t first = (k + 1 - ((k + 1) % kChunk == 0 ? kChunk : (k + 1) % kChunk));
-      release(bytes + l.blocks + first * kBlockBytes, (k + 1 - first) * kBlockBytes);
-    }
+    release(bytes + l.blocks + k0 * kBlockBytes, (k1 - k0) * kBlockBytes);
   }
 }
 
@@ -326,11 +326,8 @@ pm::field::FieldBlocks blocksOf(const char* bytes, const Layout& l,
   b.blocks_y = static_cast<int>(l.blocks_y);
   const std::size_t n_index = l.blocks_x * l.blocks_y, n_cells = l.block_count * FieldBlocks::kCells;
   if (hostIsLittleEndian()) {
-    const auto hand_back = [release](const void* p, std::size_t n) {
-      release(static_cast<const char*>(p), n);
-    };
-    b.index = {owner, reinterpret_cast<const std::uint32_t*>(bytes + l.index), n_index, hand_back};
-    b.cells = {owner, reinterpret_cast<const QuantCell*>(bytes + l.blocks), n_cells, hand_back};
+    b.index = {owner, reinterpret_cast<const std::uint32_t*>(bytes + l.index), n_index, release};
+    b.cells = {owner, reinterpret_cast<const QuantCell*>(bytes + l.blocks), n_cells, release};
     return b;
   }
   std::vector<std::uint32_t> index(n_index);
@@ -370,10 +367,8 @@ void decodeOccupancyV3(const char* bytes, const Layout& l, MapData& map, const s
                      "cell state " + num(cells[*bad]) +
                          ", expected 0 (unknown), 1 (free) or 2 (occupied)");
   }
-  map.occupancy.state = pm::field::CellStates(pm::field::CellBuffer<std::uint8_t>(
-      owner, cells, l.cells, [release](const void* p, std::size_t n) {
-        release(static_cast<const char*>(p), n);
-      }));
+  map.occupancy.state =
+      pm::field::CellStates(pm::field::CellBuffer<std::uint8_t>(owner, cells, l.cells, release));
 }
 
 }  // namespace
@@ -450,14 +445,14 @@ MapData mapV3(const std::string& path, const ReadOptions& options) {
     throw InputError(path, "", std::string("cannot map the file: ") + std::strerror(err));
   }
   const char* bytes = static_cast<const char*>(m->data);
-  // The checks read every page (CRCs, the occupancy copied out): each chunk leaves this
+  // The checks read every page (CRCs, the occupancy's states): each chunk leaves this
   // process's resident set once checked. The pages stay in the page cache, and a lookup
   // that needs one maps it back (a minor fault), so memory follows what the robot uses.
-  const ReleasePages release = [base = static_cast<const char*>(m->data)](const char* p,
+  const ReleasePages release = [base = static_cast<const char*>(m->data)](const void* p,
                                                                           std::size_t n) {
-    const auto first = static_cast<std::size_t>(p - base) / kPage * kPage;  // page-aligned
-    ::madvise(const_cast<char*>(base) + first, static_cast<std::size_t>(p - base) + n - first,
-              MADV_DONTNEED);
+    const auto off = static_cast<std::size_t>(static_cast<const char*>(p) - base);
+    const std::size_t first = off / kPage * kPage;  // madvise wants a page-aligned start
+    ::madvise(const_cast<char*>(base) + first, off + n - first, MADV_DONTNEED);
   };
   MapData map = decodeV3(bytes, m->size, m, path, options, release);
   // The header, table and index (a few MB, read by the checks) go too.

@@ -10,6 +10,10 @@
 
 namespace pm::field {
 
+// Hands `bytes` bytes from `first` back to the page cache (a mapped file's pages read
+// once: docs/performance.md, "Scaling"); the map loader makes one, CellBuffer calls it.
+using ReleasePages = std::function<void(const void* first, std::size_t bytes)>;
+
 template <class T>
 class CellBuffer {
  public:
@@ -23,10 +27,9 @@ class CellBuffer {
   // `data` must stay valid as long as `owner` lives.
   CellBuffer(std::shared_ptr<const void> owner, const T* data, std::size_t size)
       : owner_(std::move(owner)), data_(data), size_(size) {}
-  // Cells in a mapped file: `release(first, bytes)` hands pages read once back to the page
-  // cache (docs/performance.md, "Scaling").
-  using Release = std::function<void(const void* first, std::size_t bytes)>;
-  CellBuffer(std::shared_ptr<const void> owner, const T* data, std::size_t size, Release release)
+  // Cells in a mapped file, whose pages `release` hands back.
+  CellBuffer(std::shared_ptr<const void> owner, const T* data, std::size_t size,
+             ReleasePages release)
       : owner_(std::move(owner)), data_(data), size_(size), release_(std::move(release)) {}
 
   // After a walk that read the whole buffer once (the global grid's clearance lookups on a
@@ -47,7 +50,7 @@ class CellBuffer {
   std::shared_ptr<const void> owner_;
   const T* data_ = nullptr;
   std::size_t size_ = 0;
-  Release release_;
+  ReleasePages release_;
 };
 
 }  // namespace pm::field
