@@ -26,6 +26,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -202,6 +204,23 @@ pm::mapfile::MapData globalMap(const pm::sim::World& world, pm::field::FieldLayo
   if (!pmmap.empty()) {
     const Timer l;
     pm::mapfile::MapData m = pm::mapfile::readPmMap(pmmap);
+    // The file must be this world's map (the campus case's for the same SIDE_M): the
+    // walls' box plus the 2 m margin rasterize gives it, within a cell.
+    Eigen::Vector2d lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+    for (const auto& w : world.walls) {
+      lo = lo.cwiseMin(w.a).cwiseMin(w.b);
+      hi = hi.cwiseMax(w.a).cwiseMax(w.b);
+    }
+    const auto& g = m.occupancy.geometry;
+    const Eigen::Vector2d extent = hi - lo + Eigen::Vector2d(4.0, 4.0);
+    if (m.meta.source != "campus_bench" ||
+        std::abs(g.width * g.resolution - extent.x()) > 2 * kRes ||
+        std::abs(g.height * g.resolution - extent.y()) > 2 * kRes) {
+      throw std::runtime_error(pmmap + ": not the map campus_bench campus writes for this " +
+                               "side (" + std::to_string(g.width) + " x " +
+                               std::to_string(g.height) + " cells, source \"" +
+                               m.meta.source + "\")");
+    }
     std::printf("load_cpu_s: %.3f\nrss_after_load_MB: %.1f\npeak_after_load_MB: %.1f\n",
                 l.cpuElapsed(), rssMb(), peakMb());
     return m;
@@ -258,9 +277,8 @@ int runGlobal(const pm::sim::World& world, pm::field::FieldLayout layout, const 
   return 0;
 }
 
-}  // namespace
 
-int main(int argc, char** argv) {
+int runCase(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "";
   pm::field::FieldLayout layout = pm::field::FieldLayout::kBlocks4;
   if (what == "campus" && argc == 5 && pm::field::parseFieldLayout(argv[3], &layout)) {
@@ -284,9 +302,10 @@ int main(int argc, char** argv) {
     const double max_log_s = argc >= 7 ? std::atof(argv[6]) : 20.0;
     const std::string pmmap = argc == 8 ? argv[7] : "";
     if ((map != "campus" && map != "building") || !(side >= 100.0 && side <= 2000.0) ||
-        max_hyp < 0 || !(max_log_s >= 0.0 && max_log_s <= 600.0)) {
+        max_hyp < 0 || !(max_log_s >= 0.0 && max_log_s <= 600.0) ||
+        (!pmmap.empty() && map != "campus")) {
       std::fprintf(stderr, "campus_bench global: campus|building, SIDE_M in [100, 2000], "
-                           "MAX_HYP >= 0, MAX_LOG_S in [0, 600]\n");
+                           "MAX_HYP >= 0, MAX_LOG_S in [0, 600], PMMAP with campus only\n");
       return 2;
     }
     std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each figure as it is measured
@@ -305,4 +324,15 @@ int main(int argc, char** argv) {
                "[MAX_LOG_S [PMMAP]]\n"
                "       campus_bench hall blocks4|dense16 DIR\n");
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return runCase(argc, argv);
+  } catch (const std::exception& e) {  // a file that is missing, damaged or another map's
+    std::fprintf(stderr, "campus_bench: %s\n", e.what());
+    return 1;
+  }
 }
