@@ -18,7 +18,10 @@
 // hypothesis was the right place (within 0.3 m and 10 deg; wrong: farther than 1 m or
 // 20 deg; near: between). Also the lowest ratio a wrong best reached from min_time on in
 // the whole trace, and before the replayed decision ("closest wrong before"): how near a
-// wrong pair came to the margin.
+// wrong pair came to the margin. Then the margin held (GlobalParams::margin_hold_s) is
+// replayed beside the margin rule (0.25 from 2 s) for hold times 1-4 s x hold ratios
+// 0.35-0.7: the same best, within the ratio and the inlier gate, in every cycle for the
+// hold time (docs/global-localisation.md, "The margin held").
 // Exit 0 when it ran; the figures are for reading, nothing is asserted here.
 #include <algorithm>
 #include <cmath>
@@ -119,6 +122,7 @@ void run(const pm::test::RadishData& d, bool use_compass, const Options& o) {
 // was from the reference.
 struct TracePoint {
   double t = 0.0, ratio = 1.0, inlier = 0.0, dist_m = 0.0, dth_deg = 0.0;
+  std::uint32_t best_id = 0;
 };
 
 std::vector<TracePoint> trace(const pm::test::RadishData& d, std::size_t start, bool use_compass,
@@ -139,6 +143,7 @@ std::vector<TracePoint> trace(const pm::test::RadishData& d, std::size_t start, 
                        p.t = it.t - t0;
                        p.ratio = m.ratio;
                        p.inlier = m.inlier_fraction;
+                       p.best_id = m.best_id;
                        pm::test::poseError(d.scans[it.scan], m.best_pose, &p.dist_m, &p.dth_deg);
                        out.push_back(p);
                      }
@@ -194,6 +199,43 @@ void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_i
   }
 }
 
+// The margin held replayed: the first cycle where the margin rule (0.25 from 2 s) chooses or
+// the same best has stayed within `ratio` (and the inlier gate) for `hold` s.
+void replayHeld(const std::vector<std::vector<TracePoint>>& traces, double min_inlier,
+                const std::string& what) {
+  using pm::evaluation::quantile;
+  for (const double hold : {1.0, 2.0, 3.0, 4.0}) {
+    for (const double ratio : {0.35, 0.4, 0.5, 0.6, 0.7}) {
+      std::size_t right = 0, near = 0, wrong = 0, none = 0, within15 = 0;
+      std::vector<double> when;
+      for (const std::vector<TracePoint>& tr : traces) {
+        std::size_t run_from = 0;  // the first cycle of the current run of the same best
+        const TracePoint* dec = nullptr;
+        for (std::size_t i = 0; i < tr.size(); ++i) {
+          const TracePoint& p = tr[i];
+          if (p.t < 2.0 || p.ratio > ratio || p.inlier < min_inlier) {
+            run_from = i + 1;
+            continue;
+          }
+          if (i > 0 && tr[i - 1].best_id != p.best_id) run_from = i;
+          if (p.ratio <= 0.25 || p.t - tr[run_from].t >= hold) {
+            dec = &p;
+            break;
+          }
+        }
+        if (!dec) { ++none; continue; }
+        when.push_back(dec->t);
+        within15 += dec->t <= 15.0;
+        (rightPlace(*dec) ? right : (wrongPlace(*dec) ? wrong : near)) += 1;
+      }
+      std::printf("%s: HELD %.0f s ratio %.2f: %zu right, %zu near, %zu WRONG, %zu undecided;"
+                  " median %.1f s, %zu within 15 s, max %.1f s\n",
+                  what.c_str(), hold, ratio, right, near, wrong, none, quantile(when, 0.5),
+                  within15, quantile(when, 1.0));
+    }
+  }
+}
+
 void runTrace(const pm::test::RadishData& d, bool use_compass, const Options& o) {
   const std::vector<std::size_t> starts = pm::test::spreadStarts(d, o.starts, o.max_log_s);
   std::vector<std::vector<TracePoint>> traces;
@@ -213,6 +255,7 @@ void runTrace(const pm::test::RadishData& d, bool use_compass, const Options& o)
   }
   const std::string what = d.name + (use_compass ? " compass" : " none");
   replayRule(traces, gate, what);
+  replayHeld(traces, gate, what);
   std::fflush(stdout);
 }
 

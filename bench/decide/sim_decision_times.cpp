@@ -28,6 +28,10 @@
 //       [--compass with|none|both] [--starts 50] [--max-log-s 60] [--quiet] [--trace]
 //       [--config INI]
 //
+// --msl-half known: the MSL robot's own half (the half its truth starts in) is [global]'s
+// prior region, as for a robot put on the field in its own half at kick-off; a decision
+// the region tells from its twin is not flagged (pm/msl/symmetry.hpp).
+//
 // --config (with --sim robvigil or msl) replaces configs/robvigil.ini or configs/msl.ini:
 // its [global] and [lost] are the rules measured.
 //
@@ -89,11 +93,13 @@ struct Options {
   bool quiet = false;
   bool trace = false;
   std::string config;  // empty: configs/robvigil.ini or configs/msl.ini
+  bool msl_half_known = false;  // --msl-half known: the prior region is the truth's half
 };
 
 const pm::bench::BenchArgs kArgs("sim_decision_times",
     "sim_decision_times [--sim robvigil|msl|both] [--compass with|none|both]\n"
-    "       [--starts N] [--max-log-s S] [--quiet] [--trace] [--config INI]");
+    "       [--starts N] [--max-log-s S] [--quiet] [--trace] [--config INI]\n"
+    "       [--msl-half unknown|known]");
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -115,6 +121,9 @@ Options parse(int argc, char** argv) {
       o.max_log_s = kArgs.number(a, v, 1, 3600);
     } else if (a == "--config") {
       o.config = v;
+    } else if (a == "--msl-half") {
+      if (v != "unknown" && v != "known") kArgs.fail("--msl-half: expected unknown or known");
+      o.msl_half_known = v == "known";
     } else {
       kArgs.fail("unknown option " + a);
     }
@@ -261,6 +270,7 @@ class StartRun {
     decided_pose_ = st.estimate.pose;
     if (st.global && st.global->decision) {
       const pm::global::GlobalDecision& d = *st.global->decision;
+      decided_start_ = d.start_pose;
       out_.hyp_pos_m = posErr(d.hypothesis_pose, truth);
       out_.hyp_head_deg = headErrDeg(d.hypothesis_pose, truth);
       out_.score = d.score;
@@ -275,6 +285,7 @@ class StartRun {
   }
   Outcome& outcome() { return out_; }
   const pm::Pose2D& decidedPose() const { return decided_pose_; }
+  const pm::Pose2D& decidedStart() const { return decided_start_; }
 
  private:
   // After the decision: the tracker's pose kSettleS later (a near miss the tracker
@@ -334,7 +345,7 @@ class StartRun {
   bool trace_;
   std::optional<double> t0_;
   Outcome out_;
-  pm::Pose2D decided_pose_;
+  pm::Pose2D decided_pose_, decided_start_;
 };
 
 // ---- RobVigil ----
@@ -549,9 +560,23 @@ class MslFrames {
   std::vector<Frame> frames_;
 };
 
+// The robot's own half as [global]'s prior region (--msl-half known): the half of the field
+// (x < 0 or x >= 0, the world frame's origin at the centre spot) the truth starts in, as a
+// robot put on the field in its own half at kick-off is.
+pm::localize::LocalizerParams ownHalf(pm::localize::LocalizerParams p, const pm::Pose2D& start) {
+  constexpr double kFar = 100.0;  // beyond the field and its surround
+  p.global.prior_x_min_m = start.x < 0 ? -kFar : 0.0;
+  p.global.prior_x_max_m = start.x < 0 ? 0.0 : kFar;
+  p.global.prior_y_min_m = -kFar;
+  p.global.prior_y_max_m = kFar;
+  return p;
+}
+
 Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double max_log_s,
-                 bool trace) {
-  StartRun sr(s.field, s.occupancy, s.cfg.localizer, use_compass, true, trace);
+                 bool trace, bool half_known) {
+  const pm::localize::LocalizerParams lp =
+      half_known ? ownHalf(s.cfg.localizer, frames.at(0).truth) : s.cfg.localizer;
+  StartRun sr(s.field, s.occupancy, lp, use_compass, true, trace);
   for (std::size_t k = 0; k < frames.count(); ++k) {
     const MslFrames::Frame& f = frames.at(k);
     sr.odometry(f.t, f.odometry);
@@ -562,10 +587,14 @@ Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double 
     Outcome& out = sr.outcome();
     if (!out.with_compass) {
       // As pm-localize checks a decision taken without the compass (docs/msl.md).
-      const pm::localize::LocalizerParams& lp = s.cfg.localizer;
-      out.flagged = pm::msl::checkSymmetry(s.field, f.points, sr.decidedPose(),
-                                           lp.global.score_ratio, lp.tracking.match)
-                        .ambiguous;
+      const pm::global::GlobalParams& g = lp.global;
+      out.flagged = pm::msl::checkSymmetry(s.field, f.points, sr.decidedPose(), g.score_ratio,
+                                           lp.tracking.match)
+                        .ambiguous &&
+                    !pm::msl::regionTellsTheHalf(
+                        sr.decidedStart(),
+                        [&](const pm::Pose2D& q) { return g.outsidePriorRegion(q.x, q.y); },
+                        g.prior_margin_m);
     }
   }
   return sr.outcome();
@@ -578,7 +607,8 @@ void runMsl(const Options& o) {
     const unsigned seed = kMslSeed0 + unsigned(i);
     MslFrames frames(s, seed, o.max_log_s + kSettleS + 1.0);
     for (std::size_t c = 0; c < o.compass.size(); ++c) {
-      const Outcome out = mslStart(s, frames, o.compass[c], o.max_log_s, o.trace);
+      const Outcome out =
+          mslStart(s, frames, o.compass[c], o.max_log_s, o.trace, o.msl_half_known);
       tallies[c].add(out);
       if (!o.quiet) {
         char what[64];

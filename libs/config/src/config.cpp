@@ -171,6 +171,7 @@ void readGlobal(io::ConfigReader& r, global::GlobalParams& g) {
   r.get(s, "prior_x_max_m", g.prior_x_max_m);
   r.get(s, "prior_y_min_m", g.prior_y_min_m);
   r.get(s, "prior_y_max_m", g.prior_y_max_m);
+  r.get(s, "prior_margin_m", g.prior_margin_m);
   r.get(s, "headings_without_compass", g.headings_without_compass);
   r.getDegrees(s, "alpha_lost_deg", g.alpha_lost_rad);
   r.get(s, "t_lost_s", g.t_lost_s);
@@ -191,6 +192,8 @@ void readGlobal(io::ConfigReader& r, global::GlobalParams& g) {
   r.get(s, "margin_ratio", g.margin_ratio);
   r.get(s, "margin_window_s", g.margin_window_s);
   r.get(s, "margin_min_time_s", g.margin_min_time_s);
+  r.get(s, "margin_hold_s", g.margin_hold_s);
+  r.get(s, "margin_hold_ratio", g.margin_hold_ratio);
   r.get(s, "window_scans", g.window_scans);
   r.get(s, "window_max_age_s", g.window_max_age_s);
   r.get(s, "window_match", g.window_match);

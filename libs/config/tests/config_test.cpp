@@ -125,6 +125,20 @@ TEST(Config, TheWindowOfScansKeysAreReadAndChecked) {
   EXPECT_NE(msg.find("window_scans"), std::string::npos) << msg;
 }
 
+// Issue 27: the margin held's and the prior margin's [global] keys are read, and a ratio out of range is an error
+// naming the key.
+TEST(Config, TheMarginHoldAndPriorMarginKeysAreReadAndChecked) {
+  EXPECT_DOUBLE_EQ(fromText("").localizer.global.margin_hold_s, 2.0);
+  const LocalizeConfig c =
+      fromText("[global]\nmargin_hold_s = 0\nmargin_hold_ratio = 0.4\nprior_margin_m = 2.5\n");
+  EXPECT_DOUBLE_EQ(c.localizer.global.prior_margin_m, 2.5);
+  EXPECT_DOUBLE_EQ(c.localizer.global.margin_hold_s, 0.0);
+  EXPECT_DOUBLE_EQ(c.localizer.global.margin_hold_ratio, 0.4);
+  const std::string msg =
+      test::thrownMessage<io::ConfigError>([] { fromText("[global]\nmargin_hold_ratio = 2\n"); });
+  EXPECT_NE(msg.find("margin_hold_ratio"), std::string::npos) << msg;
+}
+
 // Issue 27: the background search's [background] keys are read (the angle in degrees), a
 // value out of range is an error naming the key, an unknown key one naming the section.
 TEST(Config, TheBackgroundSearchSectionIsReadAndChecked) {

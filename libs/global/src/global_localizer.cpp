@@ -33,6 +33,7 @@ const char* toString(KillReason r) {
     case KillReason::kCost: return "cost";
     case KillReason::kOffFree: return "off_free";
     case KillReason::kOutsideMap: return "outside_map";
+    case KillReason::kOutsidePrior: return "outside_prior";
   }
   return "unknown";
 }
@@ -157,12 +158,7 @@ class BlockGrid {
   }
 
  private:
-  // Half-open, like the grid's blocks: a region on block edges cuts no block.
-  bool inPrior(const Eigen::Vector2d& p) const {
-    return !params_.hasPriorRegion() ||
-           (p.x() >= params_.prior_x_min_m && p.x() < params_.prior_x_max_m &&
-            p.y() >= params_.prior_y_min_m && p.y() < params_.prior_y_max_m);
-  }
+  bool inPrior(const Eigen::Vector2d& p) const { return params_.inPriorRegion(p.x(), p.y()); }
 
   // Clearance of every candidate in one batch lookup (into samples_).
   void lookUp(const std::vector<Eigen::Vector2d>& c) {
@@ -585,6 +581,7 @@ void GlobalLocalizer::begin(std::vector<Eigen::Vector2d> positions, std::optiona
   converged_ = false;
   decision_.reset();
   held_ = 0;
+  margin_hold_.reset();
   odom_last_cycle_ = odom_latest_;
   window_.clear();  // a restart elsewhere (the background search) is no continuation
   use_window_ = false;
@@ -613,6 +610,8 @@ void GlobalLocalizer::layHypotheses(double t, bool with_compass, const std::stri
   live_.clear();
   convergence_.reset(t);
   converged_ = false;
+  margin_hold_.reset();
+  odom_laid_ = odom_latest_;
   std::vector<double> headings;
   if (with_compass) {
     headings.push_back(*freshCompass(t));  // METHOD §4.1: the compass reading
@@ -960,6 +959,7 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
                                        CycleKills& kills) {
   const CompassRule compass_rule{&params_};
   const OffFreeRule off_free_rule{&params_, &free_};
+  const PriorRule prior_rule{&params_, backToLaying()};
   const double a_cost = lowPassGain(cycle.dt, params_.cost_filter_tau_s);
   const double a_window = lowPassGain(cycle.dt, params_.margin_window_s);
   const auto update = [&](Hypothesis& h, match::PerfectMatcher& matcher) -> KillReason {
@@ -977,6 +977,7 @@ void GlobalLocalizer::updateHypotheses(const CycleContext& cycle,
     if (r.status == match::MatchStatus::kOutsideMap) return KillReason::kOutsideMap;
     if (!r.ok()) return KillReason::kNone;
     h.pose = r.pose;
+    if (const KillReason why = prior_rule.check(h); why != KillReason::kNone) return why;
     h.cost = r.cost;
     h.inlier_fraction = static_cast<float>(r.inlier_fraction);
     std::size_t used = r.points_used;
@@ -1042,8 +1043,12 @@ std::size_t GlobalLocalizer::scoreChoice() {
 // choose decides (the scores are counted every cycle after convergence either way).
 void GlobalLocalizer::decideByRules(double t, const PointCloud& points, GlobalCycle& out) {
   const std::size_t by_score = params_.score_rule && converged_ ? scoreChoice() : kNone;
-  const std::size_t by_margin =
-      params_.margin_rule ? marginChoice(live_, t - attempt_t_, params_) : kNone;
+  std::size_t by_margin = kNone;
+  if (params_.margin_rule) {
+    const std::size_t held = margin_hold_.update(live_, t, t - attempt_t_, params_);
+    by_margin = marginChoice(live_, t - attempt_t_, params_);
+    if (by_margin == kNone) by_margin = held;
+  }
   decide(by_margin != kNone ? by_margin : by_score, points, out);
 }
 
@@ -1070,6 +1075,7 @@ void GlobalLocalizer::decide(std::size_t index, const PointCloud& points, Global
   PointCloud window;
   const bool windowed = use_window_ && composeWindow(last_t_.value_or(0.0), points, 0, window);
   if (polish(*chosen, windowed ? window : points, &d, &why)) {
+    d.start_pose = compose(d.pose, backToLaying());
     chosen->state = HypothesisState::kChosen;
     d.held = held_;
     decision_ = d;
@@ -1078,8 +1084,13 @@ void GlobalLocalizer::decide(std::size_t index, const PointCloud& points, Global
     // more meanwhile.
     ++held_;
     chosen->score = 0;
+    margin_hold_.reset();
     out.note += (out.note.empty() ? "" : "; ") + why;
   }
+}
+
+Pose2D GlobalLocalizer::backToLaying() const {
+  return odom_laid_ && odom_latest_ ? inverse(between(*odom_laid_, *odom_latest_)) : Pose2D{};
 }
 
 // Restarts: every hypothesis died, or the compass attempt took too long.

@@ -32,6 +32,9 @@ void GlobalParams::validate() const {
   checkRange("margin_ratio", margin_ratio, 0.0, 1.0);
   checkRange("margin_window_s", margin_window_s, 0.0, 3600.0);
   checkRange("margin_min_time_s", margin_min_time_s, 0.0, 3600.0);
+  checkRange("prior_margin_m", prior_margin_m, 0.0, 100000.0);
+  checkRange("margin_hold_s", margin_hold_s, 0.0, 3600.0);
+  checkRange("margin_hold_ratio", margin_hold_ratio, 0.0, 1.0);
   checkRange("window_scans", window_scans, 1, 100);
   checkRange("window_max_age_s", window_max_age_s, 0.0, 60.0);
   checkRange("polish_radius_m", polish_radius_m, 0.0, 5.0);

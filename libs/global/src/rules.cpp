@@ -152,6 +152,22 @@ std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
   return v.best;
 }
 
+std::size_t MarginHold::update(const std::vector<Hypothesis>& live, double t, double age_s,
+                               const GlobalParams& p) {
+  const MarginView v = marginOf(live);
+  if (p.margin_hold_s <= 0 || age_s < p.margin_min_time_s || v.best == kNone ||
+      v.ratio > p.margin_hold_ratio ||
+      live[v.best].inlier_fraction < p.score_min_inlier_fraction) {
+    reset();
+    return kNone;
+  }
+  if (id_ != live[v.best].id) {
+    id_ = live[v.best].id;
+    since_ = t;
+  }
+  return t - since_ >= p.margin_hold_s ? v.best : kNone;
+}
+
 FreeMask::FreeMask(const field::OccupancyGrid2D& occ)
     : geometry_(occ.geometry), free_(occ.state.size(), false) {
   // A mapped grid's pages go back as the walk passes (CellStates::releaseResident).

@@ -90,6 +90,15 @@ TEST(GlobalParams, AtLeastOneDecisionRuleIsOn) {
   EXPECT_EQ(constructorError(p), "");
   p.margin_ratio = 1.5;
   EXPECT_EQ(constructorError(p), "margin_ratio = 1.5: expected a value in [0, 1]");
+  p.margin_ratio = 0.25;
+  p.margin_hold_ratio = -0.1;
+  EXPECT_EQ(constructorError(p), "margin_hold_ratio = -0.1: expected a value in [0, 1]");
+  p.margin_hold_ratio = 0.5;
+  p.margin_hold_s = -1.0;
+  EXPECT_EQ(constructorError(p), "margin_hold_s = -1: expected a value in [0, 3600]");
+  p.margin_hold_s = 2.0;
+  p.prior_margin_m = -0.5;
+  EXPECT_EQ(constructorError(p), "prior_margin_m = -0.5: expected a value in [0, 100000]");
 }
 
 }  // namespace

@@ -214,5 +214,64 @@ TEST(MarginRule, ChoosesOnlyPastTheMinimumTimeWithTheMarginAndAGoodFit) {
   EXPECT_EQ(marginChoice(live, 5.0, p), 1u);
 }
 
+TEST(MarginHold, ChoosesTheSameBestOnceItHasHeldTheRatioForTheHoldTime) {
+  GlobalParams p;
+  p.margin_hold_s = 2.0;
+  p.margin_hold_ratio = 0.5;
+  p.margin_min_time_s = 2.0;  // score_min_inlier_fraction 0.7
+  std::vector<Hypothesis> live = {windowed(1, 1.0), windowed(2, 0.45), windowed(3, 1.5)};
+  MarginHold hold;
+  // Before margin_min_time_s nothing counts: the run starts at age 2 (t 12).
+  EXPECT_EQ(hold.update(live, 11.0, 1.0, p), kNone);
+  EXPECT_EQ(hold.update(live, 12.0, 2.0, p), kNone);
+  EXPECT_EQ(hold.update(live, 13.9, 3.9, p), kNone);  // held 1.9 s
+  EXPECT_EQ(hold.update(live, 14.0, 4.0, p), 1u);     // held 2 s: chosen
+  // A cycle above the ratio ends the run; the next starts again from zero.
+  live[1].window_cost = 0.55f;
+  EXPECT_EQ(hold.update(live, 14.5, 4.5, p), kNone);
+  live[1].window_cost = 0.45f;
+  EXPECT_EQ(hold.update(live, 15.0, 5.0, p), kNone);
+  EXPECT_EQ(hold.update(live, 16.9, 6.9, p), kNone);
+  EXPECT_EQ(hold.update(live, 17.0, 7.0, p), 1u);
+  // Another hypothesis taking the lead is another run, even within the ratio.
+  hold.reset();
+  EXPECT_EQ(hold.update(live, 20.0, 10.0, p), kNone);
+  live[0].window_cost = 0.2f;  // 1 is now the best, 0.2 / 0.45 = 0.44
+  EXPECT_EQ(hold.update(live, 21.0, 11.0, p), kNone);
+  EXPECT_EQ(hold.update(live, 22.5, 12.5, p), kNone);  // 1.5 s of 1's lead
+  EXPECT_EQ(hold.update(live, 23.0, 13.0, p), 0u);
+  // A poor fit is never held, and 0 s turns the rule off.
+  hold.reset();
+  live[0].inlier_fraction = 0.69f;
+  EXPECT_EQ(hold.update(live, 30.0, 20.0, p), kNone);
+  EXPECT_EQ(hold.update(live, 40.0, 30.0, p), kNone);
+  live[0].inlier_fraction = 1.0f;
+  p.margin_hold_s = 0.0;
+  EXPECT_EQ(hold.update(live, 50.0, 40.0, p), kNone);
+  EXPECT_EQ(hold.update(live, 60.0, 50.0, p), kNone);
+}
+
+TEST(PriorRule, KillsAHypothesisWhoseStartLiesBeyondTheMarginOutsideTheRegion) {
+  GlobalParams p;
+  EXPECT_EQ((PriorRule{&p, Pose2D{}}.check(hyp(1, 50, 50, 0, 0))), KillReason::kNone);  // no region
+  p.prior_x_min_m = -10.0;  // the -x half of a field
+  p.prior_x_max_m = 0.0;
+  p.prior_y_min_m = -10.0;
+  p.prior_y_max_m = 10.0;
+  p.prior_margin_m = 1.0;
+  // The robot drove 4 m along +x since the hypotheses were laid: `back` takes a pose 4 m
+  // back along its own heading.
+  const Pose2D back = inverse(Pose2D{4.0, 0.0, 0.0});
+  const PriorRule rule{&p, back};
+  EXPECT_EQ(rule.check(hyp(1, 3.0, 0, 0, 0)), KillReason::kNone);   // started at -1: inside
+  EXPECT_EQ(rule.check(hyp(2, 4.9, 0, 0, 0)), KillReason::kNone);   // at 0.9: within the margin
+  EXPECT_EQ(rule.check(hyp(3, 5.1, 0, 0, 0)), KillReason::kOutsidePrior);  // at 1.1
+  // Heading pi: "4 m back" is towards +x, so the same place started at 7 m: outside.
+  EXPECT_EQ(rule.check(hyp(4, 3.0, 0, kPi, 0)), KillReason::kOutsidePrior);
+  EXPECT_NEAR(p.outsidePriorRegion(1.0, 11.0), std::hypot(1.0, 1.0), 1e-12);  // a corner
+  EXPECT_DOUBLE_EQ(p.outsidePriorRegion(-5.0, 0.0), 0.0);
+  EXPECT_STREQ(toString(KillReason::kOutsidePrior), "outside_prior");
+}
+
 }  // namespace
 }  // namespace pm::global

@@ -356,7 +356,12 @@ void Replay::noteSymmetry(localize::LocalizerStep& st, const PointCloud& pts) {
   const msl::SymmetryCheck sym =
       msl::checkSymmetry(map().field, pts, st.global->decision->pose,
                          in_.cfg.localizer.global.score_ratio, in_.cfg.localizer.tracking.match);
-  if (!sym.ambiguous) return;
+  const global::GlobalParams& g = in_.cfg.localizer.global;
+  const auto outside = [&](const Pose2D& q) { return g.outsidePriorRegion(q.x, q.y); };
+  if (!sym.ambiguous ||
+      msl::regionTellsTheHalf(st.global->decision->start_pose, outside, g.prior_margin_m)) {
+    return;
+  }
   ++rec_.symmetry_ambiguous;
   const std::string note = "field symmetry: the pose chosen without a compass fits as well turned "
                            "by 180 degrees (cost " + fmt("%.2e", sym.cost) + ", twin " +

@@ -96,6 +96,31 @@ TEST(LocalizeMsl, GlobalWithTheLogsCompassAndTheSymmetryReportWithout) {
   }
 }
 
+// Issue 27: the robot's own half as [global]'s prior region (a robot is put on the field
+// in its own half) tells the twins apart without a compass: the decision is the truth, and
+// the tool reports no symmetry (the run starts 3 m or more from the halfway line).
+TEST(LocalizeMsl, WithoutACompassTheOwnHalfAsPriorRegionTellsTheHalf) {
+  const SimRun r = simulate("mslhalf", "8", "5", "10");
+  const auto start = pm::io::readTum(r.truth).front().pose;
+  ASSERT_GT(std::abs(start.x), 3.0) << "seed 5 no longer starts clear of the halfway line";
+  std::string ini = pm::test::readFile(kConfig);
+  const std::size_t at = ini.find("[global]");
+  ASSERT_NE(at, std::string::npos);
+  const std::string half = start.x < 0 ? "prior_x_min_m = -100\nprior_x_max_m = 0\n"
+                                       : "prior_x_min_m = 0\nprior_x_max_m = 100\n";
+  ini.insert(ini.find('\n', at) + 1, half + "prior_y_min_m = -100\nprior_y_max_m = 100\n");
+  pm::test::writeFile(r.dir + "/half.ini", ini);
+  const auto run = pm::test::runTool(
+      pm::localize_tool::runLocalizeTool, "pm-localize",
+      {"--map", r.map, "--log", r.log, "--config", r.dir + "/half.ini", "--global", "--compass",
+       "none", "--out", r.dir + "/h.tum", "--reference", r.truth, "--summary", r.dir + "/h.ini",
+       "--quiet"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("global localisation: decided"), std::string::npos) << run.out;
+  EXPECT_LE(iniValue(r.dir + "/h.ini", "accuracy", "position_max_m"), 0.1);
+  EXPECT_EQ(run.err.find("field symmetry"), std::string::npos) << run.err;
+}
+
 TEST(LocalizeMsl, BadCameraInput) {
   const SimRun r = simulate("mslbad", "0.2", "2", "25");
   const std::vector<std::string> base = {"--map", r.map, "--log", r.log, "--config", kConfig, "--init",

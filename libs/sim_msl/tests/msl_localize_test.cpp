@@ -106,10 +106,14 @@ struct GlobalRun {
   pm::Pose2D decided_pose, truth_at_decision;
   bool ambiguous_flag = false;  // the symmetry check at the decision
   pm::msl::SymmetryCheck symmetry;
+  bool region_tells_half = false;
+  pm::Pose2D start_truth;
 };
 
 // A run started without a pose, global localisation from the first frame, 10 Hz frames.
-GlobalRun runGlobal(unsigned seed, bool use_compass, double seconds) {
+// own_half: [global]'s prior region is the half of the field the truth starts in (x < 0 or
+// x >= 0), as for a robot put on the field in its own half.
+GlobalRun runGlobal(unsigned seed, bool use_compass, double seconds, bool own_half = false) {
   const MslSetup& s = setup();
   pm::sim_msl::MslSimParams sp;
   sp.seconds = seconds;
@@ -118,11 +122,25 @@ GlobalRun runGlobal(unsigned seed, bool use_compass, double seconds) {
   pm::sim_msl::MslSimulator sim(s.spec.field, s.vision.mirror, sp);
   pm::msl::MslCamera cam(s.vision, pm::vision::ColourLut::fromHsvBoxes(s.vision.lut.boxes(),
                                                                        s.vision.lut.bits_per_channel));
-  pm::localize::Localizer loc(s.field, s.occupancy, localizerParams());
+  pm::sim_msl::SimFrame first = sim.frame(0);  // frames come in order, once each
+  pm::localize::LocalizerParams lp = localizerParams();
+  if (own_half) {
+    // configs/msl.ini's pruning time: with the built-in 1 s a second of frames that fit
+    // nowhere well prunes the true hypothesis (seed 110 here, at 1.0 s; the measurement
+    // behind msl.ini's 2 s is in docs/global-localisation.md, "Deciding sooner").
+    lp.global.prune_time_s = 2.0;
+    const bool left = first.truth.x < 0;
+    lp.global.prior_x_min_m = left ? -100.0 : 0.0;
+    lp.global.prior_x_max_m = left ? 0.0 : 100.0;
+    lp.global.prior_y_min_m = -100.0;
+    lp.global.prior_y_max_m = 100.0;
+  }
+  pm::localize::Localizer loc(s.field, s.occupancy, lp);
   loc.startGlobal(std::nullopt, use_compass);
   GlobalRun out;
+  out.start_truth = first.truth;
   for (std::size_t k = 0; k < sim.frameCount() && !out.decided; ++k) {
-    const pm::sim_msl::SimFrame f = sim.frame(k);
+    const pm::sim_msl::SimFrame f = k == 0 ? std::move(first) : sim.frame(k);
     loc.addOdometry(f.t, f.odometry);
     if (use_compass) loc.addCompass(f.t, f.compass_rad);
     const auto& scan = cam.process(f.image);
@@ -133,6 +151,10 @@ GlobalRun runGlobal(unsigned seed, bool use_compass, double seconds) {
       out.decided_pose = step.global->decision->pose;
       out.truth_at_decision = f.truth;
       out.symmetry = pm::msl::checkSymmetry(s.field, scan.points, out.decided_pose);
+      out.region_tells_half = pm::msl::regionTellsTheHalf(
+          step.global->decision->start_pose,
+          [&](const pm::Pose2D& q) { return lp.global.outsidePriorRegion(q.x, q.y); },
+          lp.global.prior_margin_m);
     }
   }
   return out;
@@ -168,4 +190,25 @@ TEST(MslSimulatedRun, WithoutCompassTheHalvesCannotBeToldApart) {
   const auto f = sim.frame(0);
   const auto c = pm::msl::checkSymmetry(s.field, cam.process(f.image).points, f.truth);
   EXPECT_TRUE(c.ambiguous) << "cost " << c.cost << " twin " << c.twin_cost;
+}
+
+TEST(MslSimulatedRun, WithoutCompassTheOwnHalfAsPriorRegionDecidesTheTrueHalf) {
+  // The half a robot is put on the field in tells the twins apart: the hypotheses are laid
+  // there only, and the decision is the truth, not its twin, on every start (issue 27; the
+  // same seeds as the compass test). Where its start is clear of the halfway line the
+  // region tells the half, so pm-localize does not flag the decision.
+  for (unsigned seed = 101; seed <= 110; ++seed) {
+    const GlobalRun r = runGlobal(seed, false, 10.0, true);
+    ASSERT_TRUE(r.decided) << "seed " << seed << ": no decision in 10 s";
+    std::printf("seed %u (starts at x = %.2f m): decided after %.1f s, %.3f m / %.2f deg from the "
+                "truth%s\n", seed, r.start_truth.x, r.t_decided,
+                posErr(r.decided_pose, r.truth_at_decision),
+                headErrDeg(r.decided_pose, r.truth_at_decision),
+                r.region_tells_half ? "" : " (within the margin of the halfway line: not told)");
+    EXPECT_LE(posErr(r.decided_pose, r.truth_at_decision), 0.2) << seed;
+    EXPECT_LE(headErrDeg(r.decided_pose, r.truth_at_decision), 3.0) << seed;
+    // Told exactly when the twin's start (mirrored across the halfway line) lies more than
+    // prior_margin_m (1 m) outside the half: seed 101 starts 0.88 m from the line.
+    EXPECT_EQ(r.region_tells_half, std::abs(r.start_truth.x) > 1.0) << seed;
+  }
 }

@@ -108,6 +108,7 @@ class GlobalLocalizer {
   void decideByRules(double t, const PointCloud& points, GlobalCycle& out);
   void reportMargin(GlobalCycle& out) const;
   void decide(std::size_t index, const PointCloud& points, GlobalCycle& out);
+  Pose2D backToLaying() const;  // the inverse of the odometry since the hypotheses were laid
   void restartIfStuck(double t, std::size_t killed, const PointCloud& points, GlobalCycle& out);
 
   const field::DistanceField* field_;
@@ -135,9 +136,11 @@ class GlobalLocalizer {
   ConvergenceMonitor convergence_;
   bool converged_ = false;
   int held_ = 0;
+  MarginHold margin_hold_;
   std::optional<GlobalDecision> decision_;
 
   std::optional<Pose2D> odom_latest_, odom_last_cycle_;
+  std::optional<Pose2D> odom_laid_;  // the odometry when the hypotheses were laid (PriorRule)
   std::optional<std::pair<double, double>> compass_;  // (t, heading in the map frame)
 
   PointCloud subset_;

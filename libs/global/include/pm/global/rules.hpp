@@ -77,6 +77,23 @@ MarginView marginOf(const std::vector<Hypothesis>& live);
 std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
                          const GlobalParams& params);
 
+// The margin held (issue 27): the margin rule's best is also chosen once it has stayed the
+// best, within margin_hold_ratio of every other live hypothesis and with its inlier
+// fraction at least score_min_inlier_fraction, in every cycle for margin_hold_s (from
+// margin_min_time_s after the hypotheses were laid; the same hypothesis throughout, by
+// id). margin_hold_s = 0 turns it off. Fed every cycle; reset when the hypotheses are
+// laid again or the polish holds a decision back.
+class MarginHold {
+ public:
+  std::size_t update(const std::vector<Hypothesis>& live, double t, double age_s,
+                     const GlobalParams& params);
+  void reset() { id_.reset(); }
+
+ private:
+  std::optional<std::uint32_t> id_;  // the best of the current run of cycles
+  double since_ = 0.0;               // the run's first cycle
+};
+
 // ---- The rule objects of one cycle -------------------------------------------------
 
 // What a cycle's rules know besides the hypothesis: the log time, the time since the
@@ -93,6 +110,21 @@ struct CompassRule {
   KillReason check(Hypothesis& h, const CycleContext& c) const {
     return c.compass && compassRuleKills(h, *c.compass, c.dt, c.t, *params) ? KillReason::kCompass
                                                                            : KillReason::kNone;
+  }
+};
+
+// Extension (issue 27): with a prior region, a hypothesis whose start (its pose taken back
+// by `back`, the inverse of the odometry since the hypotheses were laid) lies more than
+// prior_margin_m outside the region dies at once. Off without a region.
+struct PriorRule {
+  const GlobalParams* params;
+  Pose2D back;
+  KillReason check(const Hypothesis& h) const {
+    if (!params->hasPriorRegion()) return KillReason::kNone;
+    const Pose2D start = compose(h.pose, back);
+    return params->outsidePriorRegion(start.x, start.y) > params->prior_margin_m
+               ? KillReason::kOutsidePrior
+               : KillReason::kNone;
   }
 };
 

@@ -3,6 +3,8 @@
 // section), a hypothesis, what a cycle reports, and the decision.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -33,6 +35,25 @@ struct GlobalParams {
   bool hasPriorRegion() const {
     return prior_x_min_m != 0.0 || prior_x_max_m != 0.0 || prior_y_min_m != 0.0 ||
            prior_y_max_m != 0.0;
+  }
+  // The region says where the robot was when the hypotheses were laid (issue 27): a
+  // hypothesis whose pose, taken back along the odometry since then, lies farther than
+  // prior_margin_m outside it dies (kill reason "outside_prior"). A hypothesis laid inside
+  // can slide out onto another place's trajectory; on the symmetric MSL field with the own
+  // half as the region, that is the twin (docs/msl.md, "Field symmetry").
+  double prior_margin_m = 1.0;
+  // How far (x, y) lies outside the prior region, 0 inside or without one.
+  double outsidePriorRegion(double x, double y) const {
+    if (!hasPriorRegion()) return 0.0;
+    const double dx = std::max({prior_x_min_m - x, 0.0, x - prior_x_max_m});
+    const double dy = std::max({prior_y_min_m - y, 0.0, y - prior_y_max_m});
+    return std::hypot(dx, dy);
+  }
+  // Inside the prior region (half-open, like the grid's blocks: a region on block edges
+  // cuts no block); everywhere without one.
+  bool inPriorRegion(double x, double y) const {
+    return !hasPriorRegion() || (x >= prior_x_min_m && x < prior_x_max_m && y >= prior_y_min_m &&
+                                 y < prior_y_max_m);
   }
   // Without a compass (METHOD §4, last paragraph): this many headings per grid point,
   // evenly spaced, and no compass kill rule.
@@ -94,6 +115,14 @@ struct GlobalParams {
   double margin_ratio = 0.25;
   double margin_window_s = 1.0;
   double margin_min_time_s = 2.0;
+  // The margin held (issue 27): the best is chosen too once it has stayed within
+  // margin_hold_ratio of every other for margin_hold_s, the same hypothesis in every cycle
+  // (0 s: off). The ratio is METHOD §4.2.5's score_ratio, held in time instead of counted in
+  // points after convergence: FR079's slow starts are those where the right hypothesis is
+  // the best by a factor 2-4 for seconds while the convergence of §4.2.4 waits for
+  // far-away hypotheses to die (docs/global-localisation.md, "The margin held").
+  double margin_hold_s = 2.0;
+  double margin_hold_ratio = 0.5;
 
   // Extension (issue 27), a window of scans: the hypotheses' match and costs use the
   // last window_scans scans at once, not the current one alone. Each older scan's points
@@ -208,6 +237,7 @@ enum class KillReason : std::uint8_t {
   kCost,        // pruning by cost (extension)
   kOffFree,     // left the free space of the map (extension)
   kOutsideMap,  // no scan point inside the map at its pose
+  kOutsidePrior,  // its start lies outside the prior region (extension, issue 27)
 };
 const char* toString(KillReason r);
 
@@ -244,6 +274,9 @@ struct HypothesisSnapshot {
 struct GlobalDecision {
   Pose2D pose;                                                 // after the polish
   Pose2D hypothesis_pose;                                      // the chosen hypothesis as it was
+  // `pose` taken back along the odometry to when the hypotheses were laid: where the robot
+  // started, by this decision (with a prior region, what it is checked against).
+  Pose2D start_pose;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();    // for the tracker's start
   Eigen::Matrix3d match_covariance = Eigen::Matrix3d::Zero();  // P_match of the polish
   std::uint32_t hypothesis_id = 0;

@@ -23,6 +23,20 @@ struct SymmetryCheck {
   bool ambiguous = true;
 };
 
+// The half told by where the robot started (issue 27): an MSL robot enters the field in
+// its own half (kick-off), so [global]'s prior region can be that half. The global
+// localiser lays hypotheses there only and kills one whose start (its pose taken back
+// along the odometry) lies more than prior_margin_m outside it, which is where the twin
+// of a robot that started in the region started. `start` is the decision's start pose
+// (GlobalDecision::start_pose); `outside_m(pose)` how far a pose lies outside the region
+// (0 inside, and everywhere without one). Told when the start is within the margin and
+// its twin is not; a robot that started within the margin of the halfway line (the
+// kick-off taker at the centre spot) is not told.
+template <class OutsideM>
+bool regionTellsTheHalf(const Pose2D& start, OutsideM outside_m, double margin_m) {
+  return outside_m(start) <= margin_m && outside_m(twinPose(start)) > margin_m;
+}
+
 SymmetryCheck checkSymmetry(const field::DistanceField& field, const PointCloud& points,
                             const Pose2D& pose, double score_ratio = 0.5,
                             const match::MatchParams& params = {}, double min_gap_per_point = 0.002);
