@@ -5,25 +5,58 @@
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace pm::test {
 
-// A fresh folder under gtest's temp dir, named after `tag`.
+// The folders makeTempDir made, removed when the test process ends, so that a run of the
+// suite leaves nothing behind in the temporary folder (before, every run left a few
+// thousand). PM_KEEP_TEST_DIRS=1 keeps them for a look after a failure. Only the process
+// that made them removes them (a forked child that exits normally must not).
+class TempDirs {
+ public:
+  static TempDirs& instance() {
+    static TempDirs dirs;
+    return dirs;
+  }
+  void add(const std::string& dir) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dirs_.push_back(dir);
+  }
+  ~TempDirs() {
+    const char* keep = std::getenv("PM_KEEP_TEST_DIRS");
+    if (::getpid() != owner_ || (keep && std::string(keep) != "0")) return;
+    std::error_code ec;  // a folder a test removed itself is no error
+    for (const std::string& d : dirs_) std::filesystem::remove_all(d, ec);
+  }
+
+ private:
+  TempDirs() : owner_(::getpid()) {}
+  pid_t owner_;
+  std::mutex mutex_;
+  std::vector<std::string> dirs_;
+};
+
+// A fresh folder under gtest's temp dir, named after `tag`, removed at the process's end.
 inline std::string makeTempDir(const std::string& tag = "tmp") {
   std::string tmpl = ::testing::TempDir() + "/pm_" + tag + "_XXXXXX";
   std::vector<char> buf(tmpl.begin(), tmpl.end());
   buf.push_back('\0');
   const char* dir = ::mkdtemp(buf.data());
   EXPECT_NE(dir, nullptr) << "mkdtemp failed for " << tmpl;
-  return dir ? std::string(dir) : std::string(::testing::TempDir());
+  if (!dir) return std::string(::testing::TempDir());
+  TempDirs::instance().add(dir);
+  return std::string(dir);
 }
 
 inline void writeFile(const std::string& path, const std::string& bytes) {
