@@ -155,10 +155,33 @@ std::vector<TracePoint> trace(const pm::test::RadishData& d, std::size_t start, 
 bool wrongPlace(const TracePoint& p) { return p.dist_m > 1.0 || p.dth_deg > 20.0; }
 bool rightPlace(const TracePoint& p) { return p.dist_m <= 0.3 && p.dth_deg <= 10.0; }
 
+// The decisions a replayed rule made over the traces (nullptr: none within the trace).
+struct ReplayTally {
+  std::size_t right = 0, near = 0, wrong = 0, none = 0, within15 = 0;
+  std::vector<double> when;
+  void add(const TracePoint* dec) {
+    if (!dec) {
+      ++none;
+      return;
+    }
+    when.push_back(dec->t);
+    within15 += dec->t <= 15.0;
+    (rightPlace(*dec) ? right : (wrongPlace(*dec) ? wrong : near)) += 1;
+  }
+  std::string summary() const {
+    using pm::evaluation::quantile;
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%zu right, %zu near, %zu WRONG, %zu undecided; median %.1f s, %zu within 15 s, "
+                  "max %.1f s",
+                  right, near, wrong, none, quantile(when, 0.5), within15, quantile(when, 1.0));
+    return buf;
+  }
+};
+
 // The margin rule replayed on the traces for a grid of its two parameters.
 void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_inlier,
                 const std::string& what) {
-  using pm::evaluation::quantile;
   for (const double min_time : {1.0, 2.0, 3.0, 4.0}) {
     double lowest_wrong = INFINITY;
     for (const std::vector<TracePoint>& tr : traces) {
@@ -171,8 +194,7 @@ void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_i
     std::printf("%s: from %.0f s on, the lowest ratio a wrong best reached: %.3f\n", what.c_str(),
                 min_time, lowest_wrong);
     for (const double ratio : {0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5}) {
-      std::size_t right = 0, near = 0, wrong = 0, none = 0, within15 = 0;
-      std::vector<double> when;
+      ReplayTally tally;
       double closest = INFINITY;  // the lowest ratio of a wrong best before the decision
       for (const std::vector<TracePoint>& tr : traces) {
         const auto it = std::find_if(tr.begin(), tr.end(), [&](const TracePoint& p) {
@@ -183,18 +205,10 @@ void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_i
             closest = std::min(closest, p->ratio);
           }
         }
-        if (it == tr.end()) {
-          ++none;
-          continue;
-        }
-        when.push_back(it->t);
-        within15 += it->t <= 15.0;
-        (rightPlace(*it) ? right : (wrongPlace(*it) ? wrong : near)) += 1;
+        tally.add(it == tr.end() ? nullptr : &*it);
       }
-      std::printf("%s: min_time %.0f s ratio %.2f: %zu right, %zu near, %zu WRONG, %zu undecided;"
-                  " median %.1f s, %zu within 15 s, max %.1f s; closest wrong before %.3f\n",
-                  what.c_str(), min_time, ratio, right, near, wrong, none, quantile(when, 0.5),
-                  within15, quantile(when, 1.0), closest);
+      std::printf("%s: min_time %.0f s ratio %.2f: %s; closest wrong before %.3f\n", what.c_str(),
+                  min_time, ratio, tally.summary().c_str(), closest);
     }
   }
 }
@@ -203,11 +217,9 @@ void replayRule(const std::vector<std::vector<TracePoint>>& traces, double min_i
 // the same best has stayed within `ratio` (and the inlier gate) for `hold` s.
 void replayHeld(const std::vector<std::vector<TracePoint>>& traces, double min_inlier,
                 const std::string& what) {
-  using pm::evaluation::quantile;
   for (const double hold : {1.0, 2.0, 3.0, 4.0}) {
     for (const double ratio : {0.35, 0.4, 0.5, 0.6, 0.7}) {
-      std::size_t right = 0, near = 0, wrong = 0, none = 0, within15 = 0;
-      std::vector<double> when;
+      ReplayTally tally;
       for (const std::vector<TracePoint>& tr : traces) {
         std::size_t run_from = 0;  // the first cycle of the current run of the same best
         const TracePoint* dec = nullptr;
@@ -223,15 +235,10 @@ void replayHeld(const std::vector<std::vector<TracePoint>>& traces, double min_i
             break;
           }
         }
-        if (!dec) { ++none; continue; }
-        when.push_back(dec->t);
-        within15 += dec->t <= 15.0;
-        (rightPlace(*dec) ? right : (wrongPlace(*dec) ? wrong : near)) += 1;
+        tally.add(dec);
       }
-      std::printf("%s: HELD %.0f s ratio %.2f: %zu right, %zu near, %zu WRONG, %zu undecided;"
-                  " median %.1f s, %zu within 15 s, max %.1f s\n",
-                  what.c_str(), hold, ratio, right, near, wrong, none, quantile(when, 0.5),
-                  within15, quantile(when, 1.0));
+      std::printf("%s: held %.0f s ratio %.2f: %s\n", what.c_str(), hold, ratio,
+                  tally.summary().c_str());
     }
   }
 }
