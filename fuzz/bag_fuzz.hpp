@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -35,6 +36,7 @@ inline void runBag(const std::uint8_t* data, std::size_t size, const std::string
     (void)pm::rosbag::describeTopics(c.topics);
   } catch (const pm::io::InputError&) {
   }
+  std::remove(path.c_str());  // nothing left in the temporary folder
 }
 
 }  // namespace pm::fuzz

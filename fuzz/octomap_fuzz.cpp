@@ -60,7 +60,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                  "octomap_fuzz: the stream and the OctoMap library disagree (%zu / %zu bytes of "
                  ".pmmap, 7 = refused)\n",
                  streamed.size(), library.size());
-    std::abort();
+    std::abort();  // the file stays, beside the input libFuzzer saves
   }
+  std::remove(path.c_str());  // nothing left in the temporary folder
   return 0;
 }

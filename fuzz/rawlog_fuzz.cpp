@@ -23,10 +23,6 @@ const std::string& scratchPath() {
   return path;
 }
 
-struct RemoveAtExit {
-  ~RemoveAtExit() { std::remove(scratchPath().c_str()); }
-} remove_at_exit;
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -45,5 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const pm::io::InputError&) {
     }
   }
+  // Removed after every input: a remover at exit ran after the path's own static was
+  // destroyed and left one file per fuzzing process in the temporary folder.
+  std::remove(scratchPath().c_str());
   return 0;
 }
