@@ -825,8 +825,9 @@ GlobalCycle GlobalLocalizer::addScan(double t, const PointCloud& points) {
   out.merged = merged;
   // METHOD §4.2.4 convergence.
   converged_ = convergence_.add(t, kills.counted + merged, params_);
-  reportMargin(out);
-  if (!empty_scan) decideByRules(t, points, out);
+  const MarginView margin = marginOf(live_);  // the cycle's one view, for every rule
+  reportMargin(margin, out);
+  if (!empty_scan) decideByRules(t, margin, points, out);
   for (const Hypothesis& h : live_) out.hypotheses.push_back(snapshot(h));
 
   out.with_compass = with_compass_;
@@ -1041,20 +1042,20 @@ std::size_t GlobalLocalizer::scoreChoice() {
 
 // METHOD §4.2.5 after convergence and the margin rule, each when it is on: the first to
 // choose decides (the scores are counted every cycle after convergence either way).
-void GlobalLocalizer::decideByRules(double t, const PointCloud& points, GlobalCycle& out) {
+void GlobalLocalizer::decideByRules(double t, const MarginView& margin, const PointCloud& points,
+                                    GlobalCycle& out) {
   const std::size_t by_score = params_.score_rule && converged_ ? scoreChoice() : kNone;
   std::size_t by_margin = kNone;
   if (params_.margin_rule) {
-    const std::size_t held = margin_hold_.update(live_, t, t - attempt_t_, params_);
-    by_margin = marginChoice(live_, t - attempt_t_, params_);
+    const std::size_t held = margin_hold_.update(live_, margin, t, t - attempt_t_, params_);
+    by_margin = marginChoice(live_, margin, t - attempt_t_, params_);
     if (by_margin == kNone) by_margin = held;
   }
   decide(by_margin != kNone ? by_margin : by_score, points, out);
 }
 
 // The margin rule's view of the cycle, reported whichever rule decides.
-void GlobalLocalizer::reportMargin(GlobalCycle& out) const {
-  const MarginView v = marginOf(live_);
+void GlobalLocalizer::reportMargin(const MarginView& v, GlobalCycle& out) const {
   if (v.best == kNone) return;
   GlobalCycle::Margin m;
   m.best_id = live_[v.best].id;

@@ -141,10 +141,9 @@ MarginView marginOf(const std::vector<Hypothesis>& live) {
   return v;
 }
 
-std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
-                         const GlobalParams& p) {
+std::size_t marginChoice(const std::vector<Hypothesis>& live, const MarginView& v,
+                         double age_s, const GlobalParams& p) {
   if (age_s < p.margin_min_time_s) return kNone;
-  const MarginView v = marginOf(live);
   if (v.best == kNone || v.ratio > p.margin_ratio ||
       live[v.best].inlier_fraction < p.score_min_inlier_fraction) {
     return kNone;
@@ -152,9 +151,8 @@ std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
   return v.best;
 }
 
-std::size_t MarginHold::update(const std::vector<Hypothesis>& live, double t, double age_s,
-                               const GlobalParams& p) {
-  const MarginView v = marginOf(live);
+std::size_t MarginHold::update(const std::vector<Hypothesis>& live, const MarginView& v,
+                               double t, double age_s, const GlobalParams& p) {
   if (p.margin_hold_s <= 0 || age_s < p.margin_min_time_s || v.best == kNone ||
       v.ratio > p.margin_hold_ratio ||
       live[v.best].inlier_fraction < p.score_min_inlier_fraction) {

@@ -203,15 +203,15 @@ TEST(MarginRule, ChoosesOnlyPastTheMinimumTimeWithTheMarginAndAGoodFit) {
   p.margin_ratio = 0.5;
   p.margin_min_time_s = 2.0;  // score_min_inlier_fraction 0.7
   std::vector<Hypothesis> live = {windowed(1, 1.0), windowed(2, 0.5), windowed(3, 1.5)};
-  EXPECT_EQ(marginChoice(live, 2.0, p), 1u);     // 0.5 = 0.5 x 1.0: at most, chosen
-  EXPECT_EQ(marginChoice(live, 1.99, p), kNone);  // too early
+  EXPECT_EQ(marginChoice(live, marginOf(live), 2.0, p), 1u);     // 0.5 = 0.5 x 1.0: at most, chosen
+  EXPECT_EQ(marginChoice(live, marginOf(live), 1.99, p), kNone);  // too early
   live[1].window_cost = 0.51f;                    // just above the margin
-  EXPECT_EQ(marginChoice(live, 5.0, p), kNone);
+  EXPECT_EQ(marginChoice(live, marginOf(live), 5.0, p), kNone);
   live[1].window_cost = 0.3f;
   live[1].inlier_fraction = 0.69f;  // a best of bad fits is never chosen
-  EXPECT_EQ(marginChoice(live, 5.0, p), kNone);
+  EXPECT_EQ(marginChoice(live, marginOf(live), 5.0, p), kNone);
   live[1].inlier_fraction = 0.71f;
-  EXPECT_EQ(marginChoice(live, 5.0, p), 1u);
+  EXPECT_EQ(marginChoice(live, marginOf(live), 5.0, p), 1u);
 }
 
 TEST(MarginHold, ChoosesTheSameBestOnceItHasHeldTheRatioForTheHoldTime) {
@@ -221,34 +221,37 @@ TEST(MarginHold, ChoosesTheSameBestOnceItHasHeldTheRatioForTheHoldTime) {
   p.margin_min_time_s = 2.0;  // score_min_inlier_fraction 0.7
   std::vector<Hypothesis> live = {windowed(1, 1.0), windowed(2, 0.45), windowed(3, 1.5)};
   MarginHold hold;
+  const auto update = [&](double t, double age_s) {
+    return hold.update(live, marginOf(live), t, age_s, p);
+  };
   // Before margin_min_time_s nothing counts: the run starts at age 2 (t 12).
-  EXPECT_EQ(hold.update(live, 11.0, 1.0, p), kNone);
-  EXPECT_EQ(hold.update(live, 12.0, 2.0, p), kNone);
-  EXPECT_EQ(hold.update(live, 13.9, 3.9, p), kNone);  // held 1.9 s
-  EXPECT_EQ(hold.update(live, 14.0, 4.0, p), 1u);     // held 2 s: chosen
+  EXPECT_EQ(update(11.0, 1.0), kNone);
+  EXPECT_EQ(update(12.0, 2.0), kNone);
+  EXPECT_EQ(update(13.9, 3.9), kNone);  // held 1.9 s
+  EXPECT_EQ(update(14.0, 4.0), 1u);     // held 2 s: chosen
   // A cycle above the ratio ends the run; the next starts again from zero.
   live[1].window_cost = 0.55f;
-  EXPECT_EQ(hold.update(live, 14.5, 4.5, p), kNone);
+  EXPECT_EQ(update(14.5, 4.5), kNone);
   live[1].window_cost = 0.45f;
-  EXPECT_EQ(hold.update(live, 15.0, 5.0, p), kNone);
-  EXPECT_EQ(hold.update(live, 16.9, 6.9, p), kNone);
-  EXPECT_EQ(hold.update(live, 17.0, 7.0, p), 1u);
+  EXPECT_EQ(update(15.0, 5.0), kNone);
+  EXPECT_EQ(update(16.9, 6.9), kNone);
+  EXPECT_EQ(update(17.0, 7.0), 1u);
   // Another hypothesis taking the lead is another run, even within the ratio.
   hold.reset();
-  EXPECT_EQ(hold.update(live, 20.0, 10.0, p), kNone);
+  EXPECT_EQ(update(20.0, 10.0), kNone);
   live[0].window_cost = 0.2f;  // 1 is now the best, 0.2 / 0.45 = 0.44
-  EXPECT_EQ(hold.update(live, 21.0, 11.0, p), kNone);
-  EXPECT_EQ(hold.update(live, 22.5, 12.5, p), kNone);  // 1.5 s of 1's lead
-  EXPECT_EQ(hold.update(live, 23.0, 13.0, p), 0u);
+  EXPECT_EQ(update(21.0, 11.0), kNone);
+  EXPECT_EQ(update(22.5, 12.5), kNone);  // 1.5 s of 1's lead
+  EXPECT_EQ(update(23.0, 13.0), 0u);
   // A poor fit is never held, and 0 s turns the rule off.
   hold.reset();
   live[0].inlier_fraction = 0.69f;
-  EXPECT_EQ(hold.update(live, 30.0, 20.0, p), kNone);
-  EXPECT_EQ(hold.update(live, 40.0, 30.0, p), kNone);
+  EXPECT_EQ(update(30.0, 20.0), kNone);
+  EXPECT_EQ(update(40.0, 30.0), kNone);
   live[0].inlier_fraction = 1.0f;
   p.margin_hold_s = 0.0;
-  EXPECT_EQ(hold.update(live, 50.0, 40.0, p), kNone);
-  EXPECT_EQ(hold.update(live, 60.0, 50.0, p), kNone);
+  EXPECT_EQ(update(50.0, 40.0), kNone);
+  EXPECT_EQ(update(60.0, 50.0), kNone);
 }
 
 TEST(PriorRule, KillsAHypothesisWhoseStartLiesBeyondTheMarginOutsideTheRegion) {

@@ -105,8 +105,9 @@ class GlobalLocalizer {
                         bool empty_scan, CycleKills& kills);
   std::size_t merge(GlobalCycle& out);
   std::size_t scoreChoice();
-  void decideByRules(double t, const PointCloud& points, GlobalCycle& out);
-  void reportMargin(GlobalCycle& out) const;
+  void decideByRules(double t, const MarginView& margin, const PointCloud& points,
+                     GlobalCycle& out);
+  void reportMargin(const MarginView& margin, GlobalCycle& out) const;
   void decide(std::size_t index, const PointCloud& points, GlobalCycle& out);
   Pose2D backToLaying() const;  // the inverse of the odometry since the hypotheses were laid
   void restartIfStuck(double t, std::size_t killed, const PointCloud& points, GlobalCycle& out);

@@ -71,22 +71,24 @@ struct MarginView {
 };
 MarginView marginOf(const std::vector<Hypothesis>& live);
 
-// The margin rule: the best is chosen when ratio <= margin_ratio, its inlier fraction is
-// at least score_min_inlier_fraction and age_s (since the hypotheses were laid) at least
-// margin_min_time_s. Returns its index, or kNone.
-std::size_t marginChoice(const std::vector<Hypothesis>& live, double age_s,
-                         const GlobalParams& params);
+// The margin rule on `view` (marginOf(live), one per cycle): the best is chosen when
+// ratio <= margin_ratio, its inlier fraction is at least score_min_inlier_fraction and
+// age_s (since the hypotheses were laid) at least margin_min_time_s. Returns its index, or
+// kNone.
+std::size_t marginChoice(const std::vector<Hypothesis>& live, const MarginView& view,
+                         double age_s, const GlobalParams& params);
 
 // The margin held (issue 27): the margin rule's best is also chosen once it has stayed the
 // best, within margin_hold_ratio of every other live hypothesis and with its inlier
 // fraction at least score_min_inlier_fraction, in every cycle for margin_hold_s (from
 // margin_min_time_s after the hypotheses were laid; the same hypothesis throughout, by
-// id). margin_hold_s = 0 turns it off. Fed every cycle; reset when the hypotheses are
-// laid again or the polish holds a decision back.
+// id). margin_hold_s = 0 turns it off. Fed every cycle with that cycle's view
+// (marginOf(live)); reset when the hypotheses are laid again or the polish holds a
+// decision back.
 class MarginHold {
  public:
-  std::size_t update(const std::vector<Hypothesis>& live, double t, double age_s,
-                     const GlobalParams& params);
+  std::size_t update(const std::vector<Hypothesis>& live, const MarginView& view, double t,
+                     double age_s, const GlobalParams& params);
   void reset() { id_.reset(); }
 
  private:
