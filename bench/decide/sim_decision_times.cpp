@@ -560,22 +560,12 @@ class MslFrames {
   std::vector<Frame> frames_;
 };
 
-// The robot's own half as [global]'s prior region (--msl-half known): the half of the field
-// (x < 0 or x >= 0, the world frame's origin at the centre spot) the truth starts in, as a
-// robot put on the field in its own half at kick-off is.
-pm::localize::LocalizerParams ownHalf(pm::localize::LocalizerParams p, const pm::Pose2D& start) {
-  constexpr double kFar = 100.0;  // beyond the field and its surround
-  p.global.prior_x_min_m = start.x < 0 ? -kFar : 0.0;
-  p.global.prior_x_max_m = start.x < 0 ? 0.0 : kFar;
-  p.global.prior_y_min_m = -kFar;
-  p.global.prior_y_max_m = kFar;
-  return p;
-}
-
 Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double max_log_s,
                  bool trace, bool half_known) {
-  const pm::localize::LocalizerParams lp =
-      half_known ? ownHalf(s.cfg.localizer, frames.at(0).truth) : s.cfg.localizer;
+  // --msl-half known: the half the truth starts in, as a robot put on the field in its own
+  // half at kick-off.
+  pm::localize::LocalizerParams lp = s.cfg.localizer;
+  if (half_known) pm::msl::setOwnHalfAsPrior(lp.global, frames.at(0).truth.x);
   StartRun sr(s.field, s.occupancy, lp, use_compass, true, trace);
   for (std::size_t k = 0; k < frames.count(); ++k) {
     const MslFrames::Frame& f = frames.at(k);
@@ -588,13 +578,10 @@ Outcome mslStart(const MslSetup& s, MslFrames& frames, bool use_compass, double 
     if (!out.with_compass) {
       // As pm-localize checks a decision taken without the compass (docs/msl.md).
       const pm::global::GlobalParams& g = lp.global;
-      out.flagged = pm::msl::checkSymmetry(s.field, f.points, sr.decidedPose(), g.score_ratio,
+      out.flagged = !pm::msl::regionTellsTheHalf(sr.decidedStart(), g) &&
+                    pm::msl::checkSymmetry(s.field, f.points, sr.decidedPose(), g.score_ratio,
                                            lp.tracking.match)
-                        .ambiguous &&
-                    !pm::msl::regionTellsTheHalf(
-                        sr.decidedStart(),
-                        [&](const pm::Pose2D& q) { return g.outsidePriorRegion(q.x, q.y); },
-                        g.prior_margin_m);
+                        .ambiguous;
     }
   }
   return sr.outcome();

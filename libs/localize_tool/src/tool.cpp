@@ -353,15 +353,12 @@ void Replay::step(const ReplayEvent& e, std::size_t this_scan) {
 // explains as well is reported, not taken silently (docs/msl.md).
 void Replay::noteSymmetry(localize::LocalizerStep& st, const PointCloud& pts) {
   if (!in_.camera || !st.global || !st.global->decision || st.global->with_compass) return;
-  const msl::SymmetryCheck sym =
-      msl::checkSymmetry(map().field, pts, st.global->decision->pose,
-                         in_.cfg.localizer.global.score_ratio, in_.cfg.localizer.tracking.match);
   const global::GlobalParams& g = in_.cfg.localizer.global;
-  const auto outside = [&](const Pose2D& q) { return g.outsidePriorRegion(q.x, q.y); };
-  if (!sym.ambiguous ||
-      msl::regionTellsTheHalf(st.global->decision->start_pose, outside, g.prior_margin_m)) {
-    return;
-  }
+  // The prior region first: when it tells the half, the twin's match is not needed.
+  if (msl::regionTellsTheHalf(st.global->decision->start_pose, g)) return;
+  const msl::SymmetryCheck sym = msl::checkSymmetry(
+      map().field, pts, st.global->decision->pose, g.score_ratio, in_.cfg.localizer.tracking.match);
+  if (!sym.ambiguous) return;
   ++rec_.symmetry_ambiguous;
   const std::string note = "field symmetry: the pose chosen without a compass fits as well turned "
                            "by 180 degrees (cost " + fmt("%.2e", sym.cost) + ", twin " +

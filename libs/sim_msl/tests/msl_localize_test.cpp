@@ -129,11 +129,7 @@ GlobalRun runGlobal(unsigned seed, bool use_compass, double seconds, bool own_ha
     // nowhere well prunes the true hypothesis (seed 110 here, at 1.0 s; the measurement
     // behind msl.ini's 2 s is in docs/global-localisation.md, "Deciding sooner").
     lp.global.prune_time_s = 2.0;
-    const bool left = first.truth.x < 0;
-    lp.global.prior_x_min_m = left ? -100.0 : 0.0;
-    lp.global.prior_x_max_m = left ? 0.0 : 100.0;
-    lp.global.prior_y_min_m = -100.0;
-    lp.global.prior_y_max_m = 100.0;
+    pm::msl::setOwnHalfAsPrior(lp.global, first.truth.x);
   }
   pm::localize::Localizer loc(s.field, s.occupancy, lp);
   loc.startGlobal(std::nullopt, use_compass);
@@ -151,10 +147,8 @@ GlobalRun runGlobal(unsigned seed, bool use_compass, double seconds, bool own_ha
       out.decided_pose = step.global->decision->pose;
       out.truth_at_decision = f.truth;
       out.symmetry = pm::msl::checkSymmetry(s.field, scan.points, out.decided_pose);
-      out.region_tells_half = pm::msl::regionTellsTheHalf(
-          step.global->decision->start_pose,
-          [&](const pm::Pose2D& q) { return lp.global.outsidePriorRegion(q.x, q.y); },
-          lp.global.prior_margin_m);
+      out.region_tells_half =
+          pm::msl::regionTellsTheHalf(step.global->decision->start_pose, lp.global);
     }
   }
   return out;

@@ -124,9 +124,8 @@ struct PriorRule {
   KillReason check(const Hypothesis& h) const {
     if (!params->hasPriorRegion()) return KillReason::kNone;
     const Pose2D start = compose(h.pose, back);
-    return params->outsidePriorRegion(start.x, start.y) > params->prior_margin_m
-               ? KillReason::kOutsidePrior
-               : KillReason::kNone;
+    return params->priorRulesOutStart(start.x, start.y) ? KillReason::kOutsidePrior
+                                                        : KillReason::kNone;
   }
 };
 

@@ -49,6 +49,11 @@ struct GlobalParams {
     const double dy = std::max({prior_y_min_m - y, 0.0, y - prior_y_max_m});
     return std::hypot(dx, dy);
   }
+  // A robot that started at (x, y) is ruled out by the region: more than prior_margin_m
+  // outside it (never without one).
+  bool priorRulesOutStart(double x, double y) const {
+    return outsidePriorRegion(x, y) > prior_margin_m;
+  }
   // Inside the prior region (half-open, like the grid's blocks: a region on block edges
   // cuts no block); everywhere without one.
   bool inPriorRegion(double x, double y) const {

@@ -28,13 +28,26 @@ struct SymmetryCheck {
 // localiser lays hypotheses there only and kills one whose start (its pose taken back
 // along the odometry) lies more than prior_margin_m outside it, which is where the twin
 // of a robot that started in the region started. `start` is the decision's start pose
-// (GlobalDecision::start_pose); `outside_m(pose)` how far a pose lies outside the region
-// (0 inside, and everywhere without one). Told when the start is within the margin and
-// its twin is not; a robot that started within the margin of the halfway line (the
-// kick-off taker at the centre spot) is not told.
-template <class OutsideM>
-bool regionTellsTheHalf(const Pose2D& start, OutsideM outside_m, double margin_m) {
-  return outside_m(start) <= margin_m && outside_m(twinPose(start)) > margin_m;
+// (GlobalDecision::start_pose), `prior` the [global] parameters
+// (global::GlobalParams::priorRulesOutStart, the kill rule's own test). Told when the
+// region rules out the twin's start and not this one; a robot that started within
+// prior_margin_m of the halfway line (the kick-off taker at the centre spot) is not told.
+// (A template, so that pm::msl needs no pm::global.)
+template <class Prior>
+bool regionTellsTheHalf(const Pose2D& start, const Prior& prior) {
+  const Pose2D twin = twinPose(start);
+  return !prior.priorRulesOutStart(start.x, start.y) && prior.priorRulesOutStart(twin.x, twin.y);
+}
+
+// The robot's own half as the prior region: x < 0 when it starts there, x >= 0 otherwise
+// (the world origin at the centre spot), the keys docs/msl.md gives for the INI.
+template <class Prior>
+void setOwnHalfAsPrior(Prior& prior, double start_x) {
+  constexpr double kFar = 100.0;  // beyond any field and its surround
+  prior.prior_x_min_m = start_x < 0 ? -kFar : 0.0;
+  prior.prior_x_max_m = start_x < 0 ? 0.0 : kFar;
+  prior.prior_y_min_m = -kFar;
+  prior.prior_y_max_m = kFar;
 }
 
 SymmetryCheck checkSymmetry(const field::DistanceField& field, const PointCloud& points,
